@@ -1,0 +1,59 @@
+# selfassess: a Bayesian self-assessment engine for autonomous robots.
+# One library target per module folder; target_link_libraries states each module's
+# real dependencies, so the one-way order of DESIGN.md is enforced by the build:
+#   model <- estimators <- goalmgr <- nao ; goalmgr <- dialogue ; model <- data
+#   model, estimators, data <- reports ; cli -> everything
+cmake_minimum_required(VERSION 3.25)
+project(selfassess VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(SELFASSESS_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(SELFASSESS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(SELFASSESS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SELFASSESS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(SELFASSESS_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SELFASSESS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(SQLiteCpp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Includes are written from the repository root: #include "model/term.h".
+include_directories(${PROJECT_SOURCE_DIR})
+
+foreach(module model estimators goalmgr data nao dialogue notebooks-free-reports cli)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+if(SELFASSESS_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SELFASSESS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,42 @@
+# The two commands of README.md:
+#   make demo   installs missing Debian packages, builds, runs the paper's demonstration
+#   make test   installs missing Debian packages, builds, runs every test with ctest
+# Variables: BUILD (build directory), BUILD_TYPE, WERROR=ON (warnings as errors),
+# SANITIZE=ON (address + undefined behaviour sanitizers, in build-asan by default).
+
+BUILD ?= build
+BUILD_TYPE ?= RelWithDebInfo
+WERROR ?= OFF
+SANITIZE ?= OFF
+JOBS ?= $(shell nproc)
+DEMO_DIR ?= out/demo
+
+.PHONY: all deps configure build demo test bench asan clean
+
+all: build
+
+deps:
+	scripts/install-deps
+
+configure: deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
+	  -DSELFASSESS_WERROR=$(WERROR) -DSELFASSESS_SANITIZE=$(SANITIZE)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	rm -rf $(DEMO_DIR) && mkdir -p $(DEMO_DIR)
+	$(BUILD)/cli/selfassess --db $(DEMO_DIR)/experience.db demo --report-dir $(DEMO_DIR)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	scripts/run-benchmarks $(BUILD)
+
+asan:
+	$(MAKE) test BUILD=build-asan BUILD_TYPE=Debug SANITIZE=ON
+
+clean:
+	rm -rf $(BUILD) build-asan out

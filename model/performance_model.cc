@@ -1,0 +1,158 @@
+#include "model/performance_model.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace selfassess {
+
+std::string_view ToString(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kSuccess: return "success";
+    case Outcome::kFailure: return "failure";
+    case Outcome::kTimeout: return "timeout";
+    case Outcome::kCanceled: return "canceled";
+  }
+  return "failure";
+}
+
+Result<Outcome> ParseOutcome(std::string_view text) {
+  std::string lowered(text);
+  std::transform(lowered.begin(), lowered.end(), lowered.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (lowered == "success") return Outcome::kSuccess;
+  if (lowered == "failure") return Outcome::kFailure;
+  if (lowered == "timeout") return Outcome::kTimeout;
+  if (lowered == "canceled" || lowered == "cancelled") return Outcome::kCanceled;
+  return MakeError(ErrorCode::kInvalidArgument,
+                   fmt::format("unknown outcome '{}': expected success, failure, timeout "
+                               "or canceled",
+                               text));
+}
+
+Result<void> Observation::Validate() const {
+  if (duration_s && (!std::isfinite(*duration_s) || *duration_s < 0.0)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("duration {} s of {}: a duration must be finite and not "
+                                 "negative",
+                                 *duration_s, signature.key()));
+  }
+  return Ok();
+}
+
+void LogDurationStats::Add(double log_duration) {
+  count += 1.0;
+  sum += log_duration;
+  sum_squares += log_duration * log_duration;
+}
+
+void LogDurationStats::Merge(const LogDurationStats& other) {
+  count += other.count;
+  sum += other.sum;
+  sum_squares += other.sum_squares;
+}
+
+namespace {
+// Durations of zero (an instantaneous action) are floored at one microsecond so that
+// their logarithm is finite.
+constexpr double kMinDurationS = 1e-6;
+double LogDuration(double duration_s) { return std::log(std::max(duration_s, kMinDurationS)); }
+}  // namespace
+
+void CellStats::Add(const Observation& observation) {
+  switch (observation.outcome) {
+    case Outcome::kSuccess:
+      successes += 1.0;
+      if (observation.duration_s) success_log_durations.Add(LogDuration(*observation.duration_s));
+      break;
+    case Outcome::kFailure:
+      failures += 1.0;
+      if (observation.duration_s) failure_log_durations.Add(LogDuration(*observation.duration_s));
+      break;
+    case Outcome::kTimeout:
+      failures += 1.0;
+      timeouts += 1.0;
+      if (observation.duration_s) {
+        censored_log_durations.push_back(LogDuration(*observation.duration_s));
+      }
+      break;
+    case Outcome::kCanceled:
+      canceled += 1.0;
+      if (observation.duration_s) {
+        censored_log_durations.push_back(LogDuration(*observation.duration_s));
+      }
+      break;
+  }
+}
+
+void CellStats::Merge(const CellStats& other) {
+  successes += other.successes;
+  failures += other.failures;
+  timeouts += other.timeouts;
+  canceled += other.canceled;
+  success_log_durations.Merge(other.success_log_durations);
+  failure_log_durations.Merge(other.failure_log_durations);
+  censored_log_durations.insert(censored_log_durations.end(),
+                                other.censored_log_durations.begin(),
+                                other.censored_log_durations.end());
+}
+
+Result<void> PerformanceModel::Record(const Observation& observation) {
+  if (auto valid = observation.Validate(); !valid) return valid;
+  SignatureCells& cells = signatures_[observation.signature];
+  cells.total.Add(observation);
+  cells.by_context[observation.context].Add(observation);
+  for (const Feature& feature : observation.context.features()) {
+    cells.by_feature[feature].Add(observation);
+  }
+  actions_[observation.signature.action()].Add(observation);
+  ++size_;
+  return Ok();
+}
+
+const SignatureCells* PerformanceModel::Find(const Signature& signature) const {
+  auto it = signatures_.find(signature);
+  return it == signatures_.end() ? nullptr : &it->second;
+}
+
+const CellStats* PerformanceModel::FindCell(const Signature& signature,
+                                            const Context& context) const {
+  const SignatureCells* cells = Find(signature);
+  if (cells == nullptr) return nullptr;
+  auto it = cells->by_context.find(context);
+  return it == cells->by_context.end() ? nullptr : &it->second;
+}
+
+const CellStats* PerformanceModel::FindFeatureCell(const Signature& signature,
+                                                   const Feature& feature) const {
+  const SignatureCells* cells = Find(signature);
+  if (cells == nullptr) return nullptr;
+  auto it = cells->by_feature.find(feature);
+  return it == cells->by_feature.end() ? nullptr : &it->second;
+}
+
+const CellStats* PerformanceModel::FindAction(std::string_view action) const {
+  auto it = actions_.find(std::string(action));
+  return it == actions_.end() ? nullptr : &it->second;
+}
+
+std::vector<Signature> PerformanceModel::SignaturesOf(std::string_view action) const {
+  std::vector<Signature> result;
+  for (const auto& [signature, cells] : signatures_) {
+    if (signature.action() == action) result.push_back(signature);
+  }
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+std::vector<Signature> PerformanceModel::Signatures() const {
+  std::vector<Signature> result;
+  result.reserve(signatures_.size());
+  for (const auto& [signature, cells] : signatures_) result.push_back(signature);
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+}  // namespace selfassess

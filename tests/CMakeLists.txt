@@ -1,0 +1,21 @@
+# GoogleTest suites mirroring the module folders, end-to-end CLI tests and the
+# statistical tests of the estimators. Each suite is one executable registered with
+# gtest_discover_tests, so ctest runs (and reports) every TEST separately.
+include(GoogleTest)
+
+# selfassess_test(NAME SOURCES a.cc b.cc LIBS selfassess::model ...)
+function(selfassess_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SELFASSESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SELFASSESS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(suite support model estimators goalmgr data nao dialogue reports cli statistical)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
