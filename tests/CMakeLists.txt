@@ -14,7 +14,9 @@ function(selfassess_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(suite support model estimators goalmgr data nao dialogue reports cli statistical)
+set(SELFASSESS_TEST_SUITES "support;model;estimators;goalmgr;data;nao;dialogue;reports;cli;statistical"
+    CACHE STRING "Test folders to build (all by default)")
+foreach(suite ${SELFASSESS_TEST_SUITES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

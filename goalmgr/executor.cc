@@ -1,0 +1,459 @@
+#include "goalmgr/executor.h"
+
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace selfassess {
+namespace {
+
+Justification Because(Justification::Reason reason, std::string text,
+                      std::optional<Term> condition = std::nullopt,
+                      std::optional<int> step = std::nullopt) {
+  return Justification{reason, std::move(condition), step, std::move(text)};
+}
+
+Outcome OutcomeOf(ActionStatus status) {
+  switch (status) {
+    case ActionStatus::kSucceeded: return Outcome::kSuccess;
+    case ActionStatus::kCanceled: return Outcome::kCanceled;
+    default: return Outcome::kFailure;
+  }
+}
+
+}  // namespace
+
+GoalExecutor::GoalExecutor(Goal& goal, const Selection& selection,
+                           ExecutorEnvironment& environment)
+    : goal_(goal), env_(environment) {
+  ExecutionNode root;
+  root.kind = ExecutionNode::Kind::kAction;
+  root.action = selection.action;
+  root.script = selection.match.script;
+  root.arguments = selection.match.bindings;
+  NodeId id = tree_.Add(std::move(root), kNoNode);
+  NotifyNode(id);
+  AddStepNodes(id);
+}
+
+void GoalExecutor::AddStepNodes(NodeId script_node) {
+  const ActionScript* script = tree_.node(script_node).script;
+  if (script == nullptr || script->primitive) return;
+  const Bindings bindings = tree_.node(script_node).arguments;
+  for (const Step& step : script->steps) {
+    ExecutionNode child;
+    if (step.kind == Step::Kind::kAction) {
+      child.kind = ExecutionNode::Kind::kAction;
+      child.action = Substitute(step.action, bindings);
+      if (auto match = env_.library->Find(child.action)) {
+        child.script = match->script;
+        child.arguments = match->bindings;
+      }
+    } else {
+      child.kind = ExecutionNode::Kind::kControl;
+      child.label = std::string(ToString(step.kind));
+      child.action = Term::String(step.ToString());
+    }
+    NotifyNode(tree_.Add(std::move(child), script_node));
+  }
+}
+
+void GoalExecutor::Advance(std::unique_lock<std::mutex>& lock) {
+  SELFASSESS_CHECK(!finished_);
+  if (!started_) {
+    started_ = true;
+    goal_.started_s = env_.clock->NowS();
+    NotifyGoal();
+  }
+  if (cancel_requested_) {
+    if (frames_.empty()) {
+      ExecutionNode& root = tree_.node(tree_.root());
+      if (!IsTerminal(root.status)) {
+        Finish(root.id, ActionStatus::kCanceled,
+               Because(Justification::Reason::kCanceled, "it was canceled before it started"));
+      }
+      return;
+    }
+    Frame& top = frames_.back();
+    NodeId next = top.next < top.steps.size() ? top.steps[top.next] : kNoNode;
+    if (next != kNoNode) {
+      ++top.next;
+      Finish(next, ActionStatus::kCanceled,
+             Because(Justification::Reason::kCanceled, "it was canceled before it started"));
+    } else {
+      NodeId node = top.node;
+      frames_.pop_back();
+      Finish(node, ActionStatus::kCanceled,
+             Because(Justification::Reason::kCanceled, "it was canceled"));
+    }
+    return;
+  }
+  if (tree_.node(tree_.root()).status == ActionStatus::kPending ||
+      tree_.node(tree_.root()).status == ActionStatus::kPaused) {
+    Start(tree_.root(), lock);
+    return;
+  }
+  if (frames_.empty()) return;  // nothing left: the goal has ended
+  if (!WatchOperatingConditions()) return;
+  Frame& top = frames_.back();
+  if (top.next < top.steps.size()) {
+    NodeId child = top.steps[top.next++];
+    Start(child, lock);
+  } else {
+    CompleteScript();
+  }
+}
+
+void GoalExecutor::Start(NodeId id, std::unique_lock<std::mutex>& lock) {
+  {
+    ExecutionNode& node = tree_.node(id);
+    if (paused_node_ == id) paused_node_.reset();
+    node.context = env_.robot->CurrentContext();
+    node.start_s = env_.clock->NowS();
+    node.status = ActionStatus::kCheckingPreconditions;
+  }
+  NotifyNode(id);
+  const ExecutionNode& node = tree_.node(id);
+  if (node.kind == ExecutionNode::Kind::kControl) {
+    Finish(id, ActionStatus::kFailed,
+           Because(Justification::Reason::kUnsupported,
+                   fmt::format("the {} step is not supported yet by the executor", node.label)));
+    return;
+  }
+  if (node.script == nullptr) {
+    Finish(id, ActionStatus::kFailed,
+           Because(Justification::Reason::kUnsupported,
+                   fmt::format("no script of the library runs {}", node.action.ToString())));
+    return;
+  }
+  Predict(id);
+  const ActionScript& script = *node.script;
+  if (auto failing = CheckConditions(id, "pre", script.pre)) {
+    Finish(id, ActionStatus::kFailed,
+           Because(Justification::Reason::kPreconditionFailed,
+                   fmt::format("the pre-condition {} did not hold", failing->ToString()),
+                   *failing));
+    return;
+  }
+  if (auto failing = CheckConditions(id, "operating", script.operating)) {
+    Finish(id, ActionStatus::kFailed,
+           Because(Justification::Reason::kOperatingConditionFailed,
+                   fmt::format("the operating condition {} did not hold", failing->ToString()),
+                   *failing));
+    return;
+  }
+  if (script.primitive) {
+    RunPrimitive(id, lock);
+    return;
+  }
+  if (tree_.StepChildren(id).empty()) AddStepNodes(id);  // the root's exist already
+  tree_.node(id).status = ActionStatus::kRunning;
+  tree_.node(id).ran = true;
+  NotifyNode(id);
+  frames_.push_back(Frame{id, tree_.StepChildren(id), 0});
+}
+
+void GoalExecutor::RunPrimitive(NodeId id, std::unique_lock<std::mutex>& lock) {
+  auto signature = Signature::FromTerm(tree_.node(id).action);
+  if (!signature || !env_.robot->CanExecute(*signature)) {
+    Finish(id, ActionStatus::kFailed,
+           Because(Justification::Reason::kPrimitiveFailed,
+                   fmt::format("the robot cannot {}", tree_.node(id).action.ToString())));
+    return;
+  }
+  tree_.node(id).status = ActionStatus::kRunning;
+  tree_.node(id).ran = true;
+  NotifyNode(id);
+  in_primitive_ = true;
+  std::stop_token stop = stop_.get_token();
+  lock.unlock();
+  PrimitiveResult result = env_.robot->Execute(*signature, stop);
+  lock.lock();
+  in_primitive_ = false;
+
+  const ExecutionNode& node = tree_.node(id);
+  switch (result.outcome) {
+    case Outcome::kSuccess: {
+      if (auto applied = env_.beliefs->Apply(node.script->post, node.arguments); !applied) {
+        Finish(id, ActionStatus::kFailed,
+               Because(Justification::Reason::kPostconditionFailed,
+                       "its post-conditions could not be applied: " + applied.error().message));
+        return;
+      }
+      Finish(id, ActionStatus::kSucceeded,
+             Because(Justification::Reason::kSucceeded, "the robot completed it"));
+      return;
+    }
+    case Outcome::kCanceled:
+      Finish(id, ActionStatus::kCanceled,
+             Because(Justification::Reason::kCanceled, "it was canceled while it ran"));
+      return;
+    case Outcome::kFailure:
+    case Outcome::kTimeout:
+      Finish(id, ActionStatus::kFailed,
+             Because(Justification::Reason::kPrimitiveFailed,
+                     result.justification.empty() ? "the robot reported a failure"
+                                                  : result.justification));
+      return;
+  }
+}
+
+void GoalExecutor::CompleteScript() {
+  NodeId id = frames_.back().node;
+  frames_.pop_back();
+  const ExecutionNode& node = tree_.node(id);
+  if (auto applied = env_.beliefs->Apply(node.script->post, node.arguments); !applied) {
+    Finish(id, ActionStatus::kFailed,
+           Because(Justification::Reason::kPostconditionFailed,
+                   "its post-conditions could not be applied: " + applied.error().message));
+    return;
+  }
+  // Every positive post-condition must now hold and every retracted one must not.
+  std::vector<Term> expected;
+  for (const Term& post : node.script->post) expected.push_back(post);
+  if (auto failing = CheckConditions(id, "post", expected)) {
+    Finish(id, ActionStatus::kFailed,
+           Because(Justification::Reason::kPostconditionFailed,
+                   fmt::format("the post-condition {} did not hold", failing->ToString()),
+                   *failing));
+    return;
+  }
+  Finish(id, ActionStatus::kSucceeded,
+         Because(Justification::Reason::kSucceeded, "every step succeeded"));
+}
+
+void GoalExecutor::Finish(NodeId id, ActionStatus status, Justification justification) {
+  ExecutionNode& node = tree_.node(id);
+  node.status = status;
+  node.justification = std::move(justification);
+  node.end_s = env_.clock->NowS();
+  if (paused_node_ == id) paused_node_.reset();
+  if (status == ActionStatus::kFailed && node.script != nullptr) {
+    // Failure post-conditions: a failure to apply them is noted, never fatal.
+    if (auto applied = env_.beliefs->Apply(node.script->fail_post, node.arguments); !applied) {
+      node.justification.text += "; its failure post-conditions could not be applied: " +
+                                 applied.error().message;
+    }
+  }
+  // An execution is recorded when the action was attempted: not when its pre- or
+  // operating conditions stopped it from starting, nor when it never ran.
+  const bool attempted = node.kind == ExecutionNode::Kind::kAction && node.ran;
+  if (attempted) Record(id, OutcomeOf(status));
+  NotifyNode(id);
+  if (id == tree_.root()) {
+    EndGoal();
+    return;
+  }
+  if (status != ActionStatus::kSucceeded && !frames_.empty() &&
+      tree_.node(id).parent == frames_.back().node) {
+    PropagateFailure(id);
+  }
+}
+
+void GoalExecutor::PropagateFailure(NodeId failed_child) {
+  Frame frame = frames_.back();
+  frames_.pop_back();
+  const ExecutionNode& child = tree_.node(failed_child);
+  int step_index = 0;
+  for (std::size_t i = 0; i < frame.steps.size(); ++i) {
+    if (frame.steps[i] == failed_child) step_index = static_cast<int>(i);
+  }
+  for (std::size_t i = frame.next; i < frame.steps.size(); ++i) {
+    ExecutionNode& skipped = tree_.node(frame.steps[i]);
+    if (IsTerminal(skipped.status)) continue;
+    skipped.status = ActionStatus::kCanceled;
+    skipped.justification =
+        Because(Justification::Reason::kNotRun,
+                fmt::format("it never ran because step {} ({}) did not succeed", step_index + 1,
+                            child.action.ToString()));
+    NotifyNode(skipped.id);
+  }
+  const bool canceled = child.status == ActionStatus::kCanceled;
+  Finish(frame.node, canceled ? ActionStatus::kCanceled : ActionStatus::kFailed,
+         Because(canceled ? Justification::Reason::kCanceled : Justification::Reason::kStepFailed,
+                 fmt::format("step {} ({}) {}: {}", step_index + 1, child.action.ToString(),
+                             canceled ? "was canceled" : "failed", child.justification.text),
+                 std::nullopt, step_index));
+}
+
+bool GoalExecutor::WatchOperatingConditions() {
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const ExecutionNode& node = tree_.node(frames_[i].node);
+    if (node.script == nullptr || node.script->operating.empty()) continue;
+    auto holds = env_.beliefs->HoldsAll(node.script->operating, node.arguments);
+    if (holds && *holds) continue;
+    std::optional<Term> failing = CheckConditions(node.id, "operating", node.script->operating);
+    std::string what = failing ? failing->ToString() : JoinTerms(node.script->operating);
+    // The frames inside the violated one end with it.
+    while (frames_.size() > i + 1) {
+      Frame inner = frames_.back();
+      frames_.pop_back();
+      for (std::size_t j = inner.next; j < inner.steps.size(); ++j) {
+        ExecutionNode& skipped = tree_.node(inner.steps[j]);
+        skipped.status = ActionStatus::kCanceled;
+        skipped.justification = Because(Justification::Reason::kNotRun,
+                                        "it never ran because an operating condition failed");
+        NotifyNode(skipped.id);
+      }
+      ExecutionNode& inner_node = tree_.node(inner.node);
+      inner_node.status = ActionStatus::kFailed;
+      inner_node.end_s = env_.clock->NowS();
+      inner_node.justification =
+          Because(Justification::Reason::kOperatingConditionFailed,
+                  fmt::format("the operating condition {} of {} stopped holding", what,
+                              node.action.ToString()),
+                  failing);
+      Record(inner_node.id, Outcome::kFailure);
+      NotifyNode(inner_node.id);
+    }
+    Frame violated = frames_.back();
+    frames_.pop_back();
+    for (std::size_t j = violated.next; j < violated.steps.size(); ++j) {
+      ExecutionNode& skipped = tree_.node(violated.steps[j]);
+      skipped.status = ActionStatus::kCanceled;
+      skipped.justification = Because(Justification::Reason::kNotRun,
+                                      "it never ran because an operating condition failed");
+      NotifyNode(skipped.id);
+    }
+    Finish(violated.node, ActionStatus::kFailed,
+           Because(Justification::Reason::kOperatingConditionFailed,
+                   fmt::format("the operating condition {} stopped holding", what), failing));
+    return false;
+  }
+  return true;
+}
+
+std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::string& label,
+                                                  const std::vector<Term>& conditions) {
+  if (conditions.empty()) return std::nullopt;
+  ExecutionNode check;
+  check.kind = ExecutionNode::Kind::kCondition;
+  check.label = label;
+  check.conditions = conditions;
+  check.action = Term::Compound(label, {});
+  check.arguments = tree_.node(parent).arguments;
+  check.context = tree_.node(parent).context;
+  check.start_s = env_.clock->NowS();
+  check.end_s = check.start_s;
+  NodeId id = tree_.Add(std::move(check), parent);
+  ExecutionNode& node = tree_.node(id);
+  auto failing = env_.beliefs->FirstFailing(conditions, node.arguments);
+  std::optional<Term> result;
+  if (!failing) {
+    result = Substitute(conditions.front(), node.arguments);
+    node.status = ActionStatus::kFailed;
+    node.justification = Because(Justification::Reason::kPreconditionFailed,
+                                 "the check could not be evaluated: " + failing.error().message,
+                                 result);
+  } else if (failing->has_value()) {
+    result = **failing;
+    node.status = ActionStatus::kFailed;
+    node.justification =
+        Because(label == "pre"         ? Justification::Reason::kPreconditionFailed
+                : label == "operating" ? Justification::Reason::kOperatingConditionFailed
+                                       : Justification::Reason::kPostconditionFailed,
+                fmt::format("{} does not hold", result->ToString()), result);
+  } else {
+    node.status = ActionStatus::kSucceeded;
+    node.justification = Because(Justification::Reason::kSucceeded,
+                                 fmt::format("{} held", JoinTerms(conditions, " and ")));
+  }
+  NotifyNode(id);
+  return result;
+}
+
+void GoalExecutor::EndGoal() {
+  const ExecutionNode& root = tree_.node(tree_.root());
+  goal_.ended_s = env_.clock->NowS();
+  switch (root.status) {
+    case ActionStatus::kSucceeded: {
+      goal_.status = GoalStatus::kSatisfied;
+      goal_.justification = fmt::format("{} succeeded", root.action.ToString());
+      if (goal_.kind == Goal::Kind::kState) {
+        auto holds = env_.beliefs->Holds(goal_.target);
+        if (!holds || !*holds) {
+          goal_.status = GoalStatus::kFailed;
+          goal_.justification = fmt::format("{} succeeded but {} does not hold",
+                                            root.action.ToString(), goal_.target.ToString());
+        }
+      }
+      break;
+    }
+    case ActionStatus::kCanceled:
+      goal_.status = GoalStatus::kCanceled;
+      goal_.justification = root.justification.text;
+      break;
+    default:
+      goal_.status = GoalStatus::kFailed;
+      goal_.justification = root.justification.text;
+      break;
+  }
+  finished_ = true;
+  NotifyGoal();
+}
+
+void GoalExecutor::MarkPaused() {
+  if (finished_) return;
+  NodeId next = kNoNode;
+  if (!started_ || tree_.node(tree_.root()).status == ActionStatus::kPending) {
+    next = tree_.root();
+  } else {
+    for (auto frame = frames_.rbegin(); frame != frames_.rend(); ++frame) {
+      if (frame->next < frame->steps.size()) {
+        next = frame->steps[frame->next];
+        break;
+      }
+    }
+  }
+  if (next == kNoNode || tree_.node(next).status != ActionStatus::kPending) return;
+  tree_.node(next).status = ActionStatus::kPaused;
+  paused_node_ = next;
+  NotifyNode(next);
+}
+
+void GoalExecutor::ClearPaused() {
+  if (!paused_node_) return;
+  ExecutionNode& node = tree_.node(*paused_node_);
+  if (node.status == ActionStatus::kPaused) {
+    node.status = ActionStatus::kPending;
+    NotifyNode(node.id);
+  }
+  paused_node_.reset();
+}
+
+void GoalExecutor::RequestCancel() {
+  cancel_requested_ = true;
+  stop_.request_stop();
+}
+
+void GoalExecutor::Predict(NodeId id) {
+  ExecutionNode& node = tree_.node(id);
+  SuccessEstimator estimator(*env_.library, *env_.model, env_.estimator_options);
+  auto estimate = estimator.Estimate(node.action, node.context);
+  if (!estimate) return;  // e.g. control steps this estimator cannot compose yet
+  node.prediction = *estimate;
+  for (ExecutionObserver* observer : env_.observers) {
+    observer->OnPrediction(goal_, node, *estimate, env_.clock->NowS());
+  }
+}
+
+void GoalExecutor::Record(NodeId id, Outcome outcome) {
+  const ExecutionNode& node = tree_.node(id);
+  auto signature = Signature::FromTerm(node.action);
+  if (!signature) return;
+  Observation observation{*signature, node.context, outcome, node.duration_s()};
+  if (!env_.model->Record(observation)) return;
+  for (ExecutionObserver* observer : env_.observers) {
+    observer->OnExecution(goal_, node, observation);
+  }
+}
+
+void GoalExecutor::NotifyNode(NodeId id) {
+  for (ExecutionObserver* observer : env_.observers) observer->OnNode(goal_, tree_.node(id));
+}
+
+void GoalExecutor::NotifyGoal() {
+  for (ExecutionObserver* observer : env_.observers) observer->OnGoal(goal_);
+}
+
+}  // namespace selfassess

@@ -1,0 +1,463 @@
+#include "goalmgr/goal_manager.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace selfassess {
+
+Result<void> GoalManagerOptions::Validate() const { return estimator.Validate(); }
+
+std::string_view ToString(StepLocation location) {
+  switch (location) {
+    case StepLocation::kCurrent: return "current";
+    case StepLocation::kPrevious: return "previous";
+    case StepLocation::kNext: return "next";
+  }
+  return "current";
+}
+
+GoalManager::GoalManager(const ActionLibrary& library, BeliefStore beliefs,
+                         PerformanceModel& model, Robot& robot, Clock& clock,
+                         GoalManagerOptions options)
+    : library_(library),
+      model_(model),
+      clock_(clock),
+      options_(std::move(options)),
+      beliefs_(std::move(beliefs)) {
+  environment_.library = &library_;
+  environment_.beliefs = &beliefs_;
+  environment_.model = &model_;
+  environment_.robot = &robot;
+  environment_.clock = &clock_;
+  environment_.estimator_options = options_.estimator;
+}
+
+GoalManager::~GoalManager() {
+  {
+    std::lock_guard lock(mutex_);
+    for (Entry& entry : active_) entry.executor->RequestCancel();
+  }
+  StopWorker();
+}
+
+void GoalManager::AddObserver(ExecutionObserver* observer) {
+  std::lock_guard lock(mutex_);
+  environment_.observers.push_back(observer);
+}
+
+void GoalManager::NotifyGoal(const Goal& goal) {
+  for (ExecutionObserver* observer : environment_.observers) observer->OnGoal(goal);
+}
+
+Result<GoalId> GoalManager::Submit(const Term& target, int priority,
+                                   std::optional<double> deadline_s) {
+  std::lock_guard lock(mutex_);
+  SuccessEstimator estimator(library_, model_, options_.estimator);
+  auto selection =
+      ActionSelector(library_).Select(target, estimator, environment_.robot->CurrentContext());
+  if (!selection) return std::unexpected(selection.error());
+  auto goal = std::make_unique<Goal>();
+  goal->id = next_id_++;
+  goal->kind = selection->kind;
+  goal->target = target;
+  goal->action = selection->action;
+  goal->priority = priority;
+  goal->deadline_s = deadline_s;
+  goal->submitted_s = clock_.NowS();
+  goal->status = GoalStatus::kPending;
+  GoalId id = goal->id;
+  NotifyGoal(*goal);
+  Entry entry;
+  entry.executor = std::make_unique<GoalExecutor>(*goal, *selection, environment_);
+  entry.goal = std::move(goal);
+  if (selection->kind == Goal::Kind::kState) {
+    auto holds = beliefs_.Holds(target);
+    if (holds && *holds) {
+      entry.goal->status = GoalStatus::kSatisfied;
+      entry.goal->justification = fmt::format("{} already held", target.ToString());
+      entry.goal->ended_s = clock_.NowS();
+      NotifyGoal(*entry.goal);
+      past_.push_back(std::move(entry));
+      return id;
+    }
+  }
+  active_.push_back(std::move(entry));
+  changed_.notify_all();
+  return id;
+}
+
+GoalManager::Entry* GoalManager::FindEntry(GoalId id) {
+  for (Entry& entry : active_) {
+    if (entry.goal->id == id) return &entry;
+  }
+  for (Entry& entry : past_) {
+    if (entry.goal->id == id) return &entry;
+  }
+  return nullptr;
+}
+
+const GoalManager::Entry* GoalManager::FindEntry(GoalId id) const {
+  return const_cast<GoalManager*>(this)->FindEntry(id);
+}
+
+Result<void> GoalManager::Suspend(GoalId id) {
+  std::lock_guard lock(mutex_);
+  Entry* entry = FindEntry(id);
+  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
+  Goal& goal = *entry->goal;
+  if (IsTerminal(goal.status)) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("goal {} ({}) has already ended: {}", id,
+                                 goal.target.ToString(), ToString(goal.status)));
+  }
+  goal.status = GoalStatus::kSuspended;
+  goal.suspended_by_request = true;
+  goal.justification = "suspended by request";
+  if (!entry->executor->in_primitive()) entry->executor->MarkPaused();
+  NotifyGoal(goal);
+  changed_.notify_all();
+  return Ok();
+}
+
+Result<void> GoalManager::Resume(GoalId id) {
+  std::lock_guard lock(mutex_);
+  Entry* entry = FindEntry(id);
+  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
+  Goal& goal = *entry->goal;
+  if (goal.status != GoalStatus::kSuspended) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("goal {} ({}) is not suspended: {}", id, goal.target.ToString(),
+                                 ToString(goal.status)));
+  }
+  goal.suspended_by_request = false;
+  goal.justification.clear();
+  goal.status = goal.started_s ? GoalStatus::kActive : GoalStatus::kPending;
+  entry->executor->ClearPaused();
+  NotifyGoal(goal);
+  changed_.notify_all();
+  return Ok();
+}
+
+Result<void> GoalManager::Cancel(GoalId id) {
+  std::lock_guard lock(mutex_);
+  Entry* entry = FindEntry(id);
+  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
+  if (IsTerminal(entry->goal->status)) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("goal {} ({}) has already ended: {}", id,
+                                 entry->goal->target.ToString(), ToString(entry->goal->status)));
+  }
+  GoalExecutor& executor = *entry->executor;
+  executor.RequestCancel();
+  if (!executor.in_primitive()) {
+    // Canceling takes no robot time, so it completes here under the lock.
+    std::unique_lock<std::mutex> unused(mutex_, std::adopt_lock);
+    while (!executor.finished()) executor.Advance(unused);
+    unused.release();
+    MoveToPast(*entry);
+  }
+  changed_.notify_all();
+  return Ok();
+}
+
+void GoalManager::MoveToPast(Entry& entry) {
+  auto it = std::find_if(active_.begin(), active_.end(),
+                         [&](const Entry& e) { return &e == &entry; });
+  if (it == active_.end()) return;
+  past_.push_back(std::move(*it));
+  active_.erase(it);
+}
+
+GoalManager::Entry* GoalManager::Schedule() {
+  Entry* running = nullptr;
+  for (Entry& entry : active_) {
+    if (entry.goal->status == GoalStatus::kActive) running = &entry;
+  }
+  // The best goal that could start or resume: highest priority, then earliest
+  // deadline, then highest assessed success, then arrival.
+  auto better = [&](const Entry& a, const Entry& b, double success_a, double success_b) {
+    if (a.goal->priority != b.goal->priority) return a.goal->priority > b.goal->priority;
+    double deadline_a = a.goal->deadline_s.value_or(std::numeric_limits<double>::infinity());
+    double deadline_b = b.goal->deadline_s.value_or(std::numeric_limits<double>::infinity());
+    if (deadline_a != deadline_b) return deadline_a < deadline_b;
+    if (success_a != success_b) return success_a > success_b;
+    return a.goal->id < b.goal->id;
+  };
+  SuccessEstimator estimator(library_, model_, options_.estimator);
+  Context context = environment_.robot->CurrentContext();
+  auto success_of = [&](const Entry& entry) {
+    auto estimate = estimator.Estimate(entry.goal->action, context);
+    return estimate ? estimate->mean : 0.0;
+  };
+  Entry* best = nullptr;
+  double best_success = 0.0;
+  for (Entry& entry : active_) {
+    const Goal& goal = *entry.goal;
+    bool waiting = goal.status == GoalStatus::kPending ||
+                   (goal.status == GoalStatus::kSuspended && !goal.suspended_by_request);
+    if (!waiting) continue;
+    double success = success_of(entry);
+    if (best == nullptr || better(entry, *best, success, best_success)) {
+      best = &entry;
+      best_success = success;
+    }
+  }
+  if (running != nullptr) {
+    bool preempt = options_.preempt && best != nullptr &&
+                   best->goal->priority > running->goal->priority;
+    if (!preempt) return running;
+    running->goal->status = GoalStatus::kSuspended;
+    running->goal->suspended_by_request = false;
+    running->goal->justification = fmt::format("preempted by goal {} ({})", best->goal->id,
+                                               best->goal->target.ToString());
+    running->executor->MarkPaused();
+    NotifyGoal(*running->goal);
+  }
+  if (best == nullptr) return nullptr;
+  best->goal->status = GoalStatus::kActive;
+  best->goal->justification.clear();
+  best->executor->ClearPaused();
+  NotifyGoal(*best->goal);
+  return best;
+}
+
+bool GoalManager::CanRunLocked() const {
+  for (const Entry& entry : active_) {
+    const Goal& goal = *entry.goal;
+    if (goal.status == GoalStatus::kActive || goal.status == GoalStatus::kPending) return true;
+    if (goal.status == GoalStatus::kSuspended && !goal.suspended_by_request) return true;
+  }
+  return false;
+}
+
+bool GoalManager::StepLocked(std::unique_lock<std::mutex>& lock) {
+  if (stepping_) return false;
+  Entry* entry = Schedule();
+  if (entry == nullptr) return false;
+  GoalExecutor* executor = entry->executor.get();
+  Goal* goal = entry->goal.get();
+  stepping_ = true;
+  executor->Advance(lock);  // may release the lock while a primitive runs
+  stepping_ = false;
+  if (executor->finished()) {
+    if (Entry* done = FindEntry(goal->id)) MoveToPast(*done);
+  } else if (goal->status == GoalStatus::kSuspended) {
+    executor->MarkPaused();
+  }
+  changed_.notify_all();
+  return true;
+}
+
+bool GoalManager::Step() {
+  std::unique_lock lock(mutex_);
+  return StepLocked(lock);
+}
+
+Result<void> GoalManager::RunUntilFinished(const Term& step, std::optional<GoalId> id) {
+  std::unique_lock lock(mutex_);
+  // Nodes matching `step` that have already finished, per goal.
+  auto finished_matches = [&]() {
+    std::vector<std::pair<GoalId, NodeId>> matches;
+    auto scan = [&](const std::vector<Entry>& entries) {
+      for (const Entry& entry : entries) {
+        if (id && entry.goal->id != *id) continue;
+        for (const ExecutionNode& node : entry.executor->tree().nodes()) {
+          Bindings bindings;
+          if (node.kind == ExecutionNode::Kind::kAction && IsTerminal(node.status) && node.ran &&
+              Unify(node.action, step, bindings)) {
+            matches.emplace_back(entry.goal->id, node.id);
+          }
+        }
+      }
+    };
+    scan(active_);
+    scan(past_);
+    return matches;
+  };
+  const std::size_t before = finished_matches().size();
+  bool stepped = false;
+  while (StepLocked(lock)) {
+    stepped = true;
+    if (finished_matches().size() > before) return Ok();
+  }
+  if (!stepped) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("no goal is running, so {} cannot finish", step.ToString()));
+  }
+  return MakeError(ErrorCode::kNotFound,
+                   fmt::format("the goals ended without {} finishing", step.ToString()));
+}
+
+void GoalManager::RunUntilIdle() {
+  std::unique_lock lock(mutex_);
+  while (StepLocked(lock)) {
+  }
+}
+
+void GoalManager::RunFor(double seconds, VirtualClock* virtual_clock) {
+  std::unique_lock lock(mutex_);
+  const double target = clock_.NowS() + std::max(seconds, 0.0);
+  while (clock_.NowS() < target && StepLocked(lock)) {
+  }
+  if (virtual_clock != nullptr && virtual_clock->NowS() < target) {
+    virtual_clock->Advance(target - virtual_clock->NowS());
+  }
+}
+
+void GoalManager::WorkerLoop(std::stop_token stop) {
+  std::unique_lock lock(mutex_);
+  while (!stop.stop_requested()) {
+    if (!StepLocked(lock)) {
+      changed_.wait(lock, stop, [&] { return CanRunLocked() && !stepping_; });
+    }
+  }
+}
+
+void GoalManager::StartWorker() {
+  std::lock_guard lock(mutex_);
+  if (worker_.joinable()) return;
+  worker_ = std::jthread([this](std::stop_token stop) { WorkerLoop(stop); });
+}
+
+void GoalManager::StopWorker() {
+  if (!worker_.joinable()) return;
+  worker_.request_stop();
+  changed_.notify_all();
+  worker_.join();
+}
+
+bool GoalManager::WaitIdle(double timeout_s) {
+  std::unique_lock lock(mutex_);
+  return changed_.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                           [&] { return !CanRunLocked() && !stepping_; });
+}
+
+std::optional<Goal> GoalManager::GetGoal(GoalId id) const {
+  std::lock_guard lock(mutex_);
+  const Entry* entry = FindEntry(id);
+  if (entry == nullptr) return std::nullopt;
+  return *entry->goal;
+}
+
+std::vector<Goal> GoalManager::ActiveGoals() const {
+  std::lock_guard lock(mutex_);
+  std::vector<Goal> goals;
+  for (const Entry& entry : active_) goals.push_back(*entry.goal);
+  return goals;
+}
+
+std::vector<Goal> GoalManager::PastGoals() const {
+  std::lock_guard lock(mutex_);
+  std::vector<Goal> goals;
+  for (const Entry& entry : past_) goals.push_back(*entry.goal);
+  return goals;
+}
+
+std::optional<GoalId> GoalManager::CurrentGoal() const {
+  std::lock_guard lock(mutex_);
+  std::optional<GoalId> current;
+  double latest = -std::numeric_limits<double>::infinity();
+  for (const Entry& entry : active_) {
+    const Goal& goal = *entry.goal;
+    bool running = goal.status == GoalStatus::kActive || goal.status == GoalStatus::kSuspended;
+    if (!running) continue;
+    double started = goal.started_s.value_or(goal.submitted_s);
+    if (started >= latest) {
+      latest = started;
+      current = goal.id;
+    }
+  }
+  return current;
+}
+
+std::optional<GoalId> GoalManager::FindGoal(const Term& target) const {
+  std::lock_guard lock(mutex_);
+  auto matches = [&](const Goal& goal) {
+    Bindings a;
+    Bindings b;
+    return Unify(goal.target, target, a) || Unify(goal.action, target, b);
+  };
+  for (auto it = active_.rbegin(); it != active_.rend(); ++it) {
+    if (matches(*it->goal)) return it->goal->id;
+  }
+  for (auto it = past_.rbegin(); it != past_.rend(); ++it) {
+    if (matches(*it->goal)) return it->goal->id;
+  }
+  return std::nullopt;
+}
+
+Result<ExecutionTree> GoalManager::TreeOf(GoalId id) const {
+  std::lock_guard lock(mutex_);
+  const Entry* entry = FindEntry(id);
+  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
+  return entry->executor->tree();
+}
+
+Result<std::optional<StepInfo>> GoalManager::StepOf(StepLocation location, GoalId id) const {
+  std::lock_guard lock(mutex_);
+  const Entry* entry = FindEntry(id);
+  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
+  const ExecutionTree& tree = entry->executor->tree();
+  const ExecutionNode& root = tree.node(tree.root());
+  std::vector<NodeId> steps = tree.StepChildren(root.id);
+  if (root.script != nullptr && root.script->primitive) steps = {root.id};
+  auto info = [&](NodeId node_id) {
+    const ExecutionNode& node = tree.node(node_id);
+    return StepInfo{node.id, node.action, node.script, node.arguments, node.status,
+                    node.justification};
+  };
+  std::optional<std::size_t> current;
+  if (!IsTerminal(entry->goal->status)) {
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      if (!IsTerminal(tree.node(steps[i]).status)) {
+        current = i;
+        break;
+      }
+    }
+  }
+  switch (location) {
+    case StepLocation::kCurrent:
+      if (current) return std::optional<StepInfo>(info(steps[*current]));
+      return std::optional<StepInfo>();
+    case StepLocation::kPrevious:
+      if (current) {
+        if (*current == 0) return std::optional<StepInfo>();
+        return std::optional<StepInfo>(info(steps[*current - 1]));
+      }
+      for (auto it = steps.rbegin(); it != steps.rend(); ++it) {
+        if (tree.node(*it).ran) return std::optional<StepInfo>(info(*it));
+      }
+      return std::optional<StepInfo>();
+    case StepLocation::kNext:
+      if (current && *current + 1 < steps.size()) {
+        return std::optional<StepInfo>(info(steps[*current + 1]));
+      }
+      return std::optional<StepInfo>();
+  }
+  return std::optional<StepInfo>();
+}
+
+Result<SuccessEstimate> GoalManager::Assess(const Term& action, std::optional<Context> context,
+                                            std::optional<double> level) const {
+  std::lock_guard lock(mutex_);
+  EstimatorOptions options = options_.estimator;
+  if (level) options.level = *level;
+  SuccessEstimator estimator(library_, model_, options);
+  return estimator.Estimate(action, context ? *context : environment_.robot->CurrentContext());
+}
+
+Context GoalManager::CurrentContext() const {
+  std::lock_guard lock(mutex_);
+  return environment_.robot->CurrentContext();
+}
+
+BeliefStore GoalManager::Beliefs() const {
+  std::lock_guard lock(mutex_);
+  return beliefs_;
+}
+
+}  // namespace selfassess

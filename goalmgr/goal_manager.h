@@ -1,0 +1,171 @@
+// The goal manager (paper section 3.3): validates goals, keeps the active and past goal
+// queues, decides which goal runs (priority, then deadline, then assessed success, then
+// arrival), suspends, resumes and cancels, and answers introspection queries: the
+// current, previous and next top-level step of a goal, the goal's execution tree.
+//
+// Two ways to drive execution:
+//  - synchronously (virtual clock; tests and scripted chats): Step(), RunUntilFinished(),
+//    RunUntilIdle(), RunFor();
+//  - on a worker thread (real time; interactive chat): StartWorker(). Pause then works
+//    while the robot moves: the running primitive completes and the next step waits.
+// Every public method is thread-safe.
+#ifndef SELFASSESS_GOALMGR_GOAL_MANAGER_H_
+#define SELFASSESS_GOALMGR_GOAL_MANAGER_H_
+
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "estimators/success_estimator.h"
+#include "goalmgr/action_selector.h"
+#include "goalmgr/clock.h"
+#include "goalmgr/execution_tree.h"
+#include "goalmgr/executor.h"
+#include "goalmgr/goal.h"
+#include "goalmgr/observer.h"
+#include "goalmgr/robot.h"
+#include "model/action_library.h"
+#include "model/belief_store.h"
+#include "model/performance_model.h"
+
+namespace selfassess {
+
+struct GoalManagerOptions {
+  // Default true. A pending goal of higher priority suspends the running one at its
+  // next step boundary; the preempted goal resumes when no higher one is left.
+  bool preempt = true;
+  // Estimator settings for the predictions made before goals and steps.
+  EstimatorOptions estimator;
+
+  [[nodiscard]] Result<void> Validate() const;
+};
+
+// Which top-level step of a goal (paper section 3.4.2: top-level steps by default).
+enum class StepLocation { kCurrent, kPrevious, kNext };
+std::string_view ToString(StepLocation location);
+
+// One step of a goal as introspection reports it.
+struct StepInfo {
+  NodeId node = kNoNode;
+  Term action;                          // look(right)
+  const ActionScript* script = nullptr;
+  Bindings arguments;
+  ActionStatus status = ActionStatus::kPending;
+  Justification justification;
+};
+
+class GoalManager {
+ public:
+  // The library, model, robot and clock must outlive the manager. The manager owns
+  // its beliefs. `model` is updated after every step; read it through the manager
+  // (Assess) while a worker runs.
+  GoalManager(const ActionLibrary& library, BeliefStore beliefs, PerformanceModel& model,
+              Robot& robot, Clock& clock, GoalManagerOptions options = {});
+  // Stops the worker; goals still running are canceled.
+  ~GoalManager();
+  GoalManager(const GoalManager&) = delete;
+  GoalManager& operator=(const GoalManager&) = delete;
+
+  // Adds an observer (not owned; must outlive the manager). Call before any goal.
+  void AddObserver(ExecutionObserver* observer);
+
+  // Validates `target` (an action such as dance, or a state such as danced(self)),
+  // selects the script for it and queues it as pending. Errors: kNotFound when no
+  // script performs or achieves it, kInvalidArgument for a malformed target. A state
+  // goal that already holds is satisfied at once.
+  [[nodiscard]] Result<GoalId> Submit(const Term& target, int priority = 0,
+                                      std::optional<double> deadline_s = std::nullopt);
+  // Suspends an active or pending goal: a running primitive completes, then the next
+  // step is marked paused. Errors: kNotFound, kFailedPrecondition when it has ended.
+  [[nodiscard]] Result<void> Suspend(GoalId id);
+  // Resumes a suspended goal. Errors: kNotFound, kFailedPrecondition when not suspended.
+  [[nodiscard]] Result<void> Resume(GoalId id);
+  // Cancels a goal that has not ended; a running primitive is asked to stop.
+  [[nodiscard]] Result<void> Cancel(GoalId id);
+
+  // Synchronous driving. Step() performs one event of the goal that should run now and
+  // returns false when no goal can run (none pending or active, or all suspended).
+  bool Step();
+  // Runs until a step unifying with `step` that had not finished when called has
+  // finished, in the goal `id` (or any goal). Errors: kFailedPrecondition when no goal
+  // can run; kNotFound when the goals end without such a step finishing.
+  [[nodiscard]] Result<void> RunUntilFinished(const Term& step,
+                                              std::optional<GoalId> id = std::nullopt);
+  // Runs until no goal can run.
+  void RunUntilIdle();
+  // Runs events while the clock is less than `seconds` ahead of now; with a virtual
+  // clock, then advances it to exactly that time. (A primitive that starts before the
+  // time is up completes.)
+  void RunFor(double seconds, VirtualClock* virtual_clock);
+
+  // Starts the worker thread that drives execution in real time; idempotent.
+  void StartWorker();
+  // Stops the worker after its current event (a running primitive is asked to stop).
+  void StopWorker();
+  // Blocks until no goal can run or `timeout_s` passes; returns true when idle.
+  bool WaitIdle(double timeout_s);
+
+  // Snapshots for introspection.
+  std::optional<Goal> GetGoal(GoalId id) const;
+  std::vector<Goal> ActiveGoals() const;   // pending, active, suspended; arrival order
+  std::vector<Goal> PastGoals() const;     // ended; in the order they ended
+  // The goal that is running or suspended, most recently started first; else nullopt.
+  std::optional<GoalId> CurrentGoal() const;
+  // The goal a term refers to (dance): the newest active goal whose target or action
+  // unifies with it, else the newest past one.
+  std::optional<GoalId> FindGoal(const Term& target) const;
+  // A copy of the goal's execution tree. Errors: kNotFound.
+  [[nodiscard]] Result<ExecutionTree> TreeOf(GoalId id) const;
+  // The current, previous or next top-level step of a goal. nullopt when there is none
+  // (no current step once the goal has ended; no previous before the first).
+  [[nodiscard]] Result<std::optional<StepInfo>> StepOf(StepLocation location, GoalId id) const;
+
+  // A priori success estimate of `action` in `context` (default: the robot's current
+  // context) from the model as it is now.
+  [[nodiscard]] Result<SuccessEstimate> Assess(const Term& action,
+                                               std::optional<Context> context = std::nullopt,
+                                               std::optional<double> level = std::nullopt) const;
+  // The robot's current context.
+  Context CurrentContext() const;
+  // A copy of the beliefs.
+  BeliefStore Beliefs() const;
+  const ActionLibrary& library() const { return library_; }
+
+ private:
+  struct Entry {
+    std::unique_ptr<Goal> goal;
+    std::unique_ptr<GoalExecutor> executor;
+  };
+
+  Entry* FindEntry(GoalId id);
+  const Entry* FindEntry(GoalId id) const;
+  // The goal that should run now (and activates it), or nullptr.
+  Entry* Schedule();
+  bool StepLocked(std::unique_lock<std::mutex>& lock);
+  bool CanRunLocked() const;
+  void MoveToPast(Entry& entry);
+  void NotifyGoal(const Goal& goal);
+  void WorkerLoop(std::stop_token stop);
+
+  const ActionLibrary& library_;
+  PerformanceModel& model_;
+  Clock& clock_;
+  GoalManagerOptions options_;
+  ExecutorEnvironment environment_;
+  BeliefStore beliefs_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable_any changed_;
+  std::vector<Entry> active_;   // arrival order
+  std::vector<Entry> past_;     // end order
+  GoalId next_id_ = 1;
+  bool stepping_ = false;       // an event is in progress (possibly unlocked)
+  std::jthread worker_;
+};
+
+}  // namespace selfassess
+
+#endif  // SELFASSESS_GOALMGR_GOAL_MANAGER_H_

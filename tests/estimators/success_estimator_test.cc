@@ -1,0 +1,171 @@
+#include "estimators/success_estimator.h"
+
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/support/test_library.h"
+
+namespace selfassess {
+namespace {
+
+using testing_support::LoadTestLibrary;
+
+Term T(std::string_view text) { return *Term::Parse(text); }
+
+class SuccessEstimatorTest : public testing::Test {
+ protected:
+  void RecordN(std::string_view signature, int successes, int failures,
+               std::vector<std::string> context = {}) {
+    for (int i = 0; i < successes + failures; ++i) {
+      Observation observation{*Signature::Parse(signature), *Context::Parse(context),
+                              i < successes ? Outcome::kSuccess : Outcome::kFailure, 1.0};
+      ASSERT_TRUE(model_.Record(observation));
+    }
+  }
+  SuccessEstimate EstimateOrDie(std::string_view action, std::vector<std::string> context = {}) {
+    SuccessEstimator estimator(library_, model_);
+    auto estimate = estimator.Estimate(T(action), *Context::Parse(context));
+    EXPECT_TRUE(estimate.has_value()) << estimate.error().message;
+    return estimate.value_or(SuccessEstimate{});
+  }
+
+  ActionLibrary library_ = LoadTestLibrary();
+  PerformanceModel model_;
+};
+
+TEST_F(SuccessEstimatorTest, TheExplicitPriorAnswersFirst) {
+  SuccessEstimate estimate = EstimateOrDie("dance");
+  EXPECT_DOUBLE_EQ(estimate.mean, 0.9);
+  EXPECT_DOUBLE_EQ(estimate.alpha, 4.5);
+  EXPECT_DOUBLE_EQ(estimate.beta, 0.5);
+  EXPECT_EQ(estimate.source, EstimateSource::kPrior);
+  EXPECT_EQ(estimate.n, 0.0);
+  EXPECT_TRUE(estimate.exact);
+  EXPECT_THAT(estimate.prior, testing::HasSubstr("0.9"));
+  EXPECT_LT(estimate.interval.lower, 0.9);
+  EXPECT_GT(estimate.interval.upper, 0.9);
+}
+
+TEST_F(SuccessEstimatorTest, OneSuccessGivesThePapersAPosterioriAnswer) {
+  RecordN("dance", 1, 0);
+  SuccessEstimate estimate = EstimateOrDie("dance");
+  EXPECT_NEAR(estimate.mean, 0.91667, 5e-6);
+  EXPECT_DOUBLE_EQ(estimate.alpha, 5.5);
+  EXPECT_DOUBLE_EQ(estimate.beta, 0.5);
+  EXPECT_EQ(estimate.source, EstimateSource::kSignature);
+  EXPECT_EQ(estimate.n, 1.0);
+}
+
+TEST_F(SuccessEstimatorTest, AnUnknownPrimitiveIsUniform) {
+  SuccessEstimate estimate = EstimateOrDie("raise(arms)");
+  EXPECT_DOUBLE_EQ(estimate.mean, 0.5);
+  EXPECT_EQ(estimate.source, EstimateSource::kDefault);
+  EXPECT_NEAR(estimate.interval.lower, 0.05, 1e-12);
+}
+
+TEST_F(SuccessEstimatorTest, AScriptWithoutAPriorComposesItsSteps) {
+  // wave = raise(arms), lower(arms): independent Beta(1,1) each, product mean 1/4;
+  // E[X^2] = (1/3)^2, so Var = 1/9 - 1/16.
+  SuccessEstimate estimate = EstimateOrDie("wave");
+  EXPECT_EQ(estimate.source, EstimateSource::kComposed);
+  EXPECT_DOUBLE_EQ(estimate.mean, 0.25);
+  EXPECT_NEAR(estimate.sd, std::sqrt(1.0 / 9.0 - 1.0 / 16.0), 1e-12);
+  EXPECT_FALSE(estimate.exact);
+}
+
+TEST_F(SuccessEstimatorTest, RepeatedSignaturesShareOneProbability) {
+  // wave_twice = raise, lower, raise, lower: E[p_r^2] E[p_l^2] = (1/3)(1/3), not 1/16.
+  SuccessEstimate estimate = EstimateOrDie("wave_twice");
+  EXPECT_NEAR(estimate.mean, 1.0 / 9.0, 1e-12);
+  // E[p^4] for Beta(1,1) is 1/5, so E[X^2] = 1/25.
+  EXPECT_NEAR(estimate.sd * estimate.sd, 1.0 / 25.0 - 1.0 / 81.0, 1e-12);
+}
+
+TEST_F(SuccessEstimatorTest, StepsWithExperienceEnterTheComposition) {
+  RecordN("raise(arms)", 8, 0);
+  RecordN("lower(arms)", 3, 1);
+  SuccessEstimate estimate = EstimateOrDie("wave");
+  EXPECT_NEAR(estimate.mean, (9.0 / 10.0) * (4.0 / 6.0), 1e-12);
+  EXPECT_EQ(estimate.n, 12.0);
+}
+
+TEST_F(SuccessEstimatorTest, AComposedPriorIsCappedSoExperienceDominates) {
+  RecordN("raise(arms)", 50, 0);
+  RecordN("lower(arms)", 50, 0);
+  RecordN("wave", 0, 3);
+  SuccessEstimator estimator(library_, model_);
+  auto prior = estimator.PriorOf(*Signature::Parse("wave"));
+  ASSERT_TRUE(prior);
+  EXPECT_EQ(prior->source, EstimateSource::kComposed);
+  EXPECT_NEAR(prior->beta.strength(), 2.0, 1e-9);
+  SuccessEstimate estimate = EstimateOrDie("wave");
+  EXPECT_EQ(estimate.source, EstimateSource::kSignature);
+  EXPECT_LT(estimate.mean, 0.5) << "three failures outweigh a prior of strength 2";
+}
+
+TEST_F(SuccessEstimatorTest, AContextCellAnswersWhenThatContextWasSeen) {
+  RecordN("raise(arms)", 1, 3, {"floor=carpet"});
+  RecordN("raise(arms)", 5, 0, {"floor=tile"});
+  SuccessEstimate carpet = EstimateOrDie("raise(arms)", {"floor=carpet"});
+  EXPECT_EQ(carpet.source, EstimateSource::kContext);
+  EXPECT_EQ(carpet.n, 4.0);
+  SuccessEstimate unseen = EstimateOrDie("raise(arms)", {"floor=grass"});
+  EXPECT_EQ(unseen.source, EstimateSource::kSignature);
+  EXPECT_EQ(unseen.n, 9.0);
+}
+
+TEST_F(SuccessEstimatorTest, ThresholdAndLevelAreReported) {
+  EstimatorOptions options;
+  options.level = 0.95;
+  options.threshold = 0.8;
+  SuccessEstimator estimator(library_, model_, options);
+  auto estimate = estimator.Estimate(T("dance"));
+  ASSERT_TRUE(estimate);
+  EXPECT_EQ(estimate->level, 0.95);
+  ASSERT_TRUE(estimate->probability_above);
+  EXPECT_NEAR(*estimate->probability_above,
+              1.0 - estimate->distribution().Cdf(0.8), 1e-12);
+}
+
+TEST_F(SuccessEstimatorTest, BadQueriesAreClearErrors) {
+  SuccessEstimator estimator(library_, model_);
+  auto unknown = estimator.Estimate(T("fly"));
+  ASSERT_FALSE(unknown);
+  EXPECT_EQ(unknown.error().code, ErrorCode::kNotFound);
+  EXPECT_THAT(unknown.error().message, testing::HasSubstr("fly"));
+  auto bad_argument = estimator.Estimate(T("raise(tail)"));
+  ASSERT_FALSE(bad_argument);
+  EXPECT_EQ(bad_argument.error().code, ErrorCode::kNotFound);
+  auto variable = estimator.Estimate(T("raise(?part)"));
+  ASSERT_FALSE(variable);
+  EXPECT_EQ(variable.error().code, ErrorCode::kInvalidArgument);
+  EstimatorOptions bad_options;
+  bad_options.level = 1.5;
+  SuccessEstimator bad_level(library_, model_, bad_options);
+  auto level = bad_level.Estimate(T("dance"));
+  ASSERT_FALSE(level);
+  EXPECT_THAT(level.error().message, testing::HasSubstr("1.5"));
+}
+
+TEST_F(SuccessEstimatorTest, CompositionDeeperThanTheLimitIsAnError) {
+  EstimatorOptions options;
+  options.max_depth = 1;
+  SuccessEstimator estimator(library_, model_, options);
+  auto estimate = estimator.Estimate(T("wave_twice"));
+  ASSERT_FALSE(estimate);
+  EXPECT_EQ(estimate.error().code, ErrorCode::kLimitExceeded);
+  EXPECT_THAT(estimate.error().message, testing::HasSubstr("deeper than 1"));
+}
+
+TEST(SuccessEstimatorLibrary, AScriptThatIncludesItselfIsRejectedWhenLoaded) {
+  auto library = ActionLibrary::LoadString("robot: {name: R}\nactions:\n  - name: a\n"
+                                           "    steps: [b]\n  - name: b\n    steps: [a]\n",
+                                           "loop.yaml");
+  ASSERT_FALSE(library);
+  EXPECT_THAT(library.error().message, testing::HasSubstr("a/0 -> b/0 -> a/0"));
+}
+
+}  // namespace
+}  // namespace selfassess

@@ -1,0 +1,80 @@
+#include "model/performance_model.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace selfassess {
+namespace {
+
+Observation Obs(const char* signature, std::vector<std::string> context, Outcome outcome,
+                std::optional<double> duration_s) {
+  return Observation{*Signature::Parse(signature), *Context::Parse(context), outcome,
+                     duration_s};
+}
+
+TEST(PerformanceModel, AggregatesEveryLevel) {
+  PerformanceModel model;
+  ASSERT_TRUE(model.Record(Obs("raise(arms)", {"floor=carpet"}, Outcome::kSuccess, 1.0)));
+  ASSERT_TRUE(model.Record(Obs("raise(arms)", {"floor=tile"}, Outcome::kFailure, 2.0)));
+  ASSERT_TRUE(model.Record(Obs("raise(head)", {"floor=carpet"}, Outcome::kSuccess, 1.5)));
+  EXPECT_EQ(model.size(), 3u);
+
+  const SignatureCells* arms = model.Find(*Signature::Parse("raise(arms)"));
+  ASSERT_NE(arms, nullptr);
+  EXPECT_EQ(arms->total.successes, 1.0);
+  EXPECT_EQ(arms->total.failures, 1.0);
+  EXPECT_EQ(arms->by_context.size(), 2u);
+
+  Feature carpet{"floor", FeatureValue::Categorical("carpet")};
+  const CellStats* carpet_cell = model.FindFeatureCell(*Signature::Parse("raise(arms)"), carpet);
+  ASSERT_NE(carpet_cell, nullptr);
+  EXPECT_EQ(carpet_cell->successes, 1.0);
+  EXPECT_EQ(carpet_cell->failures, 0.0);
+
+  const CellStats* action = model.FindAction("raise");
+  ASSERT_NE(action, nullptr);
+  EXPECT_EQ(action->successes, 2.0);
+  EXPECT_EQ(action->failures, 1.0);
+  EXPECT_EQ(model.SignaturesOf("raise").size(), 2u);
+  EXPECT_EQ(model.FindAction("look"), nullptr);
+}
+
+TEST(PerformanceModel, TimeoutsFailAndAreCensoredCancellationsOnlyCensored) {
+  PerformanceModel model;
+  ASSERT_TRUE(model.Record(Obs("grasp(cup)", {}, Outcome::kTimeout, 10.0)));
+  ASSERT_TRUE(model.Record(Obs("grasp(cup)", {}, Outcome::kCanceled, 4.0)));
+  ASSERT_TRUE(model.Record(Obs("grasp(cup)", {}, Outcome::kSuccess, 3.0)));
+  const CellStats& cell = model.Find(*Signature::Parse("grasp(cup)"))->total;
+  EXPECT_EQ(cell.successes, 1.0);
+  EXPECT_EQ(cell.failures, 1.0);
+  EXPECT_EQ(cell.timeouts, 1.0);
+  EXPECT_EQ(cell.canceled, 1.0);
+  EXPECT_EQ(cell.trials(), 2.0);
+  ASSERT_EQ(cell.censored_log_durations.size(), 2u);
+  EXPECT_DOUBLE_EQ(cell.censored_log_durations[0], std::log(10.0));
+  EXPECT_DOUBLE_EQ(cell.success_log_durations.sum, std::log(3.0));
+}
+
+TEST(PerformanceModel, RejectsBadDurationsAndChangesNothing) {
+  PerformanceModel model;
+  for (double bad : {-1.0, double{NAN}, double{INFINITY}}) {
+    auto result = model.Record(Obs("look(left)", {}, Outcome::kSuccess, bad));
+    ASSERT_FALSE(result);
+    EXPECT_EQ(result.error().code, ErrorCode::kInvalidArgument);
+  }
+  EXPECT_EQ(model.size(), 0u);
+  EXPECT_EQ(model.Find(*Signature::Parse("look(left)")), nullptr);
+}
+
+TEST(Outcome, ParsesAndPrints) {
+  EXPECT_EQ(*ParseOutcome("success"), Outcome::kSuccess);
+  EXPECT_EQ(*ParseOutcome("Cancelled"), Outcome::kCanceled);
+  EXPECT_EQ(ToString(Outcome::kTimeout), "timeout");
+  auto bad = ParseOutcome("maybe");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("maybe"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace selfassess
