@@ -1,0 +1,20 @@
+# nao/: the simulated Nao body (joints, kinematics, ground truth), its action library
+# (library/nao.yaml) and the paper's demonstration script (demo.script).
+add_library(selfassess_nao
+  ground_truth.cc
+  ground_truth.h
+  joints.cc
+  joints.h
+  motion.cc
+  motion.h
+  sim_nao.cc
+  sim_nao.h
+  sim_options.cc
+  sim_options.h
+  sim_random.cc
+  sim_random.h
+)
+add_library(selfassess::nao ALIAS selfassess_nao)
+target_link_libraries(selfassess_nao
+  PUBLIC selfassess::goalmgr
+)

@@ -1,0 +1,227 @@
+#include "nao/ground_truth.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace selfassess {
+namespace {
+
+enum class Group { kArm, kHead, kLegs, kDetect };
+
+Group GroupOf(PrimitiveKind kind) {
+  switch (kind) {
+    case PrimitiveKind::kRaise:
+    case PrimitiveKind::kLower:
+      return Group::kArm;
+    case PrimitiveKind::kLook:
+      return Group::kHead;
+    case PrimitiveKind::kStand:
+    case PrimitiveKind::kSit:
+      return Group::kLegs;
+    case PrimitiveKind::kDetect:
+      return Group::kDetect;
+  }
+  return Group::kArm;
+}
+
+Primitive MustParse(const Signature& primitive) {
+  auto parsed = ParsePrimitive(primitive);
+  SELFASSESS_CHECK(parsed.has_value());
+  return *parsed;
+}
+
+// The category of a categorical feature; "" when absent or numeric.
+std::string CategoryOf(const Context& context, std::string_view name) {
+  auto value = context.Get(name);
+  if (!value || value->is_numeric()) return "";
+  return value->category();
+}
+
+// The battery level, 1 (full) when absent.
+double BatteryOf(const Context& context) {
+  auto value = context.Get("battery");
+  if (!value || !value->is_numeric()) return 1.0;
+  return std::clamp(value->number(), 0.0, 1.0);
+}
+
+// How far below the 0.3 threshold the battery is, in [0, 1]; 0 at or above 0.3.
+double BatteryDeficit(const Context& context) {
+  constexpr double kThreshold = 0.3;
+  const double battery = BatteryOf(context);
+  return battery >= kThreshold ? 0.0 : (kThreshold - battery) / kThreshold;
+}
+
+struct FeatureVocabulary {
+  std::string_view name;
+  std::vector<std::string_view> values;
+};
+
+const FeatureVocabulary kCategorical[] = {
+    {"floor", {"carpet", "tile", "grass"}},
+    {"clutter", {"low", "medium", "high"}},
+    {"light", {"bright", "dim", "dark"}},
+};
+
+double StandardNormalCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
+
+}  // namespace
+
+GroundTruth::GroundTruth(const SimulatedNaoOptions& options) : options_(options) {
+  SELFASSESS_CHECK(options_.Validate().has_value());
+}
+
+Result<void> GroundTruth::ValidateContext(const Context& context) {
+  for (const FeatureVocabulary& feature : kCategorical) {
+    auto value = context.Get(feature.name);
+    if (!value) continue;
+    const bool known =
+        !value->is_numeric() &&
+        std::ranges::find(feature.values, value->category()) != feature.values.end();
+    if (!known) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       fmt::format("context feature {}={}: the simulated Nao knows {}={}",
+                                   feature.name, value->ToString(), feature.name,
+                                   fmt::join(feature.values, "|")));
+    }
+  }
+  if (auto battery = context.Get("battery")) {
+    if (!battery->is_numeric() || battery->number() < 0.0 || battery->number() > 1.0) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       fmt::format("context feature battery={}: expected a charge level "
+                                   "between 0 and 1",
+                                   battery->ToString()));
+    }
+  }
+  return Ok();
+}
+
+double GroundTruth::DetectionProbability(std::string_view object,
+                                         const Context& context) const {
+  double p = 0.0;
+  if (object == "ball") {
+    p = 0.95 * options_.world.ball_visible_probability;
+    if (CategoryOf(context, "floor") == "grass") p *= 0.9;
+  } else if (object == "person") {
+    const double distance_m = options_.world.person_distance_m;
+    const double range =
+        distance_m <= 4.0 ? 1.0 : std::max(0.1, 1.0 - 0.25 * (distance_m - 4.0));
+    p = 0.97 * range;
+  } else {
+    SELFASSESS_CHECK(false && "not a detectable object");
+  }
+  const std::string clutter = CategoryOf(context, "clutter");
+  if (clutter == "medium") p *= 0.93;
+  if (clutter == "high") p *= 0.8;
+  const std::string light = CategoryOf(context, "light");
+  if (light == "dim") p *= 0.8;
+  if (light == "dark") p *= 0.25;
+  return std::clamp(p, 0.0, 1.0);
+}
+
+double GroundTruth::SuccessProbability(const Signature& primitive,
+                                       const Context& context) const {
+  const Primitive parsed = MustParse(primitive);
+  if (!PlanMotion(parsed, CanonicalStart(primitive), options_)) return 0.0;
+  const Group group = GroupOf(parsed.kind);
+  if (group == Group::kDetect) return DetectionProbability(parsed.argument, context);
+
+  double p = group == Group::kLegs ? 0.98 : 0.995;
+  const std::string floor = CategoryOf(context, "floor");
+  if (group == Group::kLegs && floor == "tile") p *= 0.97;
+  if (group == Group::kLegs && floor == "grass") p *= 0.85;
+  const std::string clutter = CategoryOf(context, "clutter");
+  if (group == Group::kArm && clutter == "medium") p *= 0.985;
+  if (group == Group::kArm && clutter == "high") p *= 0.93;
+  if (group == Group::kLegs && clutter == "medium") p *= 0.99;
+  if (group == Group::kLegs && clutter == "high") p *= 0.97;
+  p *= 1.0 - 0.5 * BatteryDeficit(context);
+  return std::clamp(p, 0.0, 1.0);
+}
+
+double GroundTruth::SlowdownFactor(const Signature& primitive,
+                                   const Context& context) const {
+  const Group group = GroupOf(MustParse(primitive).kind);
+  if (group == Group::kDetect) {
+    const std::string light = CategoryOf(context, "light");
+    if (light == "dim") return 1.2;
+    if (light == "dark") return 1.5;
+    return 1.0;
+  }
+  double factor = 1.0 + 1.5 * BatteryDeficit(context);
+  if (group == Group::kLegs && CategoryOf(context, "floor") == "grass") factor *= 1.3;
+  return factor;
+}
+
+double GroundTruth::MedianDurationS(const Signature& primitive, const Context& context,
+                                    const JointState& from) const {
+  auto plan = PlanMotion(MustParse(primitive), from, options_);
+  if (!plan) return 0.0;
+  return plan->DurationS() * SlowdownFactor(primitive, context);
+}
+
+double GroundTruth::MedianDurationS(const Signature& primitive,
+                                    const Context& context) const {
+  return MedianDurationS(primitive, context, CanonicalStart(primitive));
+}
+
+double GroundTruth::DurationLogSd(const Signature& primitive,
+                                  const Context& context) const {
+  const Group group = GroupOf(MustParse(primitive).kind);
+  double sd = options_.duration_log_sd;
+  if (group != Group::kDetect) sd *= 1.0 + BatteryDeficit(context);
+  if (group == Group::kLegs && CategoryOf(context, "floor") == "grass") sd *= 1.5;
+  return sd;
+}
+
+JointState GroundTruth::CanonicalStart(const Signature& primitive) const {
+  const Primitive parsed = MustParse(primitive);
+  const PrimitiveTargets& targets = options_.targets;
+  JointState state = RestPosture(targets, parsed.kind != PrimitiveKind::kStand);
+  // Best effort: a misconfigured target outside limits leaves the joint at rest (the
+  // plan from here is then rejected anyway).
+  auto set = [&state](Joint joint, double angle) { (void)state.Set(joint, angle); };
+  if (parsed.kind == PrimitiveKind::kLower) {
+    if (parsed.argument != "rightarm")
+      set(Joint::kLShoulderPitch, targets.raised_shoulder_pitch_rad);
+    if (parsed.argument != "leftarm")
+      set(Joint::kRShoulderPitch, targets.raised_shoulder_pitch_rad);
+  }
+  if (parsed.kind == PrimitiveKind::kLook && parsed.argument == "forward") {
+    set(Joint::kHeadYaw, targets.look_yaw_rad);
+  }
+  return state;
+}
+
+std::optional<double> GroundTruth::ObservationProbability(const Term& condition,
+                                                          const Context& context) const {
+  if (condition.kind() != Term::Kind::kCompound || condition.arity() != 1)
+    return std::nullopt;
+  const Term& argument = condition.args()[0];
+  if (argument.kind() != Term::Kind::kConstant) return std::nullopt;
+  if (condition.name() == "detected" &&
+      std::ranges::find(kDetectableObjects, argument.name()) !=
+          kDetectableObjects.end()) {
+    return DetectionProbability(argument.name(), context);
+  }
+  if ((condition.name() == "near" || condition.name() == "far") &&
+      argument.name() == "person") {
+    const World& world = options_.world;
+    double p_near = 0.0;
+    if (world.distance_log_sd == 0.0) {
+      p_near = world.person_distance_m < world.near_threshold_m ? 1.0 : 0.0;
+    } else {
+      p_near = StandardNormalCdf(
+          (std::log(world.near_threshold_m) - std::log(world.person_distance_m)) /
+          world.distance_log_sd);
+    }
+    return condition.name() == "near" ? p_near : 1.0 - p_near;
+  }
+  return std::nullopt;
+}
+
+}  // namespace selfassess

@@ -1,0 +1,107 @@
+// The simulated Nao's ground truth: the true success probability and duration
+// distribution of every primitive in every context. The body draws its outcomes from
+// this model, and tests read it to check that what the estimators learn converges to
+// the truth (calibration tests need known true rates).
+#ifndef SELFASSESS_NAO_GROUND_TRUTH_H_
+#define SELFASSESS_NAO_GROUND_TRUTH_H_
+
+#include <optional>
+#include <string_view>
+
+#include "model/context.h"
+#include "model/error.h"
+#include "model/signature.h"
+#include "model/term.h"
+#include "nao/joints.h"
+#include "nao/motion.h"
+#include "nao/sim_options.h"
+
+namespace selfassess {
+
+// The model. Primitives fall in four groups: arm (raise, lower), head (look), legs
+// (stand, sit) and detect. Context features it reads (any other feature is ignored):
+//   floor   = carpet | tile | grass      (absent: carpet-like)
+//   clutter = low | medium | high        (absent: low)
+//   light   = bright | dim | dark        (absent: bright)
+//   battery = number in [0, 1]           (absent: full)
+//
+// Success probability, one Bernoulli draw per execution:
+//   p = base(group) * floor(group) * clutter(group) * light(group) * battery(group)
+//   base:   arm 0.995, head 0.995, legs 0.98,
+//           detect(ball) 0.95 * world.ball_visible_probability,
+//           detect(person) 0.97 * range, range = 1 up to 4 m, then
+//           max(0.1, 1 - 0.25 * (distance_m - 4))
+//   floor:  legs: tile 0.97, grass 0.85 (slipping, uneven ground);
+//           detect(ball): grass 0.9 (the ball hides in grass); others 1
+//   clutter: arm: medium 0.985, high 0.93 (collisions); legs: medium 0.99, high 0.97;
+//           detect: medium 0.93, high 0.8 (occlusion, distractors); head 1
+//   light:  detect: dim 0.8, dark 0.25; motions 1
+//   battery b < 0.3: motions (arm, head, legs) 1 - 0.5 * (0.3 - b) / 0.3
+//           (0.5 at an empty battery); detect 1
+// In the empty context (the demo) arm and head primitives succeed with probability
+// 0.995 and stand/sit with 0.98. A primitive whose target is outside a joint's limits
+// (a misconfigured PrimitiveTargets) always fails: p = 0.
+//
+// Duration of a successful run, log-normal:
+//   log D ~ Normal(log median, sd^2)
+//   median = kinematic(from) * slowdown
+//     kinematic: MotionPlan::DurationS() of nao/motion.h from the start state: per
+//       segment, the largest joint distance / (speed_fraction * max speed) + settle_s;
+//       detect: detect_time_s
+//     slowdown: battery b < 0.3: motions * (1 + 1.5 * (0.3 - b) / 0.3);
+//       grass: legs * 1.3; light dim: detect * 1.2, dark: detect * 1.5
+//   sd = duration_log_sd * (1 + (0.3 - b) / 0.3 when b < 0.3) * (1.5 for legs on grass)
+// A failed motion stalls after a fraction U ~ Uniform(0.2, 0.9) of its drawn duration
+// (the joints stay where they got to); a failed detect takes its full duration.
+//
+// Immutable after construction; thread-safe.
+class GroundTruth {
+ public:
+  // REQUIRES: options.Validate() is ok.
+  explicit GroundTruth(const SimulatedNaoOptions& options);
+
+  // Ok when every feature the model reads has a value it knows: floor, clutter and
+  // light categorical with the values above, battery numeric in [0, 1]. Otherwise
+  // kInvalidArgument naming the feature and the accepted values. Other features pass.
+  [[nodiscard]] static Result<void> ValidateContext(const Context& context);
+
+  // The true success probability of `primitive` in `context`.
+  // REQUIRES: ParsePrimitive(primitive) is ok.
+  double SuccessProbability(const Signature& primitive, const Context& context) const;
+  // The probability that detect(object) succeeds, and that Observe(detected(object))
+  // says true. REQUIRES: object is one of kDetectableObjects.
+  double DetectionProbability(std::string_view object, const Context& context) const;
+
+  // The duration multiplier of the context (1 in the empty context).
+  // REQUIRES: ParsePrimitive(primitive) is ok (for all duration methods).
+  double SlowdownFactor(const Signature& primitive, const Context& context) const;
+  // Median duration in seconds of a successful run starting from `from`; 0 when the
+  // primitive is rejected outright (a target outside limits).
+  double MedianDurationS(const Signature& primitive, const Context& context,
+                         const JointState& from) const;
+  // The same from CanonicalStart(primitive): the duration the library's
+  // duration_prior describes.
+  double MedianDurationS(const Signature& primitive, const Context& context) const;
+  // Standard deviation of log duration.
+  double DurationLogSd(const Signature& primitive, const Context& context) const;
+  // The state a primitive is normally run from, standing: arms down for raise, the
+  // part raised for lower, head forward for look (looking left for look(forward)),
+  // sitting for stand, standing for sit and detect.
+  JointState CanonicalStart(const Signature& primitive) const;
+
+  // The probability that Observe(condition) answers true for the world conditions:
+  // detected(ball), detected(person), near(person) = P(measured distance <
+  // near_threshold_m) = Phi((log threshold - log distance) / distance_log_sd),
+  // far(person) = 1 - near(person). nullopt for any other condition.
+  std::optional<double> ObservationProbability(const Term& condition,
+                                               const Context& context) const;
+
+  const SimulatedNaoOptions& options() const { return options_; }
+
+ private:
+  SimulatedNaoOptions options_;
+};
+
+}  // namespace selfassess
+
+#endif  // SELFASSESS_NAO_GROUND_TRUTH_H_

@@ -1,0 +1,87 @@
+// The simulated Nao's joints: the real Nao V5/V6 joints the primitives move, with their
+// position limits and maximum speeds, and JointState, the angle of every joint. Limits
+// are enforced, never clamped: setting a joint outside its range is an error.
+#ifndef SELFASSESS_NAO_JOINTS_H_
+#define SELFASSESS_NAO_JOINTS_H_
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "model/error.h"
+
+namespace selfassess {
+
+// The joints this simulation moves (Aldebaran's names). The hip yaw-pitch and roll
+// joints, ankle rolls and hands are not simulated: no primitive uses them.
+enum class Joint {
+  kHeadYaw,
+  kHeadPitch,
+  kLShoulderPitch,
+  kLShoulderRoll,
+  kLElbowYaw,
+  kLElbowRoll,
+  kLWristYaw,
+  kRShoulderPitch,
+  kRShoulderRoll,
+  kRElbowYaw,
+  kRElbowRoll,
+  kRWristYaw,
+  kLHipPitch,
+  kLKneePitch,
+  kLAnklePitch,
+  kRHipPitch,
+  kRKneePitch,
+  kRAnklePitch,
+};
+inline constexpr std::size_t kJointCount = 18;
+
+// A joint's fixed properties. Angles in radians, speeds in radians per second.
+struct JointSpec {
+  Joint joint;
+  std::string_view name;  // "HeadYaw"
+  double min_rad;
+  double max_rad;
+  double max_speed_rad_s;  // no-load maximum speed of the joint's motor and gearing
+};
+
+// Every joint's spec, in the order of the Joint enum. The table is static data.
+std::span<const JointSpec> AllJoints();
+const JointSpec& SpecOf(Joint joint);
+// "HeadYaw".
+std::string_view ToString(Joint joint);
+// The joint with this exact name ("LShoulderPitch"); kNotFound names the text.
+[[nodiscard]] Result<Joint> ParseJoint(std::string_view name);
+
+// Ok when `angle_rad` is finite and within [min_rad, max_rad] of `joint`; otherwise
+// kInvalidArgument naming the joint, the angle and the limit:
+// "HeadPitch target -0.8 rad is outside its limits [-0.672, 0.5149] rad".
+[[nodiscard]] Result<void> CheckWithinLimits(Joint joint, double angle_rad);
+
+// The angle of every joint. Always within limits: the only mutator checks them.
+// A value type; not thread-safe by itself (SimulatedNao guards its copy).
+class JointState {
+ public:
+  // Every joint at 0 rad, or at the nearest limit for joints whose range excludes 0
+  // (the elbow rolls at -/+0.0349). Use the postures in nao/motion.h for real starts.
+  JointState();
+
+  double angle(Joint joint) const { return angles_[static_cast<std::size_t>(joint)]; }
+  // Sets one joint. Errors (from CheckWithinLimits) change nothing.
+  [[nodiscard]] Result<void> Set(Joint joint, double angle_rad);
+
+  // "HeadYaw=0.000 HeadPitch=0.000 ...": every joint, for logs and test messages.
+  std::string ToString() const;
+
+  friend bool operator==(const JointState&, const JointState&) = default;
+
+ private:
+  std::array<double, kJointCount> angles_{};
+};
+
+}  // namespace selfassess
+
+#endif  // SELFASSESS_NAO_JOINTS_H_
