@@ -2,14 +2,24 @@
 set(model_sources
   action_library.cc
   action_library.h
+  action_library_loader.cc
+  action_library_loader.h
+  action_library_syntax.cc
+  action_library_syntax.h
+  action_library_validation.cc
+  action_library_validation.h
   action_script.cc
   action_script.h
+  action_step_reader.cc
+  action_step_reader.h
   belief_store.cc
   belief_store.h
   beta_bernoulli.cc
   beta_bernoulli.h
   context.cc
   context.h
+  duration_model.cc
+  duration_model.h
   error.cc
   error.h
   performance_model.cc
@@ -18,6 +28,10 @@ set(model_sources
   signature.h
   term.cc
   term.h
+  yaml_field_reader.cc
+  yaml_field_reader.h
+  yaml_flow_escape.cc
+  yaml_flow_escape.h
 )
 # Bootstrap: sources still being written are skipped until they exist.
 set(present_sources)

@@ -1,0 +1,31 @@
+// Internal to the action library loader: reads the steps: of one action (action terms
+// and the control steps if / retry / choose / repeat, nested) into Step trees.
+#ifndef SELFASSESS_MODEL_ACTION_STEP_READER_H_
+#define SELFASSESS_MODEL_ACTION_STEP_READER_H_
+
+#include <cstddef>
+#include <vector>
+
+#include "model/action_library_validation.h"
+#include "model/action_script.h"
+#include "model/error.h"
+#include "model/yaml_field_reader.h"
+
+namespace selfassess::internal {
+
+// The steps in `field` (a list; an empty node is no steps) of `script`, whose name and
+// args are already read. Each action step must use only the script's variables; it is
+// appended to `references` with `caller` (the script's index) so that the whole-library
+// checks can resolve it later. Error: kParse for a malformed step or nesting deeper
+// than 64, kInvalidArgument for an undeclared variable. On error, `references` may hold
+// some of the script's steps.
+// REQUIRES: references != nullptr.
+[[nodiscard]] Result<std::vector<Step>> ReadSteps(const FieldReader& reader,
+                                                  const Field& field,
+                                                  const ActionScript& script,
+                                                  std::size_t caller,
+                                                  std::vector<StepReference>* references);
+
+}  // namespace selfassess::internal
+
+#endif  // SELFASSESS_MODEL_ACTION_STEP_READER_H_

@@ -1,0 +1,96 @@
+// Internal to the action library loader: reads typed values (mappings with known keys,
+// lists, strings, names, numbers, terms) from YAML nodes, failing "FILE:LINE:COLUMN:
+// field: what was expected". Includes yaml-cpp; only the loader's .cc files include it.
+#ifndef SELFASSESS_MODEL_YAML_FIELD_READER_H_
+#define SELFASSESS_MODEL_YAML_FIELD_READER_H_
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstddef>
+#include <expected>
+#include <functional>
+#include <initializer_list>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/action_script.h"
+#include "model/error.h"
+#include "model/term.h"
+#include "model/yaml_flow_escape.h"
+
+namespace selfassess::internal {
+
+// A YAML node with where it was written and its field path (actions[2].prior.mean).
+struct Field {
+  YAML::Node node;
+  YAML::Mark mark;
+  std::string path;
+};
+
+// `node` as a field; an empty node (key:) has no useful mark of its own and takes
+// `fallback` (the key's or the enclosing collection's).
+Field MakeField(const YAML::Node& node, const YAML::Mark& fallback, std::string path);
+
+// The path of member `key` of `path` ("prior" + "mean" -> "prior.mean"; "" + "robot"
+// -> "robot").
+std::string Member(const std::string& path, std::string_view key);
+// The path of item `index` of `path` ("actions", 2 -> "actions[2]").
+std::string Index(const std::string& path, std::size_t index);
+
+// A YAML mapping whose keys were checked: each one known and given once.
+struct Mapping {
+  Field self;
+  std::map<std::string, Field, std::less<>> fields;
+
+  // The field under `key`, or nullptr when the key was not given.
+  const Field* Find(std::string_view key) const;
+};
+
+// Reads fields of one document of `file`, whose text was hidden by `escapes`: every
+// scalar read is restored first. Each reader returns kParse on a node of the wrong kind
+// or a malformed value. Holds no node; const methods only, so one reader may be shared.
+class FieldReader {
+ public:
+  FieldReader(std::string file, FlowEscapes escapes);
+
+  // ---- errors and locations
+  // Where `field` was written in the file (line and column 0 when unknown).
+  SourceLocation LocationOf(const Field& field) const;
+  // "FILE:LINE:COLUMN: path: what" at `field`.
+  std::unexpected<Error> Fail(const Field& field, std::string what,
+                              ErrorCode code = ErrorCode::kParse) const;
+  // How an error names what it got instead: 'text', a list, a mapping, nothing.
+  std::string Describe(const YAML::Node& node) const;
+  // A scalar as the file wrote it (escapes undone).
+  std::string Restore(std::string text) const;
+
+  // ---- typed readers
+  // A mapping whose keys are all in `allowed`, each given once.
+  Result<Mapping> ReadMapping(const Field& field,
+                              std::initializer_list<std::string_view> allowed) const;
+  // The items of a list; an empty node is an empty list.
+  Result<std::vector<Field>> ReadSequence(const Field& field) const;
+  Result<std::string> ReadString(const Field& field) const;
+  // A name: a letter, then letters, digits, '_' or '-'.
+  Result<std::string> ReadName(const Field& field) const;
+  // A finite number; a quoted scalar ("1.5") is a string, not a number.
+  Result<double> ReadNumber(const Field& field) const;
+  // An integer of int range, at least `minimum`.
+  Result<int> ReadInteger(const Field& field, int minimum) const;
+  Result<bool> ReadBool(const Field& field) const;
+  Result<Term> ReadTerm(const Field& field) const;
+  // A constant or compound term (no variable, number or string).
+  Result<Term> ReadCondition(const Field& field) const;
+  // A list of condition terms; with `allow_single`, one term on its own also does.
+  Result<std::vector<Term>> ReadConditions(const Field& field, bool allow_single) const;
+
+ private:
+  std::string file_;
+  FlowEscapes escapes_;
+};
+
+}  // namespace selfassess::internal
+
+#endif  // SELFASSESS_MODEL_YAML_FIELD_READER_H_
