@@ -109,7 +109,20 @@ Result<void> PerformanceModel::Record(const Observation& observation) {
   }
   actions_[observation.signature.action()].Add(observation);
   ++size_;
+  ++version_;
   return Ok();
+}
+
+void PerformanceModel::RecordCell(const Signature& signature, const Context& context,
+                                  const CellStats& cell) {
+  if (cell.executions() <= 0.0) return;
+  SignatureCells& cells = signatures_[signature];
+  cells.total.Merge(cell);
+  cells.by_context[context].Merge(cell);
+  for (const Feature& feature : context.features()) cells.by_feature[feature].Merge(cell);
+  actions_[signature.action()].Merge(cell);
+  size_ += static_cast<std::size_t>(cell.executions());
+  ++version_;
 }
 
 const SignatureCells* PerformanceModel::Find(const Signature& signature) const {

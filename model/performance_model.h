@@ -8,6 +8,7 @@
 #define SELFASSESS_MODEL_PERFORMANCE_MODEL_H_
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -81,6 +82,13 @@ class PerformanceModel {
  public:
   // Adds one execution. Errors (from Observation::Validate) change nothing.
   [[nodiscard]] Result<void> Record(const Observation& observation);
+  // Adds `cell`, the statistics of executions of `signature` all in exactly `context`
+  // (built with CellStats::Add), as if each execution had been passed to Record: sums
+  // may differ in the last bits and censored durations come in another order. An
+  // empty cell adds nothing. Lets the experience store replay executions aggregated
+  // per cell (data/sqlite_store_rebuild.cc).
+  void RecordCell(const Signature& signature, const Context& context,
+                  const CellStats& cell);
 
   // The cells of a signature, or nullptr when it was never recorded.
   const SignatureCells* Find(const Signature& signature) const;
@@ -97,11 +105,15 @@ class PerformanceModel {
 
   // Number of executions recorded.
   std::size_t size() const { return size_; }
+  // Changes whenever the model changes (every Record and RecordCell), so that fits
+  // derived from it can be cached and invalidated.
+  std::uint64_t version() const { return version_; }
 
  private:
   std::unordered_map<Signature, SignatureCells, SignatureHash> signatures_;
   std::unordered_map<std::string, CellStats> actions_;
   std::size_t size_ = 0;
+  std::uint64_t version_ = 0;
 };
 
 }  // namespace selfassess

@@ -67,6 +67,33 @@ TEST(PerformanceModel, RejectsBadDurationsAndChangesNothing) {
   EXPECT_EQ(model.Find(*Signature::Parse("look(left)")), nullptr);
 }
 
+TEST(PerformanceModel, RecordCellEqualsRecordingEachExecution) {
+  std::vector<Observation> observations = {
+      Obs("grasp(cup)", {"clutter=high"}, Outcome::kSuccess, 2.0),
+      Obs("grasp(cup)", {"clutter=high"}, Outcome::kFailure, 3.0),
+      Obs("grasp(cup)", {"clutter=high"}, Outcome::kTimeout, 9.0)};
+  PerformanceModel one_by_one;
+  CellStats cell;
+  for (const Observation& observation : observations) {
+    ASSERT_TRUE(one_by_one.Record(observation));
+    cell.Add(observation);
+  }
+  PerformanceModel aggregated;
+  aggregated.RecordCell(observations[0].signature, observations[0].context, cell);
+  aggregated.RecordCell(observations[0].signature, observations[0].context, CellStats());
+  EXPECT_EQ(aggregated.size(), one_by_one.size());
+  Feature high{"clutter", FeatureValue::Categorical("high")};
+  for (const PerformanceModel* model : {&one_by_one, &aggregated}) {
+    const CellStats* feature = model->FindFeatureCell(observations[0].signature, high);
+    ASSERT_NE(feature, nullptr);
+    EXPECT_EQ(feature->successes, 1.0);
+    EXPECT_EQ(feature->failures, 2.0);
+    EXPECT_EQ(model->FindAction("grasp")->timeouts, 1.0);
+    EXPECT_DOUBLE_EQ(model->Find(observations[0].signature)->total.success_log_durations.sum,
+                     std::log(2.0));
+  }
+}
+
 TEST(Outcome, ParsesAndPrints) {
   EXPECT_EQ(*ParseOutcome("success"), Outcome::kSuccess);
   EXPECT_EQ(*ParseOutcome("Cancelled"), Outcome::kCanceled);

@@ -1,0 +1,179 @@
+// Internal to data/: the state behind SqliteExperienceStore's pimpl — the connection,
+// its lock, cached prepared statements and the id caches of the signatures and
+// contexts lookup tables — and the guard that turns every SQLite exception into an
+// Error. Shared by the store's write and read translation units.
+#ifndef SELFASSESS_DATA_SQLITE_STORE_IMPL_H_
+#define SELFASSESS_DATA_SQLITE_STORE_IMPL_H_
+
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Exception.h>
+#include <SQLiteCpp/Statement.h>
+#include <SQLiteCpp/Transaction.h>
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "data/records.h"
+#include "data/sqlite_errors.h"
+#include "data/sqlite_experience_store.h"
+#include "model/context.h"
+#include "model/error.h"
+#include "model/signature.h"
+
+namespace selfassess {
+
+struct SqliteExperienceStore::Impl {
+  Impl(std::string path_in, Options options_in, SQLite::Database db_in, int version)
+      : path(std::move(path_in)),
+        options(options_in),
+        schema_version(version),
+        db(std::move(db_in)) {}
+
+  const std::string path;
+  const Options options;
+  const int schema_version;
+
+  std::mutex mutex;  // guards everything below
+  SQLite::Database db;
+
+  // Prepared statements, made on first use and kept for the life of the store.
+  std::unordered_map<std::string, std::unique_ptr<SQLite::Statement>> statements;
+
+  // The lookup tables' ids: key -> id, and id -> parsed value (filled on demand).
+  std::unordered_map<std::string, int64_t> signature_ids;
+  std::unordered_map<std::string, int64_t> context_ids;
+  std::unordered_map<int64_t, Signature> signatures_by_id;
+  std::unordered_map<int64_t, Context> contexts_by_id;
+  // (key, id) inserted by the open transaction: forgotten if it rolls back.
+  std::vector<std::pair<std::string, int64_t>> new_signatures;
+  std::vector<std::pair<std::string, int64_t>> new_contexts;
+
+  // The cached statement for `sql`, reset and with its bindings cleared.
+  SQLite::Statement& Statement(const std::string& sql) {
+    std::unique_ptr<SQLite::Statement>& slot = statements[sql];
+    if (!slot) slot = std::make_unique<SQLite::Statement>(db, sql);
+    slot->tryReset();  // a failed step leaves its error in reset(): ignore it
+    slot->clearBindings();
+    return *slot;
+  }
+
+  // Insert-or-get the id of a signature / context. REQUIRES: inside a write
+  // transaction. Throws SQLite::Exception.
+  int64_t SignatureId(const Signature& signature);
+  int64_t ContextId(const Context& context);
+  // The signature / context of an id, loaded and parsed on first use. Errors
+  // (kDatabase) for an unknown id or a stored key that does not parse.
+  Result<const Signature*> SignatureById(int64_t id);
+  Result<const Context*> ContextById(int64_t id);
+  // Loads every row of both lookup tables into the id -> value caches.
+  Result<void> LoadLookupTables();
+
+  // kNotFound ("mission 7 does not exist in 'PATH'") unless row `id` exists in
+  // `table`; an absent optional id passes.
+  Result<void> CheckExists(std::string_view table, std::string_view what, int64_t id);
+  Result<void> CheckExists(std::string_view table, std::string_view what,
+                           const std::optional<int64_t>& id);
+  // Inserts one row of `executions` with the statement `insert` (kInsertExecutionSql)
+  // and returns its id. REQUIRES: inside a write transaction; the record is valid.
+  int64_t InsertExecution(SQLite::Statement& insert, const ExecutionRecord& execution,
+                          const std::string& recorded_at);
+
+  // Ends the bookkeeping of the open transaction's new ids.
+  void KeepNewIds() {
+    new_signatures.clear();
+    new_contexts.clear();
+  }
+  void ForgetNewIds() {
+    for (const auto& [key, id] : new_signatures) {
+      signature_ids.erase(key);
+      signatures_by_id.erase(id);
+    }
+    for (const auto& [key, id] : new_contexts) {
+      context_ids.erase(key);
+      contexts_by_id.erase(id);
+    }
+    KeepNewIds();
+  }
+
+  internal::SqliteErrorContext Where(std::string_view operation) const {
+    return {path, options.busy_timeout_ms, operation};
+  }
+  Error DatabaseError(std::string_view operation, std::string_view what) const {
+    return Error{ErrorCode::kDatabase,
+                 fmt::format("database '{}': {}: {}", path, operation, what)};
+  }
+
+  // Runs `body` (returning Result<T>) under the lock; SQLite exceptions become Errors.
+  template <typename Body>
+  auto Guard(std::string_view operation, Body&& body) -> decltype(body()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return Unlocked(operation, std::forward<Body>(body));
+  }
+
+  // Runs `body` under the lock in one IMMEDIATE transaction: committed when it
+  // returns a value, rolled back (with the id caches) on an error or exception.
+  template <typename Body>
+  auto Write(std::string_view operation, Body&& body) -> decltype(body()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (options.read_only) {
+      return std::unexpected(Error{
+          ErrorCode::kDatabase,
+          fmt::format("database '{}' is open read-only: cannot {}", path, operation)});
+    }
+    return Unlocked(operation, [&]() -> decltype(body()) {
+      SQLite::Transaction transaction(db, SQLite::TransactionBehavior::IMMEDIATE);
+      auto result = body();
+      if (!result) {
+        ForgetNewIds();
+        return result;  // the transaction's destructor rolls back
+      }
+      transaction.commit();
+      KeepNewIds();
+      return result;
+    });
+  }
+
+ private:
+  // Resets every cached statement, so that none keeps a read transaction (and an old
+  // snapshot) open between calls.
+  void ResetStatements() {
+    for (auto& [sql, statement] : statements) statement->tryReset();
+  }
+
+  template <typename Body>
+  auto Unlocked(std::string_view operation, Body&& body) -> decltype(body()) {
+    struct ResetOnExit {
+      Impl& impl;
+      ~ResetOnExit() { impl.ResetStatements(); }
+    } reset_on_exit{*this};
+    try {
+      return body();
+    } catch (const SQLite::Exception& exception) {
+      ForgetNewIds();
+      return std::unexpected(internal::SqliteError(exception, Where(operation)));
+    } catch (const std::exception& exception) {
+      ForgetNewIds();
+      return std::unexpected(
+          Error{ErrorCode::kInternal, fmt::format("database '{}': {} failed: {}", path,
+                                                  operation, exception.what())});
+    } catch (...) {
+      ForgetNewIds();
+      return std::unexpected(Error{
+          ErrorCode::kInternal,
+          fmt::format("database '{}': {} failed: unknown exception", path, operation)});
+    }
+  }
+};
+
+}  // namespace selfassess
+
+#endif  // SELFASSESS_DATA_SQLITE_STORE_IMPL_H_

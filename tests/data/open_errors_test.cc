@@ -1,0 +1,196 @@
+// Opening failures and lock contention: each is a clear Error with the right code,
+// names the file, and changes nothing on disk.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "data/sqlite_experience_store.h"
+#include "tests/data/store_test_support.h"
+
+namespace selfassess {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using testing_support::Obs;
+using testing_support::OpenOrDie;
+using testing_support::RawDb;
+using testing_support::TempDir;
+
+TEST(OpenErrors, MissingDirectoryIsAnIoError) {
+  TempDir dir;
+  const std::string missing = dir.File("no/such");
+  const std::string path = missing + "/experience.db";
+  auto store = SqliteExperienceStore::Open(path);
+  ASSERT_FALSE(store.has_value());
+  EXPECT_EQ(store.error().code, ErrorCode::kIo);
+  EXPECT_EQ(store.error().message, "cannot open database '" + path + "': directory '" +
+                                       missing + "' does not exist");
+  EXPECT_FALSE(fs::exists(dir.File("no")));  // parent directories are never created
+}
+
+// Root ignores permission bits, so when the tests run as root the open is tried in a
+// child process that has dropped to the unprivileged user "nobody" (uid 65534).
+TEST(OpenErrors, UnwritableDirectoryIsAnIoError) {
+  TempDir dir;
+  const fs::path locked = dir.path() / "locked";
+  fs::create_directory(locked);
+  fs::permissions(dir.path(), fs::perms::all);  // nobody may enter the temp directory
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec |
+                              fs::perms::others_read | fs::perms::others_exec);
+  const std::string path = (locked / "experience.db").string();
+  auto try_open = [&]() -> int {
+    auto store = SqliteExperienceStore::Open(path);
+    if (store.has_value()) return 10;
+    if (store.error().code != ErrorCode::kIo) return 11;
+    if (store.error().message.find(path) == std::string::npos) return 12;
+    if (store.error().message.find("not writable") == std::string::npos) return 13;
+    return 0;
+  };
+  int result = 0;
+  if (::geteuid() == 0) {
+    pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(20);
+      ::_exit(try_open());
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    result = WEXITSTATUS(status);
+  } else {
+    result = try_open();
+  }
+  fs::permissions(locked, fs::perms::owner_all);
+  EXPECT_EQ(result, 0) << "10 opened, 11 wrong code, 12 path not named, 13 cause not named, "
+                          "20 could not drop privileges";
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(OpenErrors, FileUsedAsDirectoryIsAnIoError) {
+  // Fails for root too, unlike permission bits.
+  TempDir dir;
+  const std::string plain = dir.File("plain.txt");
+  std::ofstream(plain) << "not a directory\n";
+  std::vector<std::string> paths = {plain + "/experience.db"};
+  if (fs::is_regular_file("/etc/hostname")) paths.push_back("/etc/hostname/x.db");
+  for (const std::string& path : paths) {
+    auto store = SqliteExperienceStore::Open(path);
+    ASSERT_FALSE(store.has_value()) << path;
+    EXPECT_EQ(store.error().code, ErrorCode::kIo) << path;
+    EXPECT_THAT(store.error().message,
+                AllOf(HasSubstr(path), HasSubstr("not a directory")));
+  }
+}
+
+TEST(OpenErrors, ADirectoryIsNotADatabaseFile) {
+  TempDir dir;
+  auto store = SqliteExperienceStore::Open(dir.path().string());
+  ASSERT_FALSE(store.has_value());
+  EXPECT_EQ(store.error().code, ErrorCode::kIo);
+  EXPECT_THAT(store.error().message, HasSubstr("is a directory"));
+}
+
+TEST(OpenErrors, TextFileIsNotADatabase) {
+  TempDir dir;
+  const std::string path = dir.File("notes.txt");
+  std::string text;
+  for (int i = 0; i < 50; ++i) text += "Human: please dance.\n";
+  std::ofstream(path) << text;
+  auto store = SqliteExperienceStore::Open(path);
+  ASSERT_FALSE(store.has_value());
+  EXPECT_EQ(store.error().code, ErrorCode::kDatabase);
+  EXPECT_EQ(store.error().message,
+            "'" + path + "' is not a selfassess database: file is not a database");
+  std::ifstream in(path);
+  std::stringstream content;
+  content << in.rdbuf();
+  EXPECT_EQ(content.str(), text);  // untouched
+  EXPECT_FALSE(fs::exists(path + "-wal"));
+}
+
+TEST(OpenErrors, InvalidOptionsAndPath) {
+  SqliteStoreOptions options;
+  options.busy_timeout_ms = -1;
+  EXPECT_FALSE(options.Validate().has_value());
+  auto store = SqliteExperienceStore::Open(":memory:", options);
+  ASSERT_FALSE(store.has_value());
+  EXPECT_EQ(store.error().code, ErrorCode::kInvalidArgument);
+  auto empty = SqliteExperienceStore::Open("");
+  ASSERT_FALSE(empty.has_value());
+  EXPECT_EQ(empty.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_TRUE(SqliteStoreOptions{}.Validate().has_value());
+}
+
+TEST(OpenErrors, InMemoryStoreWorks) {
+  auto store = OpenOrDie(":memory:");
+  ASSERT_NE(store, nullptr);
+  ASSERT_OK(
+      store->RecordExecution(ExecutionRecord(Obs("raise(arms)", Outcome::kSuccess))));
+  auto model = store->RebuildModel();
+  ASSERT_OK(model);
+  EXPECT_EQ(model->size(), 1u);
+}
+
+// Another program holds the write lock: writes wait busy_timeout_ms, then fail
+// with "locked" and change nothing; once the lock is gone they succeed.
+TEST(OpenErrors, WriteWhileAnotherConnectionHoldsTheLock) {
+  TempDir dir;
+  const std::string path = dir.File("locked.db");
+  ASSERT_NE(OpenOrDie(path), nullptr);  // creates the schema
+
+  RawDb holder(path);
+  ASSERT_EQ(holder.Exec("BEGIN EXCLUSIVE"), SQLITE_OK) << holder.last_error();
+  ASSERT_EQ(holder.Exec("INSERT INTO contexts (key) VALUES ('holder=1')"), SQLITE_OK);
+
+  SqliteStoreOptions options;
+  options.busy_timeout_ms = 50;
+  auto store = SqliteExperienceStore::Open(path, options);
+  ASSERT_OK(store);  // WAL readers are not blocked by a writer
+  auto written = (*store)->RecordExecution(
+      ExecutionRecord(Obs("raise(arms)", Outcome::kSuccess, 1.0)));
+  ASSERT_FALSE(written.has_value());
+  EXPECT_EQ(written.error().code, ErrorCode::kDatabase);
+  EXPECT_THAT(written.error().message,
+              HasSubstr("database '" + path + "' is locked (busy for 50 ms)"));
+
+  ASSERT_EQ(holder.Exec("ROLLBACK"), SQLITE_OK);
+  ASSERT_OK((*store)->RecordExecution(
+      ExecutionRecord(Obs("raise(arms)", Outcome::kSuccess, 1.0))));
+  EXPECT_EQ(testing_support::CountRows(path, "executions"), 1);
+  EXPECT_EQ(testing_support::CountRows(path, "contexts"), 1);  // only the store's
+}
+
+// A connection in exclusive locking mode keeps even readers out: opening fails.
+TEST(OpenErrors, OpenWhileAnotherConnectionHoldsAnExclusiveLock) {
+  TempDir dir;
+  const std::string path = dir.File("exclusive.db");
+  RawDb holder(path);
+  // A plain (rollback-journal) database: its exclusive lock blocks readers too.
+  ASSERT_EQ(holder.Exec("CREATE TABLE placeholder (x); DROP TABLE placeholder; "
+                        "BEGIN EXCLUSIVE"),
+            SQLITE_OK)
+      << holder.last_error();
+
+  SqliteStoreOptions options;
+  options.busy_timeout_ms = 50;
+  auto store = SqliteExperienceStore::Open(path, options);
+  ASSERT_FALSE(store.has_value());
+  EXPECT_EQ(store.error().code, ErrorCode::kDatabase);
+  EXPECT_THAT(store.error().message,
+              HasSubstr("database '" + path + "' is locked (busy for 50 ms)"));
+  ASSERT_EQ(holder.Exec("COMMIT"), SQLITE_OK);
+  EXPECT_NE(OpenOrDie(path), nullptr);
+}
+
+}  // namespace
+}  // namespace selfassess
