@@ -1,0 +1,71 @@
+// Chat scripts (DESIGN.md section 6): the human's lines of a conversation with clock
+// directives for the virtual clock, and the player that turns a script into the
+// transcript ("Human: ..." followed by "Robot: ...").
+//
+// Format, one item a line (leading and trailing spaces ignored):
+//   Human: TEXT       an utterance (TEXT must not be empty)
+//   # ...             a comment;   blank lines are ignored
+//   @after STEP       let the running goal go on until STEP (a term: look(left)) finished
+//   @wait SECONDS     advance the clock (a finite number >= 0)
+//   @wait done        let the running goal finish
+#ifndef SELFASSESS_DIALOGUE_CHAT_SCRIPT_H_
+#define SELFASSESS_DIALOGUE_CHAT_SCRIPT_H_
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dialogue/responder.h"
+#include "goalmgr/clock.h"
+#include "goalmgr/goal_manager.h"
+#include "model/error.h"
+#include "model/term.h"
+
+namespace selfassess {
+
+struct ChatLine {
+  enum class Kind { kHuman, kAfter, kWait, kWaitDone };
+  Kind kind = Kind::kHuman;
+  std::string text;     // kHuman: the utterance
+  Term step;            // kAfter: the step to wait for
+  double seconds = 0;   // kWait
+  int line = 0;         // 1-based line in the source
+};
+
+struct ChatScript {
+  std::string source_name;  // for messages: "demo.script"
+  std::vector<ChatLine> lines;
+};
+
+// Parses a chat script. Errors (kParse) read "SOURCE:LINE: what", e.g.
+// "demo.script:4: unknown directive '@sleep'",
+// "demo.script:7: @wait expects seconds or 'done', got 'soon'",
+// "demo.script:9: @after expects a step such as look(left): column 5: ...".
+[[nodiscard]] Result<ChatScript> ParseChatScript(std::string_view text,
+                                                 std::string_view source_name);
+// Reads and parses a file; the path names it in messages. Unreadable file: kIo.
+[[nodiscard]] Result<ChatScript> LoadChatScript(const std::string& path);
+
+class ScriptPlayer {
+ public:
+  // `conversation` and `manager` (the one the conversation talks to) must outlive the
+  // player. `clock` is the manager's clock when it is virtual, so that @wait advances
+  // it; null otherwise (then @wait only runs events for that long).
+  ScriptPlayer(Conversation& conversation, GoalManager& manager, VirtualClock* clock);
+
+  // Plays the script and returns the transcript: for each Human line "Human: TEXT" then
+  // "Robot: ANSWER". Directives drive the goal manager: @after -> RunUntilFinished(step),
+  // @wait SECONDS -> RunFor(seconds, clock), @wait done -> RunUntilIdle(). Between lines
+  // nothing else runs. Errors: a failing @after, as "SOURCE:LINE: @after look(left):
+  // message" with the manager's code (e.g. kFailedPrecondition when no goal runs).
+  [[nodiscard]] Result<std::vector<std::string>> Play(const ChatScript& script);
+
+ private:
+  Conversation& conversation_;
+  GoalManager& manager_;
+  VirtualClock* clock_;
+};
+
+}  // namespace selfassess
+
+#endif  // SELFASSESS_DIALOGUE_CHAT_SCRIPT_H_

@@ -1,0 +1,241 @@
+#include "dialogue/responder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "dialogue/description.h"
+#include "dialogue/say.h"
+#include "dialogue/words.h"
+
+namespace selfassess {
+namespace {
+
+constexpr std::string_view kNothingRunning = "I am not doing anything right now.";
+constexpr std::string_view kNotUnderstood = "Sorry, I did not understand that.";
+
+std::string DoNotKnow(const Request& request) {
+  return fmt::format("I do not know how to {}.", request.phrase);
+}
+
+}  // namespace
+
+std::string FormatNumber(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  if (value == 0.0) return "0";
+  // 5 significant digits: as many decimals as the magnitude leaves, in fixed notation.
+  const int exponent = static_cast<int>(std::floor(std::log10(std::fabs(value))));
+  const int decimals = std::clamp(4 - exponent, 0, 340);
+  std::string text = fmt::format("{:.{}f}", value, decimals);
+  if (text.find('.') != std::string::npos) {
+    while (text.back() == '0') text.pop_back();
+    if (text.back() == '.') text.pop_back();
+  }
+  if (text == "-0") text = "0";
+  return text;
+}
+
+Conversation::Conversation(GoalManager& manager, std::string speaker)
+    : manager_(manager), speaker_(std::move(speaker)), parser_(manager.library()) {}
+
+std::string Conversation::Respond(std::string_view utterance) {
+  try {
+    last_request_ = parser_.Parse(utterance);
+    return Answer(last_request_);
+  } catch (const std::exception& error) {
+    // No part of selfassess is expected to throw; say so rather than crash.
+    return fmt::format("Sorry, something went wrong: {}.", error.what());
+  } catch (...) {
+    return "Sorry, something went wrong.";
+  }
+}
+
+std::string Conversation::Answer(const Request& request) {
+  switch (request.kind) {
+    case Request::Kind::kGreet: return Greet(request);
+    case Request::Kind::kKnowHow: return KnowHow(request);
+    case Request::Kind::kDescribe: return Describe(request);
+    case Request::Kind::kProbability: return Probability(request);
+    case Request::Kind::kDo: return Do(request);
+    case Request::Kind::kSuspend: return Suspend();
+    case Request::Kind::kResume: return Resume();
+    case Request::Kind::kCancel: return Cancel();
+    case Request::Kind::kStepOf: return StepOf(request);
+    case Request::Kind::kUnknown: break;
+  }
+  return std::string(kNotUnderstood);
+}
+
+std::string Conversation::Greet(const Request& request) const {
+  const std::string& robot = manager_.library().robot_name();
+  if (request.name.empty() || robot.empty() || EqualsIgnoreCase(request.name, robot)) {
+    return speaker_.empty() ? "Hello." : fmt::format("Hello {}.", speaker_);
+  }
+  return fmt::format("I am {}, not {}.", robot, request.name);
+}
+
+std::string Conversation::KnowHow(const Request& request) const {
+  if (manager_.library().Find(request.action)) return "Yes.";
+  return fmt::format("No, I do not know how to {}.", request.phrase);
+}
+
+std::string Conversation::Describe(const Request& request) const {
+  auto description = DescribeHow(manager_.library(), request.action);
+  if (!description) return DoNotKnow(request);
+  return *description;
+}
+
+std::string Conversation::Probability(const Request& request) const {
+  const ActionLibrary& library = manager_.library();
+  if (!library.Find(request.action)) return DoNotKnow(request);
+  auto estimate = manager_.Assess(request.action);
+  if (!estimate) {
+    if (estimate.error().code == ErrorCode::kNotFound) return DoNotKnow(request);
+    return fmt::format("I cannot assess that: {}.", estimate.error().message);
+  }
+  return fmt::format("The probability that I {} is {}.", SayAction(library, request.action),
+                     FormatNumber(estimate->mean));
+}
+
+std::string Conversation::Do(const Request& request) {
+  auto id = manager_.Submit(request.action);
+  if (id) return "Okay.";
+  if (id.error().code == ErrorCode::kNotFound) return DoNotKnow(request);
+  return fmt::format("I cannot do that: {}.", id.error().message);
+}
+
+std::optional<Goal> Conversation::GoalToControl() const {
+  if (auto current = manager_.CurrentGoal()) {
+    if (auto goal = manager_.GetGoal(*current)) return goal;
+  }
+  std::vector<Goal> active = manager_.ActiveGoals();
+  for (auto it = active.rbegin(); it != active.rend(); ++it) {
+    if (it->status == GoalStatus::kPending) return *it;
+  }
+  return std::nullopt;
+}
+
+std::string Conversation::Suspend() {
+  std::optional<Goal> goal = GoalToControl();
+  if (!goal) return std::string(kNothingRunning);
+  if (goal->status == GoalStatus::kSuspended && goal->suspended_by_request) {
+    return fmt::format("I have already paused {}.", SayAction(manager_.library(), goal->action));
+  }
+  if (auto done = manager_.Suspend(goal->id); !done) {
+    return fmt::format("I cannot pause: {}.", done.error().message);
+  }
+  return "Okay.";
+}
+
+std::string Conversation::Resume() {
+  // The most recently started goal that is suspended; goals paused by request first
+  // (a preempted goal resumes by itself when the higher one is done).
+  std::optional<Goal> chosen;
+  for (const Goal& goal : manager_.ActiveGoals()) {
+    if (goal.status != GoalStatus::kSuspended) continue;
+    auto key = [](const Goal& g) {
+      return std::make_pair(g.suspended_by_request, g.started_s.value_or(g.submitted_s));
+    };
+    if (!chosen || key(goal) >= key(*chosen)) chosen = goal;
+  }
+  if (!chosen) return "There is nothing to resume.";
+  if (auto done = manager_.Resume(chosen->id); !done) {
+    return fmt::format("I cannot resume: {}.", done.error().message);
+  }
+  return "Okay.";
+}
+
+std::string Conversation::Cancel() {
+  std::optional<Goal> goal = GoalToControl();
+  if (!goal) return std::string(kNothingRunning);
+  if (auto done = manager_.Cancel(goal->id); !done) {
+    return fmt::format("I cannot stop: {}.", done.error().message);
+  }
+  return "Okay.";
+}
+
+std::string Conversation::StepClause(GoalId id, const StepInfo& step) const {
+  const ActionLibrary& library = manager_.library();
+  if (step.script != nullptr) return "I " + FillSay(step.script->say, step.arguments);
+  if (step.action.is_string()) {
+    // A control step: find it in its parent's script to put it in words.
+    auto tree = manager_.TreeOf(id);
+    if (tree && step.node >= 0 && static_cast<std::size_t>(step.node) < tree->size()) {
+      const ExecutionNode& node = tree->node(step.node);
+      if (node.parent != kNoNode) {
+        const ExecutionNode& parent = tree->node(node.parent);
+        std::vector<NodeId> siblings = tree->StepChildren(parent.id);
+        auto it = std::find(siblings.begin(), siblings.end(), node.id);
+        const auto index = static_cast<std::size_t>(it - siblings.begin());
+        if (parent.script != nullptr && it != siblings.end() &&
+            index < parent.script->steps.size()) {
+          return DescribeStep(library, parent.script->steps[index], parent.arguments);
+        }
+      }
+    }
+    return "I " + step.action.name();
+  }
+  return "I " + TermWords(step.action);
+}
+
+std::string Conversation::StepOf(const Request& request) const {
+  if (request.about_current_goal()) return StepOfCurrentGoal(request.location);
+  std::optional<GoalId> id = manager_.FindGoal(request.action);
+  if (!id) return fmt::format("I have not been asked to {}.", request.phrase);
+  auto step = manager_.StepOf(request.location, *id);
+  if (!step) return fmt::format("I cannot tell: {}.", step.error().message);
+  const std::string location(ToString(request.location));
+  if (step->has_value()) {
+    return fmt::format("The {} step of {} is that {}.", location, request.phrase,
+                       StepClause(*id, **step));
+  }
+  std::optional<Goal> goal = manager_.GetGoal(*id);
+  const bool ended = goal && IsTerminal(goal->status);
+  const std::string subject = Capitalize(request.phrase);
+  switch (request.location) {
+    case StepLocation::kCurrent:
+      return ended ? fmt::format("{} has ended, so it has no current step.", subject)
+                   : fmt::format("{} has no current step.", subject);
+    case StepLocation::kPrevious:
+      return ended ? fmt::format("{} has no previous step.", subject)
+                   : fmt::format("{} has no previous step yet.", subject);
+    case StepLocation::kNext:
+      return ended ? fmt::format("{} has ended, so it has no next step.", subject)
+                   : fmt::format("{} has no next step.", subject);
+  }
+  return std::string(kNotUnderstood);
+}
+
+std::string Conversation::StepOfCurrentGoal(StepLocation location) const {
+  const ActionLibrary& library = manager_.library();
+  std::optional<Goal> goal = GoalToControl();
+  if (!goal) return std::string(kNothingRunning);
+  const std::string doing = SayAction(library, goal->action);
+  if (goal->status == GoalStatus::kPending) {
+    if (location == StepLocation::kCurrent) return fmt::format("I am about to {}.", doing);
+  }
+  auto step = manager_.StepOf(location, goal->id);
+  if (!step) return fmt::format("I cannot tell: {}.", step.error().message);
+  if (location == StepLocation::kCurrent) {
+    const std::string state = goal->status == GoalStatus::kSuspended ? "have paused" : "am doing";
+    if (!step->has_value()) return fmt::format("I {} {}.", state, doing);
+    return fmt::format("I {} {}: the current step is that {}.", state, doing,
+                       StepClause(goal->id, **step));
+  }
+  Request about;
+  about.kind = Request::Kind::kStepOf;
+  about.location = location;
+  about.action = goal->action;
+  about.phrase = doing;
+  if (step->has_value()) {
+    return fmt::format("The {} step of {} is that {}.", ToString(location), doing,
+                       StepClause(goal->id, **step));
+  }
+  return StepOf(about);
+}
+
+}  // namespace selfassess

@@ -1,0 +1,73 @@
+// Answers in English (DESIGN.md section 6): a Conversation parses each utterance into a
+// Request, asks the goal manager (and through it the estimators), and words the answer
+// from the library's say templates: "The probability that I dance is 0.9."
+#ifndef SELFASSESS_DIALOGUE_RESPONDER_H_
+#define SELFASSESS_DIALOGUE_RESPONDER_H_
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "dialogue/parser.h"
+#include "dialogue/request.h"
+#include "goalmgr/goal_manager.h"
+
+namespace selfassess {
+
+// A number as the robot says it: up to 5 significant digits, trailing zeros dropped,
+// never in exponent form (0.9, 0.91667, 0.5, 1, 0.000012346, 123457). "nan", "inf" and
+// "-inf" for non-finite values.
+std::string FormatNumber(double value);
+
+// One conversation between the robot and a speaker. Not thread-safe (one speaker at a
+// time); the goal manager it talks to is, so a worker may run meanwhile.
+class Conversation {
+ public:
+  // `manager` (and its library) must outlive the conversation. `speaker` is the name
+  // the robot greets ("Hello Tyler.").
+  explicit Conversation(GoalManager& manager, std::string speaker = "Tyler");
+
+  // Answers one utterance (the sentences are listed in the .cc, per request kind):
+  //   greet        "Hello Tyler." (the robot's name or none); "I am Dempster, not Bob."
+  //   knowHow      "Yes." / "No, I do not know how to fly."
+  //   describe     "To dance, I raise my arms, ..., and I lower my arms."
+  //   probability  "The probability that I dance is 0.9." (GoalManager::Assess)
+  //   do           "Okay." (GoalManager::Submit) / "I do not know how to fly."
+  //   suspend, resume, cancel   "Okay." / "I am not doing anything right now." /
+  //                "There is nothing to resume."
+  //   stepOf       "The current step of dance is that I look right." /
+  //                "I have not been asked to dance." / "Dance has no previous step yet."
+  //   unknown      "Sorry, I did not understand that."
+  // Never throws and never crashes, whatever the input.
+  std::string Respond(std::string_view utterance);
+
+  // The request the last utterance was parsed into (kUnknown before the first).
+  const Request& last_request() const { return last_request_; }
+  const std::string& speaker() const { return speaker_; }
+
+ private:
+  std::string Answer(const Request& request);
+  std::string Greet(const Request& request) const;
+  std::string KnowHow(const Request& request) const;
+  std::string Describe(const Request& request) const;
+  std::string Probability(const Request& request) const;
+  std::string Do(const Request& request);
+  std::string Suspend();
+  std::string Resume();
+  std::string Cancel();
+  std::string StepOf(const Request& request) const;
+  std::string StepOfCurrentGoal(StepLocation location) const;
+  // "I look right" (or a control step in words) for a step of goal `id`.
+  std::string StepClause(GoalId id, const StepInfo& step) const;
+  // The goal a suspend or cancel is about: the current goal, else the newest pending one.
+  std::optional<Goal> GoalToControl() const;
+
+  GoalManager& manager_;
+  std::string speaker_;
+  UtteranceParser parser_;
+  Request last_request_;
+};
+
+}  // namespace selfassess
+
+#endif  // SELFASSESS_DIALOGUE_RESPONDER_H_

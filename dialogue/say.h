@@ -1,0 +1,38 @@
+// Sentences from say templates (DESIGN.md section 6): an action's `say` template with
+// its arguments filled in ("raise my ?part" + {part: arms} -> "raise my arms"), and the
+// English list joins the answers use ("I A, I B, and I C").
+#ifndef SELFASSESS_DIALOGUE_SAY_H_
+#define SELFASSESS_DIALOGUE_SAY_H_
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/action_library.h"
+#include "model/term.h"
+
+namespace selfassess {
+
+// The words of a term: a constant's name with '_' read as a space (jump_rope -> "jump
+// rope"), a number as printed, a string's value, a variable's name without '?', and a
+// compound as its functor's words followed by its arguments' words ("wave(hand)" ->
+// "wave hand").
+std::string TermWords(const Term& term);
+
+// Fills a say template: every ?var (a '?' followed by letters, digits, '_' or '-')
+// becomes TermWords of its value under `bindings`; ?actor reads "myself". An unbound
+// variable reads as its name ("raise my part").
+std::string FillSay(std::string_view say_template, const Bindings& bindings);
+
+// The words for an action: its script's say template filled with the bindings of
+// ActionLibrary::Find; TermWords(action) when the library has no script for it.
+std::string SayAction(const ActionLibrary& library, const Term& action);
+
+// English list of clauses: "a"; "a and b"; "a, b, and c". Empty for none.
+std::string JoinClauses(const std::vector<std::string>& clauses);
+// Alternatives: "a"; "either a or b"; "either a, b, or c".
+std::string JoinAlternatives(const std::vector<std::string>& clauses);
+
+}  // namespace selfassess
+
+#endif  // SELFASSESS_DIALOGUE_SAY_H_

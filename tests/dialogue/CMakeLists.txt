@@ -1,0 +1,10 @@
+# dialogue/: parser forms, answers, chat scripts, the paper's demonstration end to end.
+selfassess_test(dialogue_test
+  SOURCES
+    chat_script_test.cc
+    demo_test.cc
+    parser_test.cc
+    responder_test.cc
+    say_test.cc
+  LIBS selfassess::dialogue
+)
