@@ -62,6 +62,7 @@ NodeId ExecutionTree::Add(ExecutionNode node, NodeId parent) {
   node.id = static_cast<NodeId>(nodes_.size());
   node.parent = parent;
   node.depth = parent == kNoNode ? 0 : nodes_[parent].depth + 1;
+  node.ordinal = parent == kNoNode ? 0 : static_cast<int>(nodes_[parent].children.size());
   nodes_.push_back(std::move(node));
   if (parent != kNoNode) nodes_[parent].children.push_back(nodes_.back().id);
   return nodes_.back().id;

@@ -83,6 +83,7 @@ struct ExecutionNode {
   std::optional<double> end_s;
   std::optional<SuccessEstimate> prediction;  // made just before it ran
   int depth = 0;                       // 0 for the goal's root action
+  int ordinal = 0;                     // position among its parent's children
   bool ran = false;                    // it passed its checks and began running
 
   std::optional<double> duration_s() const {

@@ -329,9 +329,11 @@ std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::stri
   ExecutionNode check;
   check.kind = ExecutionNode::Kind::kCondition;
   check.label = label;
-  check.conditions = conditions;
-  check.action = Term::Compound(label, {});
   check.arguments = tree_.node(parent).arguments;
+  for (const Term& condition : conditions) {
+    check.conditions.push_back(Substitute(condition, check.arguments));
+  }
+  check.action = Term::Compound(label, {});
   check.context = tree_.node(parent).context;
   check.start_s = env_.clock->NowS();
   check.end_s = check.start_s;

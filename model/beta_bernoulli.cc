@@ -35,7 +35,10 @@ Result<BetaBernoulli> BetaBernoulli::FromMeanStrength(double mean, double streng
     return MakeError(ErrorCode::kInvalidArgument,
                      fmt::format("prior strength {} must be positive and finite", strength));
   }
-  return BetaBernoulli(mean * strength, (1.0 - mean) * strength);
+  // beta as strength - alpha: exact for the usual decimal priors (0.9 x 5 = 4.5, 0.5).
+  const double alpha = mean * strength;
+  const double beta = strength - alpha;
+  return BetaBernoulli(alpha, beta > 0.0 ? beta : (1.0 - mean) * strength);
 }
 
 BetaBernoulli BetaBernoulli::MomentMatched(double mean, double variance, double min_strength,

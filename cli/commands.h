@@ -1,0 +1,65 @@
+// The subcommands of the `selfassess` program. Each takes its parsed flags and returns
+// an error for the caller to print as one line (exit 2 for bad input, 1 otherwise).
+#ifndef SELFASSESS_CLI_COMMANDS_H_
+#define SELFASSESS_CLI_COMMANDS_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/error.h"
+
+namespace selfassess::cli {
+
+// Flags every command accepts.
+struct GlobalFlags {
+  std::string database;  // --db
+  std::string library;   // --library
+};
+
+struct QueryFlags {
+  std::string term;
+  std::vector<std::string> context;
+  double level = 0.9;
+  std::optional<double> threshold;
+  bool json = false;
+};
+[[nodiscard]] Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags);
+
+struct RecordFlags {
+  std::string term;
+  std::string outcome;
+  std::optional<std::string> duration;  // parsed here, so "nan" or "1x" get a clear error
+  std::vector<std::string> context;
+};
+[[nodiscard]] Result<void> RunRecord(const GlobalFlags& global, const RecordFlags& flags);
+
+[[nodiscard]] Result<void> RunActions(const GlobalFlags& global);
+[[nodiscard]] Result<void> RunDescribe(const GlobalFlags& global, const std::string& term);
+
+struct ReportFlags {
+  std::optional<int64_t> mission;  // default: the latest
+  std::string format = "md";
+  std::string out;  // a directory; empty: print to stdout
+};
+[[nodiscard]] Result<void> RunReport(const GlobalFlags& global, const ReportFlags& flags);
+
+struct ChatFlags {
+  std::string speaker = "Tyler";
+  std::string script;               // empty: interactive, real time
+  uint64_t seed = 1;
+  std::vector<std::string> context;
+  std::string report_dir;           // empty: <db dir>/reports
+};
+[[nodiscard]] Result<void> RunChat(const GlobalFlags& global, const ChatFlags& flags);
+
+struct DemoFlags {
+  std::string out = "selfassess-demo";  // the demo's database and report go here
+  uint64_t seed = 1;
+};
+[[nodiscard]] Result<void> RunDemo(const GlobalFlags& global, const DemoFlags& flags);
+
+}  // namespace selfassess::cli
+
+#endif  // SELFASSESS_CLI_COMMANDS_H_

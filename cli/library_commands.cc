@@ -1,0 +1,215 @@
+// query, record, actions, describe and report: the commands that read the library and
+// the experience store without running the robot.
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "cli/estimate_output.h"
+#include "cli/paths.h"
+#include "data/sqlite_experience_store.h"
+#include "dialogue/description.h"
+#include "estimators/success_estimator.h"
+#include "model/action_library.h"
+#include "notebooks-free-reports/mission_report.h"
+
+namespace selfassess::cli {
+namespace {
+
+Result<ActionLibrary> LoadLibrary(const GlobalFlags& global) {
+  return ActionLibrary::LoadFile(ResolveLibraryPath(global.library));
+}
+
+Result<std::unique_ptr<SqliteExperienceStore>> OpenStore(const GlobalFlags& global) {
+  auto path = ResolveDatabasePath(global.database);
+  if (!path) return std::unexpected(path.error());
+  return SqliteExperienceStore::Open(*path);
+}
+
+// A term the library knows: a parse error or an unknown action is bad input.
+Result<Term> ParseKnownAction(const ActionLibrary& library, const std::string& text) {
+  auto term = Term::Parse(text);
+  if (!term) return std::unexpected(term.error().WithContext(fmt::format("term '{}'", text)));
+  if (!library.Find(*term)) {
+    return MakeError(ErrorCode::kNotFound,
+                     library.HasActionNamed(term->name())
+                         ? fmt::format("unknown action '{}': no script of the library takes "
+                                       "these arguments",
+                                       text)
+                         : fmt::format("unknown action '{}': the library has no action '{}' "
+                                       "(see selfassess actions)",
+                                       text, term->name()));
+  }
+  return term;
+}
+
+Result<double> ParseDuration(const std::string& text) {
+  double value = 0.0;
+  auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--duration '{}' is not a number of seconds", text));
+  }
+  if (!std::isfinite(value) || value < 0.0) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--duration {}: a duration must be finite and not negative",
+                                 text));
+  }
+  return value;
+}
+
+std::string ArgsText(const ActionScript& script) {
+  std::vector<std::string> args;
+  for (const ArgumentSpec& arg : script.args) {
+    args.push_back(arg.type.empty() ? "?" + arg.variable : "?" + arg.variable + ":" + arg.type);
+  }
+  if (args.empty()) return script.name;
+  return fmt::format("{}({})", script.name, fmt::join(args, ", "));
+}
+
+}  // namespace
+
+Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags) {
+  if (auto valid = ValidateLevel(flags.level, fmt::format("--level {}", flags.level)); !valid) {
+    return valid;
+  }
+  if (flags.threshold) {
+    auto valid = ValidateProbability(*flags.threshold, fmt::format("--threshold {}",
+                                                                   *flags.threshold));
+    if (!valid) return valid;
+  }
+  auto context = Context::Parse(flags.context);
+  if (!context) return std::unexpected(context.error().WithContext("--context"));
+  auto library = LoadLibrary(global);
+  if (!library) return std::unexpected(library.error());
+  auto term = ParseKnownAction(*library, flags.term);
+  if (!term) return std::unexpected(term.error());
+  auto store = OpenStore(global);
+  if (!store) return std::unexpected(store.error());
+  auto model = (*store)->RebuildModel();
+  if (!model) return std::unexpected(model.error());
+  EstimatorOptions options;
+  options.level = flags.level;
+  options.threshold = flags.threshold;
+  SuccessEstimator estimator(*library, *model, options);
+  auto estimate = estimator.Estimate(*term, *context);
+  if (!estimate) return std::unexpected(estimate.error());
+  if (flags.json) {
+    fmt::print("{}\n", EstimateJson(*estimate));
+  } else {
+    fmt::print("{}", EstimateText(*estimate));
+  }
+  return Ok();
+}
+
+Result<void> RunRecord(const GlobalFlags& global, const RecordFlags& flags) {
+  auto outcome = ParseOutcome(flags.outcome);
+  if (!outcome) return std::unexpected(outcome.error().WithContext("--outcome"));
+  std::optional<double> duration_s;
+  if (flags.duration) {
+    auto parsed = ParseDuration(*flags.duration);
+    if (!parsed) return std::unexpected(parsed.error());
+    duration_s = *parsed;
+  }
+  auto context = Context::Parse(flags.context);
+  if (!context) return std::unexpected(context.error().WithContext("--context"));
+  auto library = LoadLibrary(global);
+  if (!library) return std::unexpected(library.error());
+  auto term = ParseKnownAction(*library, flags.term);
+  if (!term) return std::unexpected(term.error());
+  auto signature = Signature::FromTerm(*term);
+  if (!signature) return std::unexpected(signature.error());
+  auto store = OpenStore(global);
+  if (!store) return std::unexpected(store.error());
+  ExecutionRecord record(Observation{*signature, *context, *outcome, duration_s});
+  auto id = (*store)->RecordExecution(record);
+  if (!id) return std::unexpected(id.error());
+  fmt::print("recorded execution {}: {} {}{}{}\n", *id, signature->key(), ToString(*outcome),
+             duration_s ? fmt::format(" in {} s", Number(*duration_s)) : "",
+             context->empty() ? "" : fmt::format(" ({})", context->ToString()));
+  return Ok();
+}
+
+Result<void> RunActions(const GlobalFlags& global) {
+  auto library = LoadLibrary(global);
+  if (!library) return std::unexpected(library.error());
+  fmt::print("Actions of {} ({}):\n", library->robot_name(), ResolveLibraryPath(global.library));
+  for (const ActionScript& script : library->scripts()) {
+    std::string kind = script.primitive
+                           ? "primitive"
+                           : fmt::format("{} step{}", script.steps.size(),
+                                         script.steps.size() == 1 ? "" : "s");
+    std::string prior =
+        script.prior ? fmt::format(", prior mean {} strength {}", Number(script.prior->mean),
+                                   Number(script.prior->strength))
+                     : "";
+    fmt::print("  {:<28} \"{}\" ({}{})\n", ArgsText(script), script.say, kind, prior);
+  }
+  return Ok();
+}
+
+Result<void> RunDescribe(const GlobalFlags& global, const std::string& text) {
+  auto library = LoadLibrary(global);
+  if (!library) return std::unexpected(library.error());
+  auto term = ParseKnownAction(*library, text);
+  if (!term) return std::unexpected(term.error());
+  auto match = library->Find(*term);
+  const ActionScript& script = *match->script;
+  fmt::print("{}  ({})\n", ArgsText(script), script.location.ToString());
+  fmt::print("  say        {}\n", script.say);
+  if (!script.pre.empty()) fmt::print("  pre        {}\n", JoinTerms(script.pre));
+  if (!script.operating.empty()) fmt::print("  operating  {}\n", JoinTerms(script.operating));
+  if (script.primitive) {
+    fmt::print("  primitive  runs on the robot's body\n");
+  } else {
+    fmt::print("  steps\n");
+    for (std::size_t i = 0; i < script.steps.size(); ++i) {
+      fmt::print("    {}. {}\n", i + 1, script.steps[i].ToString());
+    }
+  }
+  if (!script.post.empty()) fmt::print("  post       {}\n", JoinTerms(script.post));
+  if (!script.fail_post.empty()) fmt::print("  fail_post  {}\n", JoinTerms(script.fail_post));
+  if (script.prior) {
+    auto beta = BetaBernoulli::FromMeanStrength(script.prior->mean, script.prior->strength);
+    fmt::print("  prior      mean {}, strength {} = {}\n", Number(script.prior->mean),
+               Number(script.prior->strength), beta ? beta->ToString() : "invalid");
+  }
+  if (script.duration_prior) {
+    fmt::print("  duration   log-normal, median {} s, sd of log {}\n",
+               Number(script.duration_prior->median_s), Number(script.duration_prior->spread));
+  }
+  auto words = DescribeHow(*library, *term);
+  if (words) fmt::print("  in words   {}\n", *words);
+  return Ok();
+}
+
+Result<void> RunReport(const GlobalFlags& global, const ReportFlags& flags) {
+  if (flags.format != "md" && flags.format != "json") {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--format '{}': expected md or json", flags.format));
+  }
+  auto store = OpenStore(global);
+  if (!store) return std::unexpected(store.error());
+  int64_t mission_id = 0;
+  if (flags.mission) {
+    mission_id = *flags.mission;
+  } else {
+    auto latest = (*store)->LatestMission();
+    if (!latest) return std::unexpected(latest.error());
+    mission_id = latest->id;
+  }
+  if (!flags.out.empty()) {
+    auto path = WriteMissionReport(**store, mission_id, flags.out, flags.format);
+    if (!path) return std::unexpected(path.error());
+    fmt::print("{}\n", *path);
+    return Ok();
+  }
+  auto report = BuildMissionReport(**store, mission_id);
+  if (!report) return std::unexpected(report.error());
+  fmt::print("{}", flags.format == "md" ? RenderMarkdown(*report) : RenderJson(*report) + "\n");
+  return Ok();
+}
+
+}  // namespace selfassess::cli

@@ -1,0 +1,121 @@
+// selfassess: the command-line program. Thin: parses flags with CLI11 and hands them
+// to the commands in cli/commands.h. Exit status 0 on success, 2 on bad usage or bad
+// input, 1 on other failures; every error is one line on stderr.
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+
+namespace {
+
+int Fail(const selfassess::Error& error) {
+  std::string message = error.message;
+  for (char& c : message) {
+    if (c == '\n') c = ' ';
+  }
+  fmt::print(stderr, "selfassess: {}\n", message);
+  return selfassess::IsInputError(error.code) ? 2 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace selfassess::cli;
+  CLI::App app{
+      "selfassess: a robot's self-assessment before, during and after a mission.\n"
+      "Bayesian success distributions per action and context, from the experience\n"
+      "store (SQLite), with the simulated Nao of the paper's demonstration."};
+  app.require_subcommand(1);
+  app.fallthrough();
+  GlobalFlags global;
+  app.add_option("--db", global.database,
+                 "Experience database (default: $SELFASSESS_DB, else "
+                 "$XDG_DATA_HOME/selfassess/experience.db)");
+  app.add_option("--library", global.library,
+                 "Action library YAML (default: $SELFASSESS_LIBRARY, else nao/library/nao.yaml)");
+
+  DemoFlags demo_flags;
+  CLI::App* demo = app.add_subcommand(
+      "demo", "The paper's demonstration on a fresh database, then the mission report");
+  demo->add_option("--out", demo_flags.out,
+                   "Directory for the demo's fresh database and its report")
+      ->capture_default_str();
+  demo->add_option("--seed", demo_flags.seed, "Seed of the simulated Nao")->capture_default_str();
+
+  ChatFlags chat_flags;
+  CLI::App* chat = app.add_subcommand(
+      "chat", "Talk to the simulated Nao: interactively (real time), or play a script");
+  chat->add_option("--speaker", chat_flags.speaker, "Your name")->capture_default_str();
+  chat->add_option("--script", chat_flags.script,
+                   "A chat script (Human: lines, @after STEP, @wait SECONDS|done): plays it on "
+                   "a virtual clock and prints the transcript");
+  chat->add_option("--seed", chat_flags.seed, "Seed of the simulated Nao")->capture_default_str();
+  chat->add_option("--context", chat_flags.context,
+                   "The situation, e.g. --context floor=carpet --context battery=0.4");
+  chat->add_option("--report-dir", chat_flags.report_dir,
+                   "Where the mission report goes (default: reports/ next to the database)");
+
+  QueryFlags query_flags;
+  CLI::App* query = app.add_subcommand("query", "Success distribution of an action");
+  query->add_option("TERM", query_flags.term, "The action, e.g. dance or 'raise(arms)'")
+      ->required();
+  query->add_option("--context", query_flags.context, "A context feature k=v (repeatable)");
+  query->add_option("--level", query_flags.level, "Credible level of the intervals")
+      ->capture_default_str();
+  query->add_option("--threshold", query_flags.threshold, "Also report P(p > threshold)");
+  query->add_flag("--json", query_flags.json, "Print one JSON object");
+
+  RecordFlags record_flags;
+  CLI::App* record = app.add_subcommand(
+      "record", "Record one execution outcome (for robots outside this program)");
+  record->add_option("TERM", record_flags.term, "The action that ran, e.g. 'grasp(cup)'")
+      ->required();
+  record->add_option("--outcome", record_flags.outcome, "success|failure|timeout|canceled")
+      ->required();
+  record->add_option("--duration", record_flags.duration, "How long it took, in seconds");
+  record->add_option("--context", record_flags.context, "A context feature k=v (repeatable)");
+
+  CLI::App* actions = app.add_subcommand("actions", "List the actions of the library");
+
+  std::string describe_term;
+  CLI::App* describe = app.add_subcommand("describe", "Show one action script in full");
+  describe->add_option("TERM", describe_term, "The action, e.g. dance")->required();
+
+  ReportFlags report_flags;
+  CLI::App* report = app.add_subcommand("report", "A mission report from the experience store");
+  report->add_option("--mission", report_flags.mission, "Mission id (default: the latest)");
+  report->add_option("--format", report_flags.format, "md or json")->capture_default_str();
+  report->add_option("--out", report_flags.out,
+                     "Write mission-N.<format> into this directory instead of printing it");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    if (error.get_exit_code() == 0) return app.exit(error);  // --help
+    std::string message = error.what();
+    fmt::print(stderr, "selfassess: {} (see selfassess --help)\n", message);
+    return 2;
+  }
+
+  selfassess::Result<void> result;
+  if (*demo) {
+    result = RunDemo(global, demo_flags);
+  } else if (*chat) {
+    result = RunChat(global, chat_flags);
+  } else if (*query) {
+    result = RunQuery(global, query_flags);
+  } else if (*record) {
+    result = RunRecord(global, record_flags);
+  } else if (*actions) {
+    result = RunActions(global);
+  } else if (*describe) {
+    result = RunDescribe(global, describe_term);
+  } else if (*report) {
+    result = RunReport(global, report_flags);
+  }
+  if (!result) return Fail(result.error());
+  return 0;
+}

@@ -1,0 +1,57 @@
+#include "cli/paths.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <system_error>
+
+#include <fmt/format.h>
+
+namespace selfassess::cli {
+namespace {
+
+std::string Env(const char* name) {
+  const char* value = std::getenv(name);
+  return value == nullptr ? std::string() : std::string(value);
+}
+
+}  // namespace
+
+Result<std::string> ResolveDatabasePath(const std::string& flag) {
+  if (!flag.empty()) return flag;
+  if (std::string env = Env("SELFASSESS_DB"); !env.empty()) return env;
+  std::filesystem::path base;
+  if (std::string xdg = Env("XDG_DATA_HOME"); !xdg.empty()) {
+    base = xdg;
+  } else if (std::string home = Env("HOME"); !home.empty()) {
+    base = std::filesystem::path(home) / ".local" / "share";
+  } else {
+    return MakeError(ErrorCode::kIo,
+                     "no database location: pass --db PATH or set SELFASSESS_DB, "
+                     "XDG_DATA_HOME or HOME");
+  }
+  std::filesystem::path directory = base / "selfassess";
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) {
+    return MakeError(ErrorCode::kIo, fmt::format("cannot create the database directory '{}': {}",
+                                                 directory.string(), error.message()));
+  }
+  return (directory / "experience.db").string();
+}
+
+std::string ResolveLibraryPath(const std::string& flag) {
+  if (!flag.empty()) return flag;
+  if (std::string env = Env("SELFASSESS_LIBRARY"); !env.empty()) return env;
+  return std::string(SELFASSESS_SOURCE_DIR) + "/nao/library/nao.yaml";
+}
+
+std::string DefaultDemoScriptPath() {
+  return std::string(SELFASSESS_SOURCE_DIR) + "/nao/demo.script";
+}
+
+std::string ReportDirectoryFor(const std::string& database_path) {
+  std::filesystem::path parent = std::filesystem::path(database_path).parent_path();
+  return (parent.empty() ? std::filesystem::path("reports") : parent / "reports").string();
+}
+
+}  // namespace selfassess::cli

@@ -1,0 +1,31 @@
+// Where the command line finds its files: the experience database (--db, else
+// $SELFASSESS_DB, else $XDG_DATA_HOME/selfassess/experience.db, else
+// ~/.local/share/selfassess/experience.db) and the action library (--library, else
+// $SELFASSESS_LIBRARY, else the Nao library of this source tree).
+#ifndef SELFASSESS_CLI_PATHS_H_
+#define SELFASSESS_CLI_PATHS_H_
+
+#include <string>
+
+#include "model/error.h"
+
+namespace selfassess::cli {
+
+// Resolves the database path. For the default locations (no flag, no $SELFASSESS_DB)
+// the directory is created; an explicit path is used as given, so a missing
+// directory is reported by the store. Errors (kIo) when the default directory cannot
+// be created or neither $XDG_DATA_HOME nor $HOME is set.
+[[nodiscard]] Result<std::string> ResolveDatabasePath(const std::string& flag);
+
+// Resolves the action library path (never fails; the loader reports a bad path).
+std::string ResolveLibraryPath(const std::string& flag);
+
+// The demonstration chat script of this source tree (nao/demo.script).
+std::string DefaultDemoScriptPath();
+
+// The directory mission reports go to for a database: "<db dir>/reports".
+std::string ReportDirectoryFor(const std::string& database_path);
+
+}  // namespace selfassess::cli
+
+#endif  // SELFASSESS_CLI_PATHS_H_

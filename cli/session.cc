@@ -1,0 +1,98 @@
+#include "cli/session.h"
+
+#include <set>
+
+#include <fmt/format.h>
+
+#include "cli/snapshots.h"
+#include "estimators/success_estimator.h"
+#include "nao/ground_truth.h"
+#include "notebooks-free-reports/mission_report.h"
+
+namespace selfassess::cli {
+
+Result<std::unique_ptr<Session>> Session::Open(const SessionOptions& options) {
+  if (auto valid = GroundTruth::ValidateContext(options.context); !valid) {
+    return std::unexpected(valid.error().WithContext("--context"));
+  }
+  std::unique_ptr<Session> session(new Session());
+  session->options_ = options;
+  auto library = ActionLibrary::LoadFile(options.library_path);
+  if (!library) return std::unexpected(library.error());
+  session->library_ = std::move(*library);
+  auto beliefs = session->library_.MakeInitialBeliefs();
+  if (!beliefs) return std::unexpected(beliefs.error());
+
+  auto store = SqliteExperienceStore::Open(options.database_path);
+  if (!store) return std::unexpected(store.error());
+  session->store_ = std::move(*store);
+  auto model = session->store_->RebuildModel();
+  if (!model) return std::unexpected(model.error());
+  session->model_ = std::move(*model);
+
+  MissionRecord mission;
+  mission.kind = options.mission_kind;
+  mission.robot = fmt::format("{} (simulated Nao)", session->library_.robot_name());
+  mission.library_path = options.library_path;
+  mission.context = options.context;
+  mission.seed = options.seed;
+  auto mission_id = session->store_->BeginMission(mission);
+  if (!mission_id) return std::unexpected(mission_id.error());
+  session->mission_id_ = *mission_id;
+  SuccessEstimator estimator(session->library_, session->model_);
+  auto before = SnapshotRows(estimator, KnownSignatures(session->library_, session->model_),
+                             session->mission_id_, "before");
+  if (auto saved = session->store_->SaveModelSnapshot(before); !saved) {
+    return std::unexpected(saved.error());
+  }
+
+  if (options.real_time) {
+    session->clock_ = std::make_unique<RealClock>();
+  } else {
+    auto virtual_clock = std::make_unique<VirtualClock>();
+    session->virtual_clock_ = virtual_clock.get();
+    session->clock_ = std::move(virtual_clock);
+  }
+  SimulatedNao::Options robot_options;
+  robot_options.seed = options.seed;
+  session->robot_ =
+      std::make_unique<SimulatedNao>(*session->clock_, robot_options, options.context);
+  session->observer_ = std::make_unique<StoreObserver>(*session->store_, session->mission_id_);
+  session->manager_ =
+      std::make_unique<GoalManager>(session->library_, std::move(*beliefs), session->model_,
+                                    *session->robot_, *session->clock_);
+  session->manager_->AddObserver(session->observer_.get());
+  if (options.real_time) session->manager_->StartWorker();
+  return session;
+}
+
+Session::~Session() {
+  if (manager_) manager_->StopWorker();
+}
+
+Result<std::string> Session::Finish(const std::string& report_dir) {
+  if (finished_) return MakeError(ErrorCode::kFailedPrecondition, "the mission has ended");
+  finished_ = true;
+  for (const Goal& goal : manager_->ActiveGoals()) (void)manager_->Cancel(goal.id);
+  manager_->WaitIdle(10.0);
+  manager_->StopWorker();
+
+  auto executions = store_->ExecutionsOf(mission_id_);
+  if (!executions) return std::unexpected(executions.error());
+  std::set<Signature> executed;
+  for (const ExecutionRecord& record : *executions) executed.insert(record.observation.signature);
+  SuccessEstimator estimator(library_, model_);
+  auto after = SnapshotRows(estimator, {executed.begin(), executed.end()}, mission_id_, "after");
+  if (auto saved = store_->SaveModelSnapshot(after); !saved) return std::unexpected(saved.error());
+  if (auto ended = store_->EndMission(mission_id_); !ended) return std::unexpected(ended.error());
+
+  std::vector<std::string> errors = observer_->errors();
+  if (!errors.empty()) {
+    return MakeError(ErrorCode::kDatabase,
+                     fmt::format("{} event(s) of mission {} could not be recorded; the first: {}",
+                                 errors.size(), mission_id_, errors.front()));
+  }
+  return WriteMissionReport(*store_, mission_id_, report_dir, "md");
+}
+
+}  // namespace selfassess::cli

@@ -1,0 +1,68 @@
+// A robot session of the command line: the library, the experience store, the
+// performance model rebuilt from it, the simulated Nao on a virtual or real clock,
+// the goal manager and the store observer, wired for one mission (demo or chat).
+#ifndef SELFASSESS_CLI_SESSION_H_
+#define SELFASSESS_CLI_SESSION_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "cli/store_observer.h"
+#include "data/sqlite_experience_store.h"
+#include "goalmgr/clock.h"
+#include "goalmgr/goal_manager.h"
+#include "model/action_library.h"
+#include "model/context.h"
+#include "model/performance_model.h"
+#include "nao/sim_nao.h"
+
+namespace selfassess::cli {
+
+struct SessionOptions {
+  std::string database_path;
+  std::string library_path;
+  std::string mission_kind = "chat";  // demo | chat | simulate
+  bool real_time = false;             // real clock and a worker thread (interactive chat)
+  uint64_t seed = 1;                  // the simulated Nao's seed
+  Context context;                    // the situation of the mission
+};
+
+class Session {
+ public:
+  // Loads the library, opens the store, rebuilds the model, begins the mission (with
+  // its "before" model snapshot) and builds the robot and the goal manager.
+  [[nodiscard]] static Result<std::unique_ptr<Session>> Open(const SessionOptions& options);
+  ~Session();
+
+  GoalManager& manager() { return *manager_; }
+  // The virtual clock, or nullptr in real time.
+  VirtualClock* virtual_clock() { return virtual_clock_; }
+  const ActionLibrary& library() const { return library_; }
+  SqliteExperienceStore& store() { return *store_; }
+  int64_t mission_id() const { return mission_id_; }
+
+  // Cancels goals still running, saves the "after" snapshot, ends the mission and
+  // writes its Markdown report into `report_dir`; returns the report's path. Errors
+  // (kDatabase) when any event of the mission could not be recorded.
+  [[nodiscard]] Result<std::string> Finish(const std::string& report_dir);
+
+ private:
+  Session() = default;
+
+  SessionOptions options_;
+  ActionLibrary library_;
+  std::unique_ptr<SqliteExperienceStore> store_;
+  PerformanceModel model_;
+  int64_t mission_id_ = 0;
+  std::unique_ptr<Clock> clock_;
+  VirtualClock* virtual_clock_ = nullptr;
+  std::unique_ptr<SimulatedNao> robot_;
+  std::unique_ptr<StoreObserver> observer_;
+  std::unique_ptr<GoalManager> manager_;  // last: destroyed first
+  bool finished_ = false;
+};
+
+}  // namespace selfassess::cli
+
+#endif  // SELFASSESS_CLI_SESSION_H_

@@ -1,0 +1,168 @@
+#include "cli/store_observer.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace selfassess::cli {
+namespace {
+
+GoalRecord ToRecord(const Goal& goal, int64_t mission_id) {
+  GoalRecord record;
+  record.mission_id = mission_id;
+  record.goal = goal.target.ToString();
+  record.priority = goal.priority;
+  record.status = std::string(ToString(goal.status));
+  record.submitted_s = goal.submitted_s;
+  record.started_s = goal.started_s;
+  record.ended_s = goal.ended_s;
+  record.justification = goal.justification;
+  return record;
+}
+
+std::optional<Outcome> OutcomeOf(const ExecutionNode& node) {
+  if (node.kind != ExecutionNode::Kind::kAction || !node.ran) return std::nullopt;
+  switch (node.status) {
+    case ActionStatus::kSucceeded: return Outcome::kSuccess;
+    case ActionStatus::kFailed: return Outcome::kFailure;
+    case ActionStatus::kCanceled: return Outcome::kCanceled;
+    default: return std::nullopt;
+  }
+}
+
+}  // namespace
+
+std::string ArgumentsJson(const ExecutionNode& node) {
+  nlohmann::ordered_json arguments = nlohmann::ordered_json::object();
+  if (node.script != nullptr) {
+    for (const ArgumentSpec& arg : node.script->args) {
+      auto it = node.arguments.find(arg.variable);
+      if (it != node.arguments.end()) arguments[arg.variable] = it->second.ToString();
+    }
+  }
+  return arguments.dump();
+}
+
+std::string ModelStateJson(const SuccessEstimate& estimate) {
+  nlohmann::ordered_json state;
+  state["source"] = std::string(ToString(estimate.source));
+  state["prior"] = estimate.prior;
+  state["n"] = estimate.n;
+  state["alpha"] = estimate.alpha;
+  state["beta"] = estimate.beta;
+  state["exact"] = estimate.exact;
+  if (!estimate.note.empty()) state["note"] = estimate.note;
+  return state.dump();
+}
+
+void StoreObserver::Note(const Error& error, std::string_view what) {
+  errors_.push_back(fmt::format("{}: {}", what, error.message));
+}
+
+int64_t StoreObserver::GoalRecordId(const Goal& goal) {
+  auto it = goal_ids_.find(goal.id);
+  return it == goal_ids_.end() ? 0 : it->second;
+}
+
+void StoreObserver::OnGoal(const Goal& goal) {
+  std::lock_guard lock(mutex_);
+  GoalRecord record = ToRecord(goal, mission_id_);
+  auto it = goal_ids_.find(goal.id);
+  if (it == goal_ids_.end()) {
+    auto id = store_.InsertGoal(record);
+    if (!id) return Note(id.error(), fmt::format("recording goal {}", record.goal));
+    goal_ids_[goal.id] = *id;
+    return;
+  }
+  record.id = it->second;
+  if (auto updated = store_.UpdateGoal(record); !updated) {
+    Note(updated.error(), fmt::format("updating goal {}", record.goal));
+  }
+}
+
+void StoreObserver::OnNode(const Goal& goal, const ExecutionNode& node) {
+  std::lock_guard lock(mutex_);
+  int64_t goal_id = GoalRecordId(goal);
+  if (goal_id == 0) return;  // the goal itself could not be recorded (already noted)
+  NodeRecord record;
+  record.goal_id = goal_id;
+  record.kind = std::string(ToString(node.kind));
+  record.signature = node.kind == ExecutionNode::Kind::kCondition
+                         ? fmt::format("{}: {}", node.label, JoinTerms(node.conditions))
+                         : node.action.ToString();
+  if (node.kind == ExecutionNode::Kind::kControl) record.signature = node.action.name();
+  record.arguments = ArgumentsJson(node);
+  record.context = node.context;
+  record.status = std::string(ToString(node.status));
+  record.outcome = OutcomeOf(node);
+  record.start_s = node.start_s;
+  record.end_s = node.end_s;
+  record.duration_s = node.duration_s();
+  record.justification = node.justification.text;
+  auto key = std::make_pair(goal.id, node.id);
+  auto it = node_ids_.find(key);
+  if (it == node_ids_.end()) {
+    if (node.parent != kNoNode) {
+      auto parent = node_ids_.find(std::make_pair(goal.id, node.parent));
+      if (parent == node_ids_.end()) return;  // the parent failed to record (noted)
+      record.parent_id = parent->second;
+    }
+    record.ordinal = node.ordinal;
+    auto id = store_.InsertNode(record);
+    if (!id) return Note(id.error(), fmt::format("recording step {}", record.signature));
+    node_ids_[key] = *id;
+    return;
+  }
+  record.id = it->second;
+  if (auto updated = store_.UpdateNode(record); !updated) {
+    Note(updated.error(), fmt::format("updating step {}", record.signature));
+  }
+}
+
+void StoreObserver::OnPrediction(const Goal& goal, const ExecutionNode& node,
+                                 const SuccessEstimate& prediction, double clock_s) {
+  std::lock_guard lock(mutex_);
+  PredictionRecord record;
+  record.mission_id = mission_id_;
+  if (int64_t goal_id = GoalRecordId(goal); goal_id != 0) record.goal_id = goal_id;
+  if (auto it = node_ids_.find(std::make_pair(goal.id, node.id)); it != node_ids_.end()) {
+    record.node_id = it->second;
+  }
+  record.signature = prediction.action;
+  record.context = prediction.context;
+  record.clock_s = clock_s;
+  record.mean = prediction.mean;
+  record.sd = prediction.sd;
+  record.level = prediction.level;
+  record.lower = prediction.interval.lower;
+  record.upper = prediction.interval.upper;
+  record.alpha = prediction.alpha;
+  record.beta = prediction.beta;
+  record.source = std::string(ToString(prediction.source));
+  record.n = prediction.n;
+  record.model_state = ModelStateJson(prediction);
+  if (auto id = store_.RecordPrediction(record); !id) {
+    Note(id.error(), fmt::format("recording the prediction for {}", record.signature));
+  }
+}
+
+void StoreObserver::OnExecution(const Goal& goal, const ExecutionNode& node,
+                                const Observation& observation) {
+  std::lock_guard lock(mutex_);
+  ExecutionRecord record(observation);
+  record.mission_id = mission_id_;
+  if (auto it = node_ids_.find(std::make_pair(goal.id, node.id)); it != node_ids_.end()) {
+    record.node_id = it->second;
+  }
+  if (auto id = store_.RecordExecution(record); !id) {
+    Note(id.error(), fmt::format("recording the execution of {}", observation.signature.key()));
+  }
+}
+
+std::vector<std::string> StoreObserver::errors() const {
+  std::lock_guard lock(mutex_);
+  return errors_;
+}
+
+}  // namespace selfassess::cli

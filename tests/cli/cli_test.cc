@@ -1,0 +1,284 @@
+// End-to-end tests through the built `selfassess` program: the demonstration
+// transcript, persistence across processes, and bad input of every kind.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tests/support/run_command.h"
+
+namespace selfassess {
+namespace {
+
+using testing::HasSubstr;
+using testing_support::CommandResult;
+using testing_support::ReadFile;
+using testing_support::RunCommand;
+using testing_support::ShellQuote;
+using testing_support::TempDir;
+using testing_support::WriteFile;
+
+const std::string kBinary = SELFASSESS_CLI_BINARY;
+const std::string kSource = SELFASSESS_SOURCE_DIR;
+
+// The paper's demonstration, line for line (DESIGN.md section 6).
+const std::vector<std::string> kDemoTranscript = {
+    "Human: Hello Dempster.",
+    "Robot: Hello Tyler.",
+    "Human: Do you know how to dance?",
+    "Robot: Yes.",
+    "Human: Describe how to dance.",
+    "Robot: To dance, I raise my arms, I lower my arms, I look left, I look right, I look "
+    "forward, I raise my arms, and I lower my arms.",
+    "Human: What is the probability that you can dance?",
+    "Robot: The probability that I dance is 0.9.",
+    "Human: Please dance.",
+    "Robot: Okay.",
+    "Human: Pause.",
+    "Robot: Okay.",
+    "Human: What is the current step of dance?",
+    "Robot: The current step of dance is that I look right.",
+    "Human: What is the previous step of dance?",
+    "Robot: The previous step of dance is that I look left.",
+    "Human: What is the next step of dance?",
+    "Robot: The next step of dance is that I look forward.",
+    "Human: Resume.",
+    "Robot: Okay.",
+    "Human: What is the probability that you can dance?",
+    "Robot: The probability that I dance is 0.91667.",
+};
+
+class CliTest : public testing::Test {
+ protected:
+  CommandResult Run(const std::string& arguments) {
+    return RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(db_) + " " + arguments);
+  }
+  // One clear line on stderr.
+  static void ExpectOneLineError(const CommandResult& result) {
+    ASSERT_FALSE(result.err.empty());
+    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
+    EXPECT_THAT(result.err, testing::StartsWith("selfassess: "));
+  }
+  int ExecutionCount() {
+    CommandResult count = RunCommand("sqlite3 " + ShellQuote(db_) +
+                                     " 'select count(*) from executions'");
+    EXPECT_EQ(count.exit_code, 0) << count.err;
+    return std::atoi(count.out.c_str());
+  }
+
+  TempDir dir_;
+  std::string db_ = dir_ / "experience.db";
+};
+
+TEST_F(CliTest, ChatScriptReproducesTheDemonstrationLineForLine) {
+  CommandResult chat = Run("chat --script " + ShellQuote(kSource + "/nao/demo.script"));
+  ASSERT_EQ(chat.exit_code, 0) << chat.err;
+  EXPECT_EQ(chat.OutLines(), kDemoTranscript);
+  EXPECT_EQ(chat.err, "");
+}
+
+TEST_F(CliTest, ASecondProcessSeesWhatTheFirstRecorded) {
+  ASSERT_EQ(Run("chat --script " + ShellQuote(kSource + "/nao/demo.script")).exit_code, 0);
+  CommandResult query = Run("query dance --json");
+  ASSERT_EQ(query.exit_code, 0) << query.err;
+  auto json = nlohmann::json::parse(query.out);
+  EXPECT_NEAR(json["mean"].get<double>(), 0.916667, 1e-6);
+  EXPECT_DOUBLE_EQ(json["alpha"].get<double>(), 5.5);
+  EXPECT_DOUBLE_EQ(json["beta"].get<double>(), 0.5);
+  EXPECT_EQ(json["source"], "signature");
+  EXPECT_EQ(json["n"].get<double>(), 1.0);
+  for (const char* field : {"action", "context", "mean", "sd", "level", "lower", "upper",
+                            "alpha", "beta", "source", "n"}) {
+    EXPECT_TRUE(json.contains(field)) << field;
+  }
+}
+
+TEST_F(CliTest, DemoPrintsTheTranscriptAndTheReportPath) {
+  std::string out = dir_ / "demo";
+  CommandResult demo = RunCommand(ShellQuote(kBinary) + " demo --out " + ShellQuote(out));
+  ASSERT_EQ(demo.exit_code, 0) << demo.err;
+  std::vector<std::string> lines = demo.OutLines();
+  ASSERT_EQ(lines.size(), kDemoTranscript.size() + 2);
+  EXPECT_EQ(std::vector<std::string>(lines.begin(), lines.begin() + kDemoTranscript.size()),
+            kDemoTranscript);
+  std::string report = out + "/mission-1.md";
+  EXPECT_EQ(lines.back(), "Mission report: " + report);
+  std::string markdown = ReadFile(report);
+  EXPECT_THAT(markdown, HasSubstr("# Mission 1: demo"));
+  EXPECT_THAT(markdown, HasSubstr("0.91667"));
+  // A second demo starts again from a fresh database: the same transcript.
+  CommandResult again = RunCommand(ShellQuote(kBinary) + " demo --out " + ShellQuote(out));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.OutLines(), lines);
+}
+
+TEST_F(CliTest, DemoRefusesAnExistingDatabase) {
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);
+  CommandResult demo = Run("demo --out " + ShellQuote(dir_ / "demo"));
+  EXPECT_EQ(demo.exit_code, 2);
+  ExpectOneLineError(demo);
+  EXPECT_THAT(demo.err, HasSubstr("fresh database"));
+}
+
+TEST_F(CliTest, RecordThenQueryUpdatesTheDistribution) {
+  CommandResult record =
+      Run("record 'raise(arms)' --outcome failure --duration 1.5 --context floor=carpet");
+  ASSERT_EQ(record.exit_code, 0) << record.err;
+  EXPECT_THAT(record.out, HasSubstr("raise(arms) failure"));
+  CommandResult query = Run("query 'raise(arms)' --json --level 0.95 --threshold 0.2");
+  ASSERT_EQ(query.exit_code, 0) << query.err;
+  auto json = nlohmann::json::parse(query.out);
+  EXPECT_DOUBLE_EQ(json["alpha"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(json["beta"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(json["level"].get<double>(), 0.95);
+  EXPECT_TRUE(json.contains("p_above"));
+  CommandResult text = Run("query 'raise(arms)'");
+  ASSERT_EQ(text.exit_code, 0);
+  EXPECT_THAT(text.out, HasSubstr("mean 0.33333"));
+}
+
+TEST_F(CliTest, AMalformedLibraryIsRejectedWholeWithItsPlace) {
+  std::string library = dir_ / "bad.yaml";
+  WriteFile(library,
+            "robot:\n  name: R\nactions:\n  - name: dance\n    steps: [look(left)]\n"
+            "    prior: {mean: 1.5, strength: 5}\n  - name: look\n    args: [?dir]\n"
+            "    primitive: true\n");
+  CommandResult query = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(db_) +
+                                   " --library " + ShellQuote(library) + " query dance");
+  EXPECT_EQ(query.exit_code, 2);
+  ExpectOneLineError(query);
+  EXPECT_THAT(query.err, HasSubstr("bad.yaml:6:"));
+  EXPECT_THAT(query.err, HasSubstr("actions[0].prior.mean"));
+  EXPECT_FALSE(std::filesystem::exists(db_)) << "nothing was opened or written";
+}
+
+TEST_F(CliTest, AnUnknownTermIsBadInput) {
+  for (const char* term : {"fly", "'raise(tail)'", "'raise(arms'"}) {
+    CommandResult query = Run(std::string("query ") + term);
+    EXPECT_EQ(query.exit_code, 2) << term;
+    ExpectOneLineError(query);
+  }
+  EXPECT_THAT(Run("query fly").err, HasSubstr("unknown action 'fly'"));
+  EXPECT_THAT(Run("query 'raise(arms'").err, HasSubstr("column 11"));
+}
+
+TEST_F(CliTest, RecordRejectsBadDurationsAndOutcomesAndWritesNothing) {
+  ASSERT_EQ(Run("record dance --outcome success --duration 3").exit_code, 0);
+  for (const char* arguments :
+       {"record dance --outcome success --duration -1",
+        "record dance --outcome success --duration nan",
+        "record dance --outcome success --duration inf",
+        "record dance --outcome success --duration 3s",
+        "record dance --outcome maybe",
+        "record dance --outcome success --context floor",
+        "record dance --outcome success --context floor=carpet --context floor=tile",
+        "record fly --outcome success"}) {
+    CommandResult record = Run(arguments);
+    EXPECT_EQ(record.exit_code, 2) << arguments;
+    ExpectOneLineError(record);
+  }
+  EXPECT_THAT(Run("record dance --outcome success --duration -1").err, HasSubstr("-1"));
+  EXPECT_THAT(Run("record dance --outcome maybe").err, HasSubstr("maybe"));
+  EXPECT_EQ(ExecutionCount(), 1);
+}
+
+TEST_F(CliTest, BadLevelsAndThresholdsAreBadInput) {
+  for (const char* arguments : {"query dance --level 1", "query dance --level 0",
+                                "query dance --level x", "query dance --threshold 1.5",
+                                "query dance --context =x"}) {
+    CommandResult query = Run(arguments);
+    EXPECT_EQ(query.exit_code, 2) << arguments;
+    ExpectOneLineError(query);
+  }
+}
+
+TEST_F(CliTest, ADatabaseInAMissingOrUnwritableDirectoryFailsWithOneLine) {
+  CommandResult missing = RunCommand(ShellQuote(kBinary) + " --db " +
+                                     ShellQuote(dir_ / "no/such/dir/x.db") +
+                                     " record dance --outcome success");
+  EXPECT_EQ(missing.exit_code, 1);
+  ExpectOneLineError(missing);
+  EXPECT_THAT(missing.err, HasSubstr("does not exist"));
+  // A regular file used as a directory cannot be written, even by root.
+  std::string file = dir_ / "plain-file";
+  WriteFile(file, "x");
+  CommandResult unwritable = RunCommand(ShellQuote(kBinary) + " --db " +
+                                        ShellQuote(file + "/x.db") + " query dance");
+  EXPECT_EQ(unwritable.exit_code, 1);
+  ExpectOneLineError(unwritable);
+}
+
+TEST_F(CliTest, ACorruptDatabaseIsReportedNotOverwritten) {
+  WriteFile(db_, "this is not a database, it is a text file that happens to be here\n");
+  CommandResult query = Run("query dance");
+  EXPECT_EQ(query.exit_code, 1);
+  ExpectOneLineError(query);
+  EXPECT_THAT(ReadFile(db_), HasSubstr("not a database"));
+}
+
+TEST_F(CliTest, EveryCommandHasHelp) {
+  for (const char* command : {"", "demo", "chat", "query", "record", "actions", "describe",
+                              "report"}) {
+    CommandResult help = RunCommand(ShellQuote(kBinary) + " " + command + " --help");
+    EXPECT_EQ(help.exit_code, 0) << command;
+    EXPECT_THAT(help.out, HasSubstr("Usage")) << command;
+  }
+  CommandResult none = RunCommand(ShellQuote(kBinary));
+  EXPECT_EQ(none.exit_code, 2);
+  CommandResult unknown = RunCommand(ShellQuote(kBinary) + " frobnicate");
+  EXPECT_EQ(unknown.exit_code, 2);
+  ExpectOneLineError(unknown);
+}
+
+TEST_F(CliTest, ActionsAndDescribeShowTheLibrary) {
+  CommandResult actions = Run("actions");
+  ASSERT_EQ(actions.exit_code, 0) << actions.err;
+  EXPECT_THAT(actions.out, HasSubstr("dance"));
+  EXPECT_THAT(actions.out, HasSubstr("raise(?part:bodypart)"));
+  CommandResult describe = Run("describe dance");
+  ASSERT_EQ(describe.exit_code, 0) << describe.err;
+  EXPECT_THAT(describe.out, HasSubstr("Beta(4.5, 0.5)"));
+  EXPECT_THAT(describe.out, HasSubstr("To dance, I raise my arms"));
+  EXPECT_EQ(Run("describe fly").exit_code, 2);
+}
+
+TEST_F(CliTest, ReportPrintsTheLatestMission) {
+  ASSERT_EQ(Run("chat --script " + ShellQuote(kSource + "/nao/demo.script")).exit_code, 0);
+  CommandResult report = Run("report");
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_THAT(report.out, HasSubstr("# Mission 1: chat"));
+  CommandResult json = Run("report --format json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_TRUE(nlohmann::json::accept(json.out)) << json.out;
+  EXPECT_EQ(Run("report --mission 99").exit_code, 2);
+  EXPECT_EQ(Run("report --format pdf").exit_code, 2);
+}
+
+TEST_F(CliTest, AChatScriptWithABadDirectiveNamesItsLine) {
+  std::string script = dir_ / "bad.script";
+  WriteFile(script, "Human: Hello Dempster.\n@sleep 3\n");
+  CommandResult chat = Run("chat --script " + ShellQuote(script));
+  EXPECT_EQ(chat.exit_code, 2);
+  ExpectOneLineError(chat);
+  EXPECT_THAT(chat.err, HasSubstr("bad.script:2"));
+}
+
+TEST_F(CliTest, InteractiveChatReadsLinesUntilTheEnd) {
+  std::string input = dir_ / "input.txt";
+  WriteFile(input, "Hello Dempster.\nDo you know how to fly?\nWhat is the probability that you "
+                   "can dance?\nquit\n");
+  CommandResult chat = Run("chat --speaker Ravenna < " + ShellQuote(input));
+  ASSERT_EQ(chat.exit_code, 0) << chat.err;
+  std::vector<std::string> lines = chat.OutLines();
+  ASSERT_GE(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "Robot: Hello Ravenna.");
+  EXPECT_EQ(lines[1], "Robot: No, I do not know how to fly.");
+  EXPECT_EQ(lines[2], "Robot: The probability that I dance is 0.9.");
+  EXPECT_THAT(lines[3], HasSubstr("Mission report:"));
+}
+
+}  // namespace
+}  // namespace selfassess
