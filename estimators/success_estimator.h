@@ -1,14 +1,31 @@
 // The success estimate of an action by the back-off chain of DESIGN.md section 5:
-// the signature's own model (its experience on its prior), else the composition of
-// its steps, else Beta(1, 1) for a primitive with nothing known. Read-only over the
-// library and the performance model; thread-compatible (const methods only).
+//   1. context   the signature's cell for the one feature asked (floor=carpet), with a
+//                prior centred on the signature level and a concentration fitted by
+//                empirical Bayes over that feature's other values;
+//      logistic  several features at once (or a numeric one): a Bayesian logistic model
+//                of the signature over every context it has seen;
+//   2. signature its own experience over all contexts, on its prior;
+//   3. action    pooled over the arguments: a signature's prior is centred on its action
+//                (raise(?part)), with a concentration fitted over the sibling signatures;
+//   4. composed  a script's steps composed (product; a repeated signature shares one p);
+//   5. default   a primitive with nothing known: Beta(1, 1).
+// An explicit `prior:` of the library is the signature's prior, honoured exactly. A fit
+// that does not converge falls back to the parent level and says so in `note`.
+// Read-only over the library and the model; thread-safe (fits are cached under a lock
+// and invalidated when the model changes).
 #ifndef SELFASSESS_ESTIMATORS_SUCCESS_ESTIMATOR_H_
 #define SELFASSESS_ESTIMATORS_SUCCESS_ESTIMATOR_H_
 
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "estimators/empirical_bayes.h"
+#include "estimators/logistic_context.h"
 #include "estimators/success_estimate.h"
 #include "model/action_library.h"
 #include "model/beta_bernoulli.h"
@@ -25,12 +42,21 @@ struct EstimatorOptions {
   double level = 0.9;
   // Default none. When set, estimates also report P(p > threshold).
   std::optional<double> threshold;
+  // Default true. The highest-density interval costs about 50 quantile evaluations;
+  // callers on a hot path that only need the equal-tailed interval turn it off.
+  bool highest_density = true;
   // Default 2. A script without an explicit prior uses the moment-matched Beta of its
   // composed steps as its prior, capped at this strength (pseudo-observations) so its
   // own experience soon dominates.
   double composed_prior_max_strength = 2.0;
   // Default 32. Deepest nesting of scripts expanded during composition.
   int max_depth = 32;
+  // Hyperprior and limits of the empirical-Bayes concentration fits (levels 1 and 3).
+  EmpiricalBayesOptions pooling;
+  // Default 1.5 and 1.0. Prior sds of the logistic context model's intercept (around
+  // the signature's log-odds) and of each feature coefficient.
+  double logistic_base_sd = 1.5;
+  double logistic_coefficient_sd = 1.0;
 
   [[nodiscard]] Result<void> Validate() const;
 };
@@ -38,8 +64,10 @@ struct EstimatorOptions {
 // The Beta prior of one signature and where it came from.
 struct SignaturePrior {
   BetaBernoulli beta;
-  EstimateSource source = EstimateSource::kDefault;  // kPrior, kComposed or kDefault
+  EstimateSource source = EstimateSource::kDefault;  // kPrior, kAction, kComposed, kDefault
   std::string description;  // "library prior mean 0.9, strength 5"
+  double n = 0.0;           // observations behind a pooled prior
+  std::string note;         // why pooling was not used, when it was not
 };
 
 class SuccessEstimator {
@@ -50,13 +78,14 @@ class SuccessEstimator {
 
   // The success estimate of a ground action term (dance, raise(arms)) in `context`.
   // Errors: kNotFound for an action the library does not know; kInvalidArgument for a
-  // term with variables; kUnsupported for control steps this version cannot compose;
-  // kLimitExceeded when the steps nest deeper than max_depth or a script includes itself.
+  // term with variables or invalid options; kUnsupported for control steps this
+  // version cannot compose; kLimitExceeded when the steps nest deeper than max_depth.
   [[nodiscard]] Result<SuccessEstimate> Estimate(const Term& action,
                                                  const Context& context = {}) const;
 
-  // The prior of a signature: the library's explicit prior, else (for a script) the
-  // composed Beta of its steps capped at composed_prior_max_strength, else Beta(1, 1).
+  // The prior of a signature: the library's explicit prior; else, when sibling
+  // signatures of its action have data, the pooled prior of level 3; else (a script)
+  // its composed Beta capped at composed_prior_max_strength; else Beta(1, 1).
   [[nodiscard]] Result<SignaturePrior> PriorOf(const Signature& signature) const;
 
   const EstimatorOptions& options() const { return options_; }
@@ -64,30 +93,54 @@ class SuccessEstimator {
   const PerformanceModel& model() const { return model_; }
 
  private:
-  // The signature's own Beta (prior + experience) when it has information of its own.
-  struct OwnModel {
+  // A Beta with its provenance: one level of the chain.
+  struct Level {
     BetaBernoulli beta;
-    EstimateSource source;
-    double n;
+    EstimateSource source = EstimateSource::kDefault;
+    double n = 0.0;
     std::string prior;
+    std::string note;
+    bool exact = true;
+    // Set by the logistic level, whose interval comes from its own posterior.
+    std::optional<LogisticContextModel::Prediction> logistic;
   };
-  Result<std::optional<OwnModel>> OwnModelOf(const Signature& signature, const Context& context,
-                                             int depth, std::vector<std::string>& stack) const;
-  // Mean and second moment of the script's success, composed over its steps, with the
-  // occurrences of one signature sharing one p. `n` sums the observations behind it.
   struct Moments {
     double mean = 1.0;
     double second = 1.0;
     double n = 0.0;
   };
+  using Stack = std::vector<std::string>;
+
+  Result<SignaturePrior> PriorOf(const Signature& signature, int depth, Stack& stack) const;
+  // Levels 2 and 3 (and an explicit prior alone); nullopt when the signature has no
+  // information of its own.
+  Result<std::optional<Level>> SignatureLevel(const Signature& signature, int depth,
+                                              Stack& stack) const;
+  // Level 1 given the signature's level (`parent`): a context cell or the logistic
+  // model, else `parent` with a note saying why.
+  Level ContextLevel(const Signature& signature, const Context& context, Level parent) const;
+  // The first level of the chain with information for (signature, context), or nullopt.
+  Result<std::optional<Level>> OwnLevel(const Signature& signature, const Context& context,
+                                        int depth, Stack& stack) const;
+  // Mean and second moment of a script's success composed over its steps.
   Result<Moments> ComposeSteps(const ScriptMatch& match, const Context& context, int depth,
-                               std::vector<std::string>& stack) const;
-  Result<SignaturePrior> PriorOf(const Signature& signature, int depth,
-                                 std::vector<std::string>& stack) const;
+                               Stack& stack) const;
+  // Cached fits (keyed by what they pool), recomputed when the model changes.
+  std::optional<ConcentrationFit> CachedConcentration(const std::string& key,
+                                                      const std::vector<BinomialCounts>& cells,
+                                                      double mean) const;
+  std::shared_ptr<const LogisticContextModel> CachedLogistic(
+      const std::string& key, const std::vector<ContextCounts>& data,
+      double base_log_odds) const;
 
   const ActionLibrary& library_;
   const PerformanceModel& model_;
   EstimatorOptions options_;
+
+  mutable std::mutex cache_mutex_;
+  mutable std::uint64_t cache_version_ = 0;
+  mutable std::map<std::string, std::optional<ConcentrationFit>> concentration_cache_;
+  mutable std::map<std::string, std::shared_ptr<const LogisticContextModel>> logistic_cache_;
 };
 
 }  // namespace selfassess

@@ -116,6 +116,83 @@ TEST_F(SuccessEstimatorTest, AContextCellAnswersWhenThatContextWasSeen) {
   EXPECT_EQ(unseen.n, 9.0);
 }
 
+TEST_F(SuccessEstimatorTest, AContextCellBorrowsStrengthFromItsSiblings) {
+  // Eight floor values with similar rates: the concentration is large, so a sparse
+  // cell (one failure) is pulled towards the signature level instead of its own 0/1.
+  for (const char* floor : {"a", "b", "c", "d", "e", "f", "g"}) {
+    RecordN("raise(arms)", 16, 4, {std::string("floor=") + floor});
+  }
+  RecordN("raise(arms)", 0, 1, {"floor=h"});
+  SuccessEstimate sparse = EstimateOrDie("raise(arms)", {"floor=h"});
+  EXPECT_EQ(sparse.source, EstimateSource::kContext);
+  EXPECT_EQ(sparse.n, 1.0);
+  EXPECT_GT(sparse.mean, 0.6) << "no pooling would give Beta(1, 2): mean 1/3";
+  SuccessEstimate rich = EstimateOrDie("raise(arms)", {"floor=a"});
+  EXPECT_NEAR(rich.mean, 0.8, 0.03);
+  EXPECT_THAT(sparse.prior, testing::HasSubstr("empirical Bayes"));
+}
+
+TEST_F(SuccessEstimatorTest, DistinctContextsKeepTheirOwnRates) {
+  RecordN("raise(arms)", 28, 2, {"clutter=low"});
+  RecordN("raise(arms)", 6, 24, {"clutter=high"});
+  SuccessEstimate low = EstimateOrDie("raise(arms)", {"clutter=low"});
+  SuccessEstimate high = EstimateOrDie("raise(arms)", {"clutter=high"});
+  EXPECT_GT(low.mean, 0.8);
+  EXPECT_LT(high.mean, 0.3);
+  EXPECT_LT(high.interval.upper, low.interval.lower);
+}
+
+TEST_F(SuccessEstimatorTest, TheExplicitPriorStaysExactWhateverTheContexts) {
+  RecordN("dance", 3, 0, {"floor=carpet"});
+  RecordN("dance", 0, 3, {"floor=tile"});
+  SuccessEstimate overall = EstimateOrDie("dance");
+  EXPECT_DOUBLE_EQ(overall.alpha, 4.5 + 3.0);
+  EXPECT_DOUBLE_EQ(overall.beta, 0.5 + 3.0);
+  EXPECT_EQ(overall.source, EstimateSource::kSignature);
+  EXPECT_EQ(EstimateOrDie("dance", {"floor=carpet"}).source, EstimateSource::kContext);
+}
+
+TEST_F(SuccessEstimatorTest, OneSeenValueAddsNothingToTheSignatureLevel) {
+  RecordN("raise(arms)", 3, 1, {"floor=carpet"});
+  SuccessEstimate estimate = EstimateOrDie("raise(arms)", {"floor=carpet"});
+  EXPECT_EQ(estimate.source, EstimateSource::kSignature);
+  EXPECT_THAT(estimate.note, testing::HasSubstr("only floor value"));
+  EXPECT_DOUBLE_EQ(estimate.alpha, 4.0);
+}
+
+TEST_F(SuccessEstimatorTest, AnUnseenArgumentIsAnsweredByItsPooledAction) {
+  RecordN("raise(arms)", 18, 2);
+  RecordN("raise(leftarm)", 17, 3);
+  SuccessEstimate unseen = EstimateOrDie("raise(rightarm)");
+  EXPECT_EQ(unseen.source, EstimateSource::kAction);
+  EXPECT_NEAR(unseen.mean, 36.0 / 42.0, 0.01) << "the pooled mean, on a Beta(1, 1) base";
+  EXPECT_EQ(unseen.n, 40.0);
+  EXPECT_THAT(unseen.prior, testing::HasSubstr("pooled over 2 signatures"));
+  // The seen ones are their own data on the pooled prior.
+  SuccessEstimate seen = EstimateOrDie("raise(arms)");
+  EXPECT_EQ(seen.source, EstimateSource::kSignature);
+  EXPECT_THAT(seen.prior, testing::HasSubstr("pooled"));
+}
+
+TEST_F(SuccessEstimatorTest, SeveralFeaturesAreAnsweredByTheLogisticModel) {
+  RecordN("raise(arms)", 45, 5, {"clutter=low", "light=bright"});
+  RecordN("raise(arms)", 40, 10, {"clutter=low", "light=dim"});
+  RecordN("raise(arms)", 20, 30, {"clutter=high", "light=bright"});
+  RecordN("raise(arms)", 15, 35, {"clutter=high", "light=dim"});
+  SuccessEstimate good = EstimateOrDie("raise(arms)", {"clutter=low", "light=bright"});
+  SuccessEstimate bad = EstimateOrDie("raise(arms)", {"clutter=high", "light=dim"});
+  EXPECT_EQ(good.source, EstimateSource::kLogistic);
+  EXPECT_FALSE(good.exact);
+  EXPECT_GT(good.mean, 0.8);
+  EXPECT_LT(bad.mean, 0.4);
+  EXPECT_EQ(good.n, 200.0);
+  EXPECT_LE(good.interval.lower, good.mean);
+  EXPECT_GE(good.interval.upper, good.mean);
+  SuccessEstimate numeric = EstimateOrDie("raise(arms)", {"battery=0.4"});
+  EXPECT_EQ(numeric.source, EstimateSource::kLogistic);
+  EXPECT_THAT(numeric.note, testing::HasSubstr("never seen"));
+}
+
 TEST_F(SuccessEstimatorTest, ThresholdAndLevelAreReported) {
   EstimatorOptions options;
   options.level = 0.95;

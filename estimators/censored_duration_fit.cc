@@ -1,0 +1,484 @@
+#include "estimators/censored_duration_fit.h"
+
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace selfassess {
+namespace {
+
+constexpr double kLogSqrtTwoPi = 0.91893853320467274178;
+constexpr double kSqrtHalf = 0.70710678118654752440;
+// Above this z the survival function comes from its asymptotic series (erfc would
+// underflow near z = 38); the series' first omitted term, 945 / z^10, is below 2e-12.
+constexpr double kAsymptoticZ = 30.0;
+// The MAP is accepted when the Newton decrement g' P^-1 g falls below this.
+constexpr double kNewtonDecrementTolerance = 1e-10;
+constexpr int kNewtonPolishIterations = 20;
+// Cells whose weight is below this fraction of the largest are dropped (log of 1e-16).
+constexpr double kPruneLogRatio = -36.84;
+// The grid's tau range is searched in steps of half a Laplace sd, at most this many.
+constexpr int kMaxRangeSteps = 400;
+
+struct SurvivalTerms {
+  double log_q;  // log Q(z)
+  double mills;  // lambda(z) = phi(z) / Q(z)
+};
+
+SurvivalTerms NormalSurvival(double z) {
+  if (z > kAsymptoticZ) {
+    // Q(z) = phi(z) / z (1 - 1/z^2 + 3/z^4 - 15/z^6 + 105/z^8 - ...)
+    const double r = 1.0 / (z * z);
+    const double series = 1.0 - r * (1.0 - r * (3.0 - r * (15.0 - r * 105.0)));
+    return {-0.5 * z * z - std::log(z) - kLogSqrtTwoPi + std::log(series), z / series};
+  }
+  const double log_q = std::log(0.5 * std::erfc(z * kSqrtHalf));
+  return {log_q, std::exp(-0.5 * z * z - kLogSqrtTwoPi - log_q)};
+}
+
+// The cell's data in the form L needs.
+struct PosteriorData {
+  NormalInverseGamma prior;
+  double n = 0.0;
+  double xbar = 0.0;
+  double squares = 0.0;  // S
+  std::span<const double> censored;
+};
+
+PosteriorData MakeData(const NormalInverseGamma& prior,
+                       const LogDurationStats& uncensored,
+                       std::span<const double> censored) {
+  PosteriorData data{.prior = prior, .censored = censored};
+  data.n = uncensored.count;
+  if (data.n > 0.0) {
+    data.xbar = uncensored.sum / data.n;
+    data.squares = std::max(0.0, uncensored.sum_squares - uncensored.sum * data.xbar);
+  }
+  return data;
+}
+
+struct Evaluation {
+  double value = 0.0;
+  double d_mu = 0.0, d_tau = 0.0;
+  double d_mu_mu = 0.0, d_mu_tau = 0.0, d_tau_tau = 0.0;
+};
+
+// L(mu, tau) and its derivatives (formulas in the header; Hessian entries use
+// lambda'(z) = lambda (lambda - z)).
+Evaluation Evaluate(const PosteriorData& data, double mu, double tau) {
+  const NormalInverseGamma& p = data.prior;
+  const double inverse_sigma = std::exp(-tau);
+  const double v = inverse_sigma * inverse_sigma;
+  const double from_prior = mu - p.mean;
+  const double from_data = data.xbar - mu;
+  const double a = 2.0 * p.scale + p.kappa * from_prior * from_prior + data.squares +
+                   data.n * from_data * from_data;
+  const double g = p.kappa * from_prior - data.n * from_data;
+  Evaluation e;
+  e.value = -(2.0 * p.shape + 1.0 + data.n) * tau - 0.5 * a * v;
+  e.d_mu = -g * v;
+  e.d_tau = -(2.0 * p.shape + 1.0 + data.n) + a * v;
+  e.d_mu_mu = -(p.kappa + data.n) * v;
+  e.d_mu_tau = 2.0 * g * v;
+  e.d_tau_tau = -2.0 * a * v;
+  for (double c : data.censored) {
+    const double z = (c - mu) * inverse_sigma;
+    const SurvivalTerms s = NormalSurvival(z);
+    const double slope = s.mills * (s.mills - z);  // lambda'(z), in (0, 1)
+    e.value += s.log_q;
+    e.d_mu += s.mills * inverse_sigma;
+    e.d_tau += s.mills * z;
+    e.d_mu_mu -= slope * v;
+    e.d_mu_tau -= (z * slope + s.mills) * inverse_sigma;
+    e.d_tau_tau -= z * z * slope + s.mills * z;
+  }
+  return e;
+}
+
+// -L for Ceres, over (mu, tau).
+class NegativeLogPosterior final : public ceres::FirstOrderFunction {
+ public:
+  explicit NegativeLogPosterior(const PosteriorData& data) : data_(data) {}
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
+    const Evaluation e = selfassess::Evaluate(data_, parameters[0], parameters[1]);
+    if (!std::isfinite(e.value) || !std::isfinite(e.d_mu) || !std::isfinite(e.d_tau)) {
+      return false;
+    }
+    *cost = -e.value;
+    if (gradient != nullptr) {
+      gradient[0] = -e.d_mu;
+      gradient[1] = -e.d_tau;
+    }
+    return true;
+  }
+  int NumParameters() const override { return 2; }
+
+ private:
+  PosteriorData data_;
+};
+
+// The mode of L(., tau) in mu (L is strictly concave in mu), by Newton with
+// backtracking from `start`.
+struct RowMode {
+  double mu;
+  double value;
+  double curvature;  // -d2L/dmu2 > 0
+};
+
+RowMode FindRowMode(const PosteriorData& data, double tau, double start) {
+  double mu = start;
+  Evaluation e = Evaluate(data, mu, tau);
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const double curvature = -e.d_mu_mu;
+    const double step = e.d_mu / curvature;
+    double t = 1.0;
+    Evaluation next = Evaluate(data, mu + step, tau);
+    while (!(next.value >= e.value) && t > 1e-12) {
+      t *= 0.5;
+      next = Evaluate(data, mu + t * step, tau);
+    }
+    if (!(next.value >= e.value)) break;
+    mu += t * step;
+    e = next;
+    if (std::abs(t * step) < 1e-10 / std::sqrt(curvature)) break;
+  }
+  return {mu, e.value, -e.d_mu_mu};
+}
+
+// The distance from a row's mode at which L falls `drop` below its mode value, in
+// direction `sign`: doubling then bisection (L is concave along mu, so monotone).
+double RowHalfWidth(const PosteriorData& data, double tau, const RowMode& mode,
+                    double drop, double sign) {
+  const double target = mode.value - drop;
+  double inside = 0.0;
+  double outside = 1.0 / std::sqrt(mode.curvature);
+  for (int doubling = 0; doubling < 80; ++doubling) {
+    if (!(Evaluate(data, mode.mu + sign * outside, tau).value >= target)) break;
+    inside = outside;
+    outside *= 2.0;
+  }
+  for (int bisection = 0; bisection < 10; ++bisection) {
+    const double middle = 0.5 * (inside + outside);
+    if (Evaluate(data, mode.mu + sign * middle, tau).value >= target) {
+      inside = middle;
+    } else {
+      outside = middle;
+    }
+  }
+  return outside;
+}
+
+double StandardNormalCdf(double z) { return 0.5 * std::erfc(-z * kSqrtHalf); }
+
+}  // namespace
+
+Result<void> CensoredFitOptions::Validate() const {
+  if (max_iterations < 1) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("censored fit max_iterations {}: must be at least 1",
+                                 max_iterations));
+  }
+  for (auto [name, value] : {std::pair{"log_sigma_points", log_sigma_points},
+                             std::pair{"mu_points", mu_points}}) {
+    if (value < 8 || value > 2000) {
+      return MakeError(
+          ErrorCode::kInvalidArgument,
+          fmt::format("censored fit {} {}: must lie in [8, 2000]", name, value));
+    }
+  }
+  if (!(log_density_drop >= 5.0 && log_density_drop <= 200.0)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("censored fit log_density_drop {}: must lie in [5, 200]",
+                                 log_density_drop));
+  }
+  return Ok();
+}
+
+double LogNormalSurvival(double z) { return NormalSurvival(z).log_q; }
+
+double CensoredLogPosterior(const NormalInverseGamma& prior,
+                            const LogDurationStats& uncensored,
+                            std::span<const double> censored_log_durations, double mu,
+                            double log_sigma, double* gradient, double* hessian) {
+  const Evaluation e =
+      Evaluate(MakeData(prior, uncensored, censored_log_durations), mu, log_sigma);
+  if (gradient != nullptr) {
+    gradient[0] = e.d_mu;
+    gradient[1] = e.d_tau;
+  }
+  if (hessian != nullptr) {
+    hessian[0] = e.d_mu_mu;
+    hessian[1] = e.d_mu_tau;
+    hessian[2] = e.d_tau_tau;
+  }
+  return e.value;
+}
+
+Result<CensoredDurationPosterior> CensoredDurationPosterior::Fit(
+    const LogNormalDurationModel& prior, const LogDurationStats& uncensored,
+    std::span<const double> censored_log_durations, const CensoredFitOptions& options) {
+  if (auto valid = options.Validate(); !valid) return std::unexpected(valid.error());
+  if (!std::isfinite(uncensored.count) || uncensored.count < 0.0 ||
+      !std::isfinite(uncensored.sum) || !std::isfinite(uncensored.sum_squares)) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format("censored fit: log-duration statistics (count {}, sum {}, sum "
+                    "of squares {}) must be finite with a non-negative count",
+                    uncensored.count, uncensored.sum, uncensored.sum_squares));
+  }
+  for (double c : censored_log_durations) {
+    if (!std::isfinite(c)) {
+      return MakeError(
+          ErrorCode::kInvalidArgument,
+          fmt::format("censored fit: censored log duration {} must be finite", c));
+    }
+  }
+  const PosteriorData data =
+      MakeData(prior.parameters(), uncensored, censored_log_durations);
+
+  // 1. The MAP. Start: the closed form with every censored run taken as observed.
+  LogDurationStats as_observed = uncensored;
+  for (double c : censored_log_durations) as_observed.Add(c);
+  const NormalInverseGamma start = prior.Updated(as_observed).parameters();
+  double theta[2] = {start.mean, 0.5 * std::log(start.scale / start.shape)};
+
+  ceres::GradientProblemSolver::Options solver_options;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  solver_options.function_tolerance = 1e-12;
+  solver_options.gradient_tolerance = 1e-9;
+  solver_options.parameter_tolerance = 1e-12;
+  ceres::GradientProblem problem(new NegativeLogPosterior(data));
+  ceres::GradientProblemSolver::Summary solver_summary;
+  ceres::Solve(solver_options, problem, theta, &solver_summary);
+
+  CensoredDurationPosterior posterior;
+  CensoredFitSummary& summary = posterior.summary_;
+  summary.iterations = static_cast<int>(solver_summary.iterations.size());
+  summary.termination = solver_summary.BriefReport();
+  if (solver_summary.termination_type == ceres::NO_CONVERGENCE) {
+    return MakeError(
+        ErrorCode::kInternal,
+        fmt::format("censored duration fit: the MAP search did not converge in {} "
+                    "iterations ({})",
+                    options.max_iterations, solver_summary.message));
+  }
+  // Newton polish, which also confirms a line search that stopped on rounding.
+  bool converged = false;
+  Evaluation at = Evaluate(data, theta[0], theta[1]);
+  for (int iteration = 0; iteration < kNewtonPolishIterations && std::isfinite(at.value);
+       ++iteration) {
+    const double p_mm = -at.d_mu_mu, p_mt = -at.d_mu_tau, p_tt = -at.d_tau_tau;
+    const double determinant = p_mm * p_tt - p_mt * p_mt;
+    if (!(p_mm > 0.0 && determinant > 0.0)) break;
+    const double step_mu = (p_tt * at.d_mu - p_mt * at.d_tau) / determinant;
+    const double step_tau = (p_mm * at.d_tau - p_mt * at.d_mu) / determinant;
+    const double decrement = at.d_mu * step_mu + at.d_tau * step_tau;
+    if (decrement < kNewtonDecrementTolerance) {
+      converged = true;
+      break;
+    }
+    double t = 1.0;
+    Evaluation next = Evaluate(data, theta[0] + step_mu, theta[1] + step_tau);
+    while (!(next.value >= at.value) && t > 1e-12) {
+      t *= 0.5;
+      next = Evaluate(data, theta[0] + t * step_mu, theta[1] + t * step_tau);
+    }
+    if (!(next.value >= at.value)) break;
+    theta[0] += t * step_mu;
+    theta[1] += t * step_tau;
+    at = next;
+  }
+  if (!converged) {
+    return MakeError(
+        ErrorCode::kInternal,
+        fmt::format("censored duration fit: no confirmed posterior mode near mu {}, "
+                    "log sigma {} ({})",
+                    theta[0], theta[1], solver_summary.message));
+  }
+  const double map_mu = theta[0];
+  const double map_tau = theta[1];
+  summary.map_mu = map_mu;
+  summary.map_sigma = std::exp(map_tau);
+
+  // 2. The grid. The tau range: where the Laplace profile of each row,
+  // log of the integral over mu ≈ L(row mode) - log(curvature) / 2, stays within `drop`.
+  const double drop = options.log_density_drop;
+  const double p_mm = -at.d_mu_mu, p_mt = -at.d_mu_tau, p_tt = -at.d_tau_tau;
+  const double sd_tau = std::sqrt(p_mm / (p_mm * p_tt - p_mt * p_mt));
+  auto profile = [&](const RowMode& mode) {
+    return mode.value - 0.5 * std::log(mode.curvature);
+  };
+  const RowMode centre = FindRowMode(data, map_tau, map_mu);
+  const double reference = profile(centre);
+  // Upwards the range also covers the sigma^2-weighted profile (+ 2 tau), so that
+  // E[sigma^2] and mean_s converge even when the posterior shape is small (the weak
+  // default with only censored runs has a tail in sigma^2 like s^-2.25).
+  double bounds[2] = {map_tau, map_tau};
+  for (int side = 0; side < 2; ++side) {
+    const double direction = side == 0 ? -1.0 : 1.0;
+    double mu = centre.mu;
+    for (int k = 1; k <= kMaxRangeSteps; ++k) {
+      const double tau = map_tau + direction * k * 0.5 * sd_tau;
+      const RowMode mode = FindRowMode(data, tau, mu);
+      mu = mode.mu;
+      bounds[side] = tau;
+      const double log_density = profile(mode);
+      const double weighted =
+          side == 0 ? log_density : log_density + 2.0 * (tau - map_tau);
+      if (!(std::max(log_density, weighted) >= reference - drop)) break;
+    }
+  }
+  summary.log_sigma_lower = bounds[0];
+  summary.log_sigma_upper = bounds[1];
+  // At least log_sigma_points rows, more (up to 4x) when the range is so wide that
+  // rows would lie more than half a Laplace sd of tau apart.
+  const int rows =
+      std::clamp(static_cast<int>(std::ceil((bounds[1] - bounds[0]) / (0.5 * sd_tau))),
+                 options.log_sigma_points, 4 * options.log_sigma_points);
+  const int columns = options.mu_points;
+  posterior.log_sigma_width_ = (bounds[1] - bounds[0]) / rows;
+
+  std::vector<Cell> cells;
+  std::vector<double> log_weights;
+  cells.reserve(static_cast<std::size_t>(rows) * columns);
+  log_weights.reserve(cells.capacity());
+  double mu_start = centre.mu;
+  bool mu_start_set = false;
+  for (int row = 0; row < rows; ++row) {
+    const double tau = bounds[0] + (row + 0.5) * posterior.log_sigma_width_;
+    const RowMode mode = FindRowMode(
+        data, tau, mu_start_set ? mu_start : map_mu + (p_mt / p_mm) * (map_tau - tau));
+    mu_start = mode.mu;
+    mu_start_set = true;
+    const double lower = mode.mu - RowHalfWidth(data, tau, mode, drop, -1.0);
+    const double upper = mode.mu + RowHalfWidth(data, tau, mode, drop, 1.0);
+    const double width = (upper - lower) / columns;
+    for (int column = 0; column < columns; ++column) {
+      const double mu = lower + (column + 0.5) * width;
+      cells.push_back({mu, tau, std::exp(tau), width});
+      log_weights.push_back(Evaluate(data, mu, tau).value + std::log(width));
+    }
+  }
+  double max_log_weight = -std::numeric_limits<double>::infinity();
+  for (double w : log_weights) {
+    if (std::isfinite(w)) max_log_weight = std::max(max_log_weight, w);
+  }
+  if (!std::isfinite(max_log_weight)) {
+    return MakeError(ErrorCode::kInternal,
+                     "censored duration fit: the posterior grid has no finite weight");
+  }
+  double total = 0.0;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const double relative = log_weights[k] - max_log_weight;
+    if (!(relative > kPruneLogRatio)) continue;  // also drops NaN and -inf
+    posterior.cells_.push_back(cells[k]);
+    posterior.weights_.push_back(std::exp(relative));
+    total += posterior.weights_.back();
+  }
+  summary.grid_cells = static_cast<int>(posterior.cells_.size());
+
+  // Normalise; moments; brackets for the predictive quantile search.
+  double mean_mu = 0.0, mean_sigma_squared = 0.0, running = 0.0;
+  posterior.min_mu_ = std::numeric_limits<double>::infinity();
+  posterior.max_mu_ = -std::numeric_limits<double>::infinity();
+  posterior.max_sigma_ = 0.0;
+  posterior.cumulative_.reserve(posterior.cells_.size());
+  for (std::size_t k = 0; k < posterior.cells_.size(); ++k) {
+    const Cell& cell = posterior.cells_[k];
+    double& weight = posterior.weights_[k];
+    weight /= total;
+    running += weight;
+    posterior.cumulative_.push_back(running);
+    mean_mu += weight * cell.mu;
+    mean_sigma_squared += weight * cell.sigma * cell.sigma;
+    posterior.min_mu_ = std::min(posterior.min_mu_, cell.mu);
+    posterior.max_mu_ = std::max(posterior.max_mu_, cell.mu);
+    posterior.max_sigma_ = std::max(posterior.max_sigma_, cell.sigma);
+  }
+  double variance_mu = 0.0;
+  for (std::size_t k = 0; k < posterior.cells_.size(); ++k) {
+    const double deviation = posterior.cells_[k].mu - mean_mu;
+    variance_mu += posterior.weights_[k] * deviation * deviation;
+  }
+  posterior.mean_mu_ = mean_mu;
+  posterior.variance_mu_ = variance_mu;
+  posterior.mean_sigma_squared_ = mean_sigma_squared;
+  if (!std::isfinite(mean_mu) || !std::isfinite(variance_mu) ||
+      !std::isfinite(mean_sigma_squared) || !std::isfinite(posterior.max_sigma_)) {
+    return MakeError(
+        ErrorCode::kInternal,
+        fmt::format("censored duration fit: non-finite posterior moments on the grid "
+                    "(log sigma from {} to {})",
+                    bounds[0], bounds[1]));
+  }
+  return posterior;
+}
+
+double CensoredDurationPosterior::PredictiveCdf(double x, double* density) const {
+  double cdf = 0.0, pdf = 0.0;
+  for (std::size_t k = 0; k < cells_.size(); ++k) {
+    const double z = (x - cells_[k].mu) / cells_[k].sigma;
+    cdf += weights_[k] * StandardNormalCdf(z);
+    if (density != nullptr) {
+      pdf += weights_[k] * std::exp(-0.5 * z * z - kLogSqrtTwoPi) / cells_[k].sigma;
+    }
+  }
+  if (density != nullptr) *density = pdf;
+  return std::clamp(cdf, 0.0, 1.0);
+}
+
+double CensoredDurationPosterior::PredictiveQuantileS(double q) const {
+  SELFASSESS_CHECK(q > 0.0 && q < 1.0);
+  double lower = min_mu_ - 40.0 * max_sigma_;
+  double upper = max_mu_ + 40.0 * max_sigma_;
+  double x = std::clamp(mean_mu_, lower, upper);
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    double density = 0.0;
+    const double error = PredictiveCdf(x, &density) - q;
+    if (error < 0.0) {
+      lower = x;
+    } else {
+      upper = x;
+    }
+    double next = density > 0.0 ? x - error / density : 0.5 * (lower + upper);
+    if (!(next > lower && next < upper)) next = 0.5 * (lower + upper);
+    const bool done = std::abs(next - x) <= 1e-12 * (1.0 + std::abs(x));
+    x = next;
+    if (done || upper - lower <= 1e-13 * (1.0 + std::abs(x))) break;
+  }
+  return std::exp(x);
+}
+
+double CensoredDurationPosterior::ProbabilityWithinS(double t_s) const {
+  SELFASSESS_CHECK(!std::isnan(t_s));
+  if (t_s <= 0.0) return 0.0;
+  if (std::isinf(t_s)) return 1.0;
+  return PredictiveCdf(std::log(t_s), nullptr);
+}
+
+double CensoredDurationPosterior::MeanS() const {
+  return std::exp(mean_mu_ + 0.5 * (mean_sigma_squared_ + variance_mu_));
+}
+
+LogDurationDraw CensoredDurationPosterior::Draw(std::mt19937_64& rng) const {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double r = uniform(rng) * cumulative_.back();
+  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), r);
+  const std::size_t k =
+      std::min<std::size_t>(it - cumulative_.begin(), cells_.size() - 1);
+  const Cell& cell = cells_[k];
+  const double tau = cell.log_sigma + (uniform(rng) - 0.5) * log_sigma_width_;
+  LogDurationDraw draw;
+  draw.mu = cell.mu + (uniform(rng) - 0.5) * cell.mu_width;
+  draw.sigma_squared = std::exp(2.0 * tau);
+  return draw;
+}
+
+}  // namespace selfassess

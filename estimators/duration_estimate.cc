@@ -1,0 +1,122 @@
+#include "estimators/duration_estimate.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace selfassess {
+namespace {
+
+// Fills the summaries from either posterior (both expose the same predictive API).
+template <typename Posterior>
+void SummarizePredictive(const Posterior& posterior,
+                         std::span<const double> quantile_levels,
+                         std::optional<double> within_s, DurationEstimate& estimate) {
+  estimate.mean_s = posterior.MeanS();
+  estimate.median_s = posterior.PredictiveMedianS();
+  estimate.quantiles.clear();
+  for (double q : quantile_levels) {
+    estimate.quantiles.emplace_back(q, posterior.PredictiveQuantileS(q));
+  }
+  estimate.within_s = within_s;
+  estimate.probability_within.reset();
+  if (within_s) estimate.probability_within = posterior.ProbabilityWithinS(*within_s);
+}
+
+bool HasNaN(const DurationEstimate& estimate) {
+  if (std::isnan(estimate.mean_s) || std::isnan(estimate.median_s)) return true;
+  for (const auto& [q, seconds] : estimate.quantiles) {
+    if (std::isnan(seconds)) return true;
+  }
+  return estimate.probability_within && std::isnan(*estimate.probability_within);
+}
+
+}  // namespace
+
+Result<DurationEstimate> EstimateDuration(const LogNormalDurationModel& prior,
+                                          const LogDurationStats& uncensored,
+                                          std::span<const double> censored_log_durations,
+                                          std::span<const double> quantile_levels,
+                                          std::optional<double> within_s,
+                                          const CensoredFitOptions& fit_options) {
+  for (double q : quantile_levels) {
+    if (!(q > 0.0 && q < 1.0)) {
+      return MakeError(
+          ErrorCode::kInvalidArgument,
+          fmt::format("duration quantile level {}: must lie strictly between 0 "
+                      "and 1",
+                      q));
+    }
+  }
+  if (within_s && (std::isnan(*within_s) || *within_s < 0.0)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("duration within_s {}: must be a non-negative number of "
+                                 "seconds",
+                                 *within_s));
+  }
+  if (!std::isfinite(uncensored.count) || uncensored.count < 0.0 ||
+      !std::isfinite(uncensored.sum) || !std::isfinite(uncensored.sum_squares)) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format("log-duration statistics (count {}, sum {}, sum of squares "
+                    "{}): must be finite with a non-negative count",
+                    uncensored.count, uncensored.sum, uncensored.sum_squares));
+  }
+  for (double c : censored_log_durations) {
+    if (!std::isfinite(c)) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       fmt::format("censored log duration {}: must be finite", c));
+    }
+  }
+  if (auto valid = fit_options.Validate(); !valid) return std::unexpected(valid.error());
+
+  DurationEstimate estimate;
+  estimate.n = uncensored.count;
+  estimate.censored = static_cast<double>(censored_log_durations.size());
+  estimate.prior = prior.description();
+  if (estimate.n + estimate.censored > 0.0) {
+    estimate.source = EstimateSource::kContext;
+  } else {
+    estimate.source =
+        prior.is_weak_default() ? EstimateSource::kDefault : EstimateSource::kPrior;
+  }
+
+  if (!censored_log_durations.empty()) {
+    auto fit = CensoredDurationPosterior::Fit(prior, uncensored, censored_log_durations,
+                                              fit_options);
+    if (fit) {
+      SummarizePredictive(*fit, quantile_levels, within_s, estimate);
+      estimate.censored_fit = true;
+      const std::size_t count = censored_log_durations.size();
+      estimate.note = fmt::format(
+          "censored likelihood fitted: {} censored run{} (time-outs, cancellations) "
+          "taken as "
+          "lower bounds",
+          count, count == 1 ? "" : "s");
+      if (uncensored.count <= 0.0) {
+        estimate.note +=
+            "; every run was censored, so the estimate leans on the prior's spread";
+      }
+      if (!HasNaN(estimate)) return estimate;
+      estimate.note = "censored fit gave a NaN summary";
+    } else {
+      estimate.note = fit.error().message;
+    }
+    // Fallback: the closed form without the censored runs, which is biased towards
+    // shorter durations (the censored runs are the slow ones); the note says so.
+    estimate.censored_fit = false;
+    estimate.fit_failed = true;
+    estimate.note = fmt::format(
+        "{}; closed form without the {} censored run{} (biased short)", estimate.note,
+        censored_log_durations.size(), censored_log_durations.size() == 1 ? "" : "s");
+  }
+  SummarizePredictive(prior.Updated(uncensored), quantile_levels, within_s, estimate);
+  if (HasNaN(estimate)) {
+    return MakeError(
+        ErrorCode::kInternal,
+        fmt::format("duration estimate under {} is NaN", prior.description()));
+  }
+  return estimate;
+}
+
+}  // namespace selfassess

@@ -1,0 +1,565 @@
+#include "estimators/empirical_bayes.h"
+
+#include <ceres/first_order_function.h>
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <boost/math/policies/policy.hpp>
+#include <boost/math/special_functions/digamma.hpp>
+#include <boost/math/special_functions/gamma.hpp>
+#include <boost/math/special_functions/trigamma.hpp>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace selfassess {
+namespace {
+
+// Boost.Math without exceptions (a bad value comes back as NaN/inf and is checked here)
+// and without the silent promotion of double to long double, which costs 3x in the
+// inner loop and buys nothing at the accuracy this fit needs.
+using NoThrowPolicy = boost::math::policies::policy<
+    boost::math::policies::promote_double<false>,
+    boost::math::policies::domain_error<boost::math::policies::ignore_error>,
+    boost::math::policies::pole_error<boost::math::policies::ignore_error>,
+    boost::math::policies::overflow_error<boost::math::policies::ignore_error>,
+    boost::math::policies::evaluation_error<boost::math::policies::ignore_error>>;
+
+double LogGamma(double x) { return boost::math::lgamma(x, NoThrowPolicy()); }
+double Digamma(double x) { return boost::math::digamma(x, NoThrowPolicy()); }
+double Trigamma(double x) { return boost::math::trigamma(x, NoThrowPolicy()); }
+
+// From this argument on, the differences below use the Stirling series; its truncation
+// error at x = 12 is below 2e-14 (lgamma, first omitted term 691/(360360 x^11)) and
+// 3e-15 (digamma, 691/(32760 x^12)).
+constexpr double kAsymptoticFrom = 12.0;
+
+// The Stirling correction lgamma(z) - [(z - 1/2) log z - z + log(2π)/2].
+double StirlingCorrection(double z) {
+  const double r = 1.0 / z;
+  const double r2 = r * r;
+  return r * (1.0 / 12.0 - r2 * (1.0 / 360.0 - r2 * (1.0 / 1260.0 -
+                                                     r2 * (1.0 / 1680.0 - r2 / 1188.0))));
+}
+
+// The asymptotic tail of digamma: ψ(z) - [log z - 1/(2z)].
+double DigammaTail(double z) {
+  const double r2 = 1.0 / (z * z);
+  return -r2 * (1.0 / 12.0 - r2 * (1.0 / 120.0 -
+                                   r2 * (1.0 / 252.0 - r2 * (1.0 / 240.0 - r2 / 132.0))));
+}
+
+// lgamma(x + d) - lgamma(x) for x > 0, d >= 0. For large x the two lgammas are huge and
+// nearly equal; the Stirling form
+//   (x - 1/2) log1p(d/x) + d (log(x+d) - 1) + S(x+d) - S(x)
+// has no such cancellation.
+double LogGammaRatio(double x, double d) {
+  if (d == 0.0) return 0.0;
+  if (x >= kAsymptoticFrom) {
+    const double y = x + d;
+    return (x - 0.5) * std::log1p(d / x) + d * (std::log(y) - 1.0) +
+           StirlingCorrection(y) - StirlingCorrection(x);
+  }
+  return LogGamma(x + d) - LogGamma(x);
+}
+
+// ψ(x + d) - ψ(x) for x > 0, d >= 0; for large x
+//   log1p(d/x) + d / (2x(x+d)) + T(x+d) - T(x).
+double DigammaDifference(double x, double d) {
+  if (d == 0.0) return 0.0;
+  if (x >= kAsymptoticFrom) {
+    const double y = x + d;
+    return std::log1p(d / x) + d / (2.0 * x * y) + DigammaTail(y) - DigammaTail(x);
+  }
+  return Digamma(x + d) - Digamma(x);
+}
+
+// log(1 + e^x) without overflow.
+double Softplus(double x) {
+  return x > 0.0 ? x + std::log1p(std::exp(-x)) : std::log1p(std::exp(x));
+}
+
+// A distinct (successes, failures) pair and how many cells have it.
+struct GroupedCell {
+  double successes;
+  double failures;
+  double trials;
+  double weight;
+};
+
+// The cells with data, grouped: the per-cell constants of the objective.
+struct CellTable {
+  std::vector<GroupedCell> groups;
+  int cells_used = 0;
+  double total_successes = 0.0;
+  double total_failures = 0.0;
+};
+
+bool ValidCount(double count) { return std::isfinite(count) && count >= 0.0; }
+
+// Counts beyond this are rejected by the fits: in double precision n + κ must still
+// resolve κ to well below min_concentration (1e12 * 2.2e-16 = 2e-4). No robot gets near.
+constexpr double kMaxCount = 1e12;
+
+Result<void> ValidateCells(std::span<const BinomialCounts> cells) {
+  for (size_t i = 0; i < cells.size(); ++i) {
+    for (auto [name, count] : {std::pair{"successes", cells[i].successes},
+                               std::pair{"failures", cells[i].failures}}) {
+      if (!ValidCount(count) || count > kMaxCount) {
+        return MakeError(
+            ErrorCode::kInvalidArgument,
+            fmt::format("empirical Bayes: cell {}: {} {} must be finite, >= 0 and "
+                        "<= {:g}",
+                        i, name, count, kMaxCount));
+      }
+    }
+  }
+  return Ok();
+}
+
+// REQUIRES: cells validated.
+CellTable MakeCellTable(std::span<const BinomialCounts> cells) {
+  CellTable table;
+  std::vector<std::pair<double, double>> pairs;
+  pairs.reserve(cells.size());
+  for (const BinomialCounts& cell : cells) {
+    if (cell.successes + cell.failures <= 0.0) continue;
+    pairs.emplace_back(cell.successes, cell.failures);
+    table.total_successes += cell.successes;
+    table.total_failures += cell.failures;
+  }
+  table.cells_used = static_cast<int>(pairs.size());
+  std::sort(pairs.begin(), pairs.end());
+  for (const auto& [successes, failures] : pairs) {
+    if (!table.groups.empty() && table.groups.back().successes == successes &&
+        table.groups.back().failures == failures) {
+      table.groups.back().weight += 1.0;
+    } else {
+      table.groups.push_back({successes, failures, successes + failures, 1.0});
+    }
+  }
+  return table;
+}
+
+// ℓ = Σ_c log P(s_c | n_c, a, b) without the binomial coefficients, and the digamma sums
+//   A = Σ_c Δψ(a, s_c),  B = Σ_c Δψ(b, f_c),  K = Σ_c Δψ(κ, n_c)
+// from which dℓ/da = A - K, dℓ/db = B - K, hence dℓ/dκ = μA + (1-μ)B - K, dℓ/dμ = κ(A -
+// B).
+struct LikelihoodSums {
+  double log_likelihood = 0.0;
+  double digamma_alpha = 0.0;
+  double digamma_beta = 0.0;
+  double digamma_kappa = 0.0;
+};
+
+LikelihoodSums SumLikelihood(const std::vector<GroupedCell>& groups, double alpha,
+                             double beta, bool with_gradient) {
+  const double kappa = alpha + beta;
+  LikelihoodSums sums;
+  for (const GroupedCell& group : groups) {
+    sums.log_likelihood += group.weight * (LogGammaRatio(alpha, group.successes) +
+                                           LogGammaRatio(beta, group.failures) -
+                                           LogGammaRatio(kappa, group.trials));
+    if (with_gradient) {
+      sums.digamma_alpha += group.weight * DigammaDifference(alpha, group.successes);
+      sums.digamma_beta += group.weight * DigammaDifference(beta, group.failures);
+      sums.digamma_kappa += group.weight * DigammaDifference(kappa, group.trials);
+    }
+  }
+  return sums;
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// log posterior of θ = log κ (up to a constant) and its derivative; NaN when κ = e^θ
+// under- or overflows.
+double ConcentrationObjective(const std::vector<GroupedCell>& groups, double mean,
+                              double theta, const EmpiricalBayesOptions& options,
+                              double* gradient) {
+  const double kappa = std::exp(theta);
+  const double alpha = mean * kappa;
+  const double beta = (1.0 - mean) * kappa;
+  if (!std::isfinite(kappa) || !(alpha > 0.0) || !(beta > 0.0)) return kNaN;
+  const LikelihoodSums sums = SumLikelihood(groups, alpha, beta, gradient != nullptr);
+  const double sd = options.log_concentration_sd;
+  const double z = (theta - options.log_concentration_mean) / sd;
+  if (gradient != nullptr) {
+    *gradient = kappa * (mean * sums.digamma_alpha + (1.0 - mean) * sums.digamma_beta -
+                         sums.digamma_kappa) -
+                z / sd;
+  }
+  return sums.log_likelihood - 0.5 * z * z;
+}
+
+// log posterior density of (η = logit μ, θ = log κ) up to a constant, and its gradient.
+double JointObjective(const std::vector<GroupedCell>& groups, double prior_alpha,
+                      double prior_beta, double eta, double theta,
+                      const EmpiricalBayesOptions& options, double* gradient) {
+  const double kappa = std::exp(theta);
+  const double log_mean = -Softplus(-eta);
+  const double log_complement = -Softplus(eta);
+  const double mean = std::exp(log_mean);
+  const double complement = std::exp(log_complement);  // 1 - μ without cancellation
+  const double alpha = mean * kappa;
+  const double beta = complement * kappa;
+  if (!std::isfinite(kappa) || !std::isfinite(eta) || !(alpha > 0.0) || !(beta > 0.0) ||
+      !std::isfinite(alpha) || !std::isfinite(beta)) {
+    return kNaN;
+  }
+  const LikelihoodSums sums = SumLikelihood(groups, alpha, beta, gradient != nullptr);
+  const double sd = options.log_concentration_sd;
+  const double z = (theta - options.log_concentration_mean) / sd;
+  if (gradient != nullptr) {
+    gradient[0] = mean * complement * kappa * (sums.digamma_alpha - sums.digamma_beta) +
+                  prior_alpha * complement - prior_beta * mean;
+    gradient[1] = kappa * (mean * sums.digamma_alpha + complement * sums.digamma_beta -
+                           sums.digamma_kappa) -
+                  z / sd;
+  }
+  return sums.log_likelihood + prior_alpha * log_mean + prior_beta * log_complement -
+         0.5 * z * z;
+}
+
+// Ceres minimizes: cost = -log posterior. An evaluation that is not finite is reported
+// as failed, which makes the line search step back.
+class ConcentrationCost final : public ceres::FirstOrderFunction {
+ public:
+  ConcentrationCost(const CellTable* table, double mean,
+                    const EmpiricalBayesOptions* options)
+      : table_(table), mean_(mean), options_(options) {}
+
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
+    double d_theta = 0.0;
+    const double value =
+        ConcentrationObjective(table_->groups, mean_, parameters[0], *options_,
+                               gradient != nullptr ? &d_theta : nullptr);
+    if (!std::isfinite(value) || !std::isfinite(d_theta)) return false;
+    *cost = -value;
+    if (gradient != nullptr) gradient[0] = -d_theta;
+    return true;
+  }
+  int NumParameters() const override { return 1; }
+
+ private:
+  const CellTable* table_;
+  double mean_;
+  const EmpiricalBayesOptions* options_;
+};
+
+class JointCost final : public ceres::FirstOrderFunction {
+ public:
+  JointCost(const CellTable* table, double prior_alpha, double prior_beta,
+            const EmpiricalBayesOptions* options)
+      : table_(table),
+        prior_alpha_(prior_alpha),
+        prior_beta_(prior_beta),
+        options_(options) {}
+
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
+    double d[2] = {0.0, 0.0};
+    const double value =
+        JointObjective(table_->groups, prior_alpha_, prior_beta_, parameters[0],
+                       parameters[1], *options_, gradient != nullptr ? d : nullptr);
+    if (!std::isfinite(value) || !std::isfinite(d[0]) || !std::isfinite(d[1]))
+      return false;
+    *cost = -value;
+    if (gradient != nullptr) {
+      gradient[0] = -d[0];
+      gradient[1] = -d[1];
+    }
+    return true;
+  }
+  int NumParameters() const override { return 2; }
+
+ private:
+  const CellTable* table_;
+  double prior_alpha_;
+  double prior_beta_;
+  const EmpiricalBayesOptions* options_;
+};
+
+struct MinimizerRun {
+  bool converged = false;
+  int iterations = 0;
+  std::string message;  // empty when converged
+};
+
+// LBFGS from `x` (updated in place). Takes ownership of `function`.
+MinimizerRun Minimize(ceres::FirstOrderFunction* function, double* x,
+                      int max_iterations) {
+  ceres::GradientProblem problem(function);
+  ceres::GradientProblemSolver::Options options;
+  options.line_search_direction_type = ceres::LBFGS;
+  options.max_num_iterations = max_iterations;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  // Convergence is declared on the gradient: |d cost / d x| <= 1e-8 puts x within
+  // 1e-8 * Var(x) of the mode (the cost is at least 1/σ²-convex near it), far inside
+  // the Laplace sd. The function and parameter tolerances are set below the rounding
+  // floor so that they do not stop the search early on a cost of ~1e4 nats.
+  options.gradient_tolerance = 1e-8;
+  options.function_tolerance = 1e-15;
+  options.parameter_tolerance = 1e-14;
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(options, problem, x, &summary);
+  MinimizerRun run;
+  run.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  if (!summary.IsSolutionUsable()) {
+    run.message = "Ceres failed: " + summary.message;
+  } else if (summary.termination_type != ceres::CONVERGENCE) {
+    run.message = fmt::format("no convergence after {} iterations: {}", run.iterations,
+                              summary.message);
+  } else {
+    run.converged = true;
+  }
+  return run;
+}
+
+// Central difference of the analytic gradient: h = 1e-4 gives a truncation error of
+// ~h² |f''''| / 6 and a rounding error of ~1e-12 / h, both far below the curvature.
+constexpr double kCurvatureStep = 1e-4;
+
+void AppendMessage(std::string& message, const std::string& more) {
+  message += message.empty() ? more : "; " + more;
+}
+
+}  // namespace
+
+Result<void> EmpiricalBayesOptions::Validate() const {
+  if (!std::isfinite(log_concentration_mean)) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format("EmpiricalBayesOptions.log_concentration_mean {} must be finite",
+                    log_concentration_mean));
+  }
+  if (!std::isfinite(log_concentration_sd) || log_concentration_sd <= 0.0) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format(
+            "EmpiricalBayesOptions.log_concentration_sd {} must be positive and finite",
+            log_concentration_sd));
+  }
+  if (!std::isfinite(min_concentration) || min_concentration <= 0.0) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format(
+            "EmpiricalBayesOptions.min_concentration {} must be positive and finite",
+            min_concentration));
+  }
+  if (!std::isfinite(max_concentration) || max_concentration <= min_concentration) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format("EmpiricalBayesOptions.max_concentration {} must be finite and "
+                    "above min_concentration {}",
+                    max_concentration, min_concentration));
+  }
+  if (max_iterations < 1) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("EmpiricalBayesOptions.max_iterations {} must be >= 1",
+                                 max_iterations));
+  }
+  return Ok();
+}
+
+double BetaBinomialLogLikelihood(double successes, double failures, double alpha,
+                                 double beta, bool include_binomial) {
+  SELFASSESS_CHECK(ValidCount(successes) && ValidCount(failures));
+  SELFASSESS_CHECK(std::isfinite(alpha) && alpha > 0.0 && std::isfinite(beta) &&
+                   beta > 0.0);
+  const double trials = successes + failures;
+  double value = LogGammaRatio(alpha, successes) + LogGammaRatio(beta, failures) -
+                 LogGammaRatio(alpha + beta, trials);
+  if (include_binomial) {
+    // log C(n, s) = lgamma(n+1) - lgamma(s+1) - lgamma(f+1), grouped as a ratio.
+    value += LogGammaRatio(successes + 1.0, failures) - LogGamma(failures + 1.0);
+  }
+  return value;
+}
+
+double ConcentrationLogPosterior(std::span<const BinomialCounts> cells, double mean,
+                                 double log_concentration,
+                                 const EmpiricalBayesOptions& options, double* gradient) {
+  const CellTable table = MakeCellTable(cells);
+  return ConcentrationObjective(table.groups, mean, log_concentration, options, gradient);
+}
+
+double MeanConcentrationLogPosterior(std::span<const BinomialCounts> cells,
+                                     const BetaBernoulli& mean_prior, double logit_mean,
+                                     double log_concentration,
+                                     const EmpiricalBayesOptions& options,
+                                     double* gradient) {
+  const CellTable table = MakeCellTable(cells);
+  return JointObjective(table.groups, mean_prior.alpha(), mean_prior.beta(), logit_mean,
+                        log_concentration, options, gradient);
+}
+
+Result<ConcentrationFit> FitConcentration(std::span<const BinomialCounts> cells,
+                                          double mean,
+                                          const EmpiricalBayesOptions& options) {
+  if (auto valid = options.Validate(); !valid) return std::unexpected(valid.error());
+  if (!std::isfinite(mean) || mean <= 0.0 || mean >= 1.0) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format("empirical Bayes: mean {} must lie strictly between 0 and 1", mean));
+  }
+  if (auto valid = ValidateCells(cells); !valid) return std::unexpected(valid.error());
+  const CellTable table = MakeCellTable(cells);
+
+  const double log_min = std::log(options.min_concentration);
+  const double log_max = std::log(options.max_concentration);
+  const double start = std::clamp(options.log_concentration_mean, log_min, log_max);
+  ConcentrationFit fit;
+  fit.cells_used = table.cells_used;
+  if (table.cells_used < 2) {
+    // The posterior is (almost) the hyperprior: report its median and sd.
+    fit.concentration = std::exp(start);
+    fit.log_concentration_sd = options.log_concentration_sd;
+    fit.message = fmt::format(
+        "nothing to pool: {} cell(s) with data, at least 2 needed; fall back to the "
+        "parent",
+        table.cells_used);
+    return fit;
+  }
+
+  double theta = start;
+  const MinimizerRun run = Minimize(new ConcentrationCost(&table, mean, &options), &theta,
+                                    options.max_iterations);
+  fit.converged = run.converged;
+  fit.iterations = run.iterations;
+  fit.message = run.message;
+  if (!std::isfinite(theta)) {
+    theta = start;
+    fit.converged = false;
+    AppendMessage(fit.message, "non-finite optimum; reporting the hyperprior median");
+  }
+  if (theta < log_min || theta > log_max) {
+    const bool below = theta < log_min;
+    AppendMessage(
+        fit.message,
+        fmt::format("optimum κ = {:.6g} outside [{}, {}]: clamped to {}; fall back "
+                    "to the parent",
+                    std::exp(theta), options.min_concentration, options.max_concentration,
+                    below ? "min_concentration" : "max_concentration"));
+    theta = below ? log_min : log_max;
+    fit.converged = false;
+  }
+  fit.concentration = std::exp(theta);
+
+  // Laplace: sd of θ = 1 / sqrt(-d²/dθ² log posterior).
+  double gradient_up = 0.0;
+  double gradient_down = 0.0;
+  ConcentrationObjective(table.groups, mean, theta + kCurvatureStep, options,
+                         &gradient_up);
+  ConcentrationObjective(table.groups, mean, theta - kCurvatureStep, options,
+                         &gradient_down);
+  const double curvature = -(gradient_up - gradient_down) / (2.0 * kCurvatureStep);
+  if (std::isfinite(curvature) && curvature > 0.0) {
+    fit.log_concentration_sd = 1.0 / std::sqrt(curvature);
+  } else {
+    fit.log_concentration_sd = options.log_concentration_sd;
+    fit.converged = false;
+    AppendMessage(fit.message,
+                  "log posterior not concave at the optimum; reporting the "
+                  "hyperprior sd");
+  }
+  return fit;
+}
+
+Result<BetaBinomialFit> FitMeanAndConcentration(std::span<const BinomialCounts> cells,
+                                                std::optional<BetaBernoulli> mean_prior,
+                                                const EmpiricalBayesOptions& options) {
+  if (auto valid = options.Validate(); !valid) return std::unexpected(valid.error());
+  if (auto valid = ValidateCells(cells); !valid) return std::unexpected(valid.error());
+  const CellTable table = MakeCellTable(cells);
+  const BetaBernoulli prior = mean_prior.value_or(BetaBernoulli());
+  const double prior_alpha = prior.alpha();
+  const double prior_beta = prior.beta();
+
+  const double log_min = std::log(options.min_concentration);
+  const double log_max = std::log(options.max_concentration);
+  const double theta_start = std::clamp(options.log_concentration_mean, log_min, log_max);
+  // Start μ at the complete-pooling posterior mean: always inside (0, 1).
+  const double pooled_alpha = prior_alpha + table.total_successes;
+  const double pooled_beta = prior_beta + table.total_failures;
+  const double eta_start = std::log(pooled_alpha) - std::log(pooled_beta);
+
+  BetaBinomialFit fit;
+  fit.cells_used = table.cells_used;
+  if (table.cells_used < 2) {
+    fit.mean = pooled_alpha / (pooled_alpha + pooled_beta);
+    fit.concentration = std::exp(theta_start);
+    fit.logit_mean_sd = std::sqrt(Trigamma(pooled_alpha) + Trigamma(pooled_beta));
+    fit.log_concentration_sd = options.log_concentration_sd;
+    fit.message = fmt::format(
+        "nothing to pool: {} cell(s) with data, at least 2 needed; mean from the pooled "
+        "counts",
+        table.cells_used);
+    return fit;
+  }
+
+  double x[2] = {eta_start, theta_start};
+  const MinimizerRun run =
+      Minimize(new JointCost(&table, prior_alpha, prior_beta, &options), x,
+               options.max_iterations);
+  fit.converged = run.converged;
+  fit.iterations = run.iterations;
+  fit.message = run.message;
+  if (!std::isfinite(x[0]) || !std::isfinite(x[1])) {
+    x[0] = eta_start;
+    x[1] = theta_start;
+    fit.converged = false;
+    AppendMessage(fit.message,
+                  "non-finite optimum; reporting the pooled mean and the "
+                  "hyperprior median");
+  }
+  if (x[1] < log_min || x[1] > log_max) {
+    const bool below = x[1] < log_min;
+    AppendMessage(
+        fit.message,
+        fmt::format("optimum κ = {:.6g} outside [{}, {}]: clamped to {}", std::exp(x[1]),
+                    options.min_concentration, options.max_concentration,
+                    below ? "min_concentration" : "max_concentration"));
+    x[1] = below ? log_min : log_max;
+    fit.converged = false;
+  }
+  fit.mean = std::exp(-Softplus(-x[0]));
+  fit.concentration = std::exp(x[1]);
+
+  // Laplace: covariance = inverse of the negative Hessian (central differences of the
+  // analytic gradient, symmetrized).
+  double hessian[2][2];
+  for (int j = 0; j < 2; ++j) {
+    double up[2] = {x[0], x[1]};
+    double down[2] = {x[0], x[1]};
+    up[j] += kCurvatureStep;
+    down[j] -= kCurvatureStep;
+    double gradient_up[2] = {kNaN, kNaN};
+    double gradient_down[2] = {kNaN, kNaN};
+    JointObjective(table.groups, prior_alpha, prior_beta, up[0], up[1], options,
+                   gradient_up);
+    JointObjective(table.groups, prior_alpha, prior_beta, down[0], down[1], options,
+                   gradient_down);
+    for (int i = 0; i < 2; ++i) {
+      hessian[i][j] = -(gradient_up[i] - gradient_down[i]) / (2.0 * kCurvatureStep);
+    }
+  }
+  const double off_diagonal = 0.5 * (hessian[0][1] + hessian[1][0]);
+  const double determinant = hessian[0][0] * hessian[1][1] - off_diagonal * off_diagonal;
+  if (std::isfinite(determinant) && determinant > 0.0 && hessian[0][0] > 0.0) {
+    fit.logit_mean_sd = std::sqrt(hessian[1][1] / determinant);
+    fit.log_concentration_sd = std::sqrt(hessian[0][0] / determinant);
+  } else {
+    fit.logit_mean_sd = std::sqrt(Trigamma(pooled_alpha) + Trigamma(pooled_beta));
+    fit.log_concentration_sd = options.log_concentration_sd;
+    fit.converged = false;
+    AppendMessage(fit.message,
+                  "log posterior not concave at the optimum; reporting the "
+                  "pooled and hyperprior sds");
+  }
+  return fit;
+}
+
+}  // namespace selfassess
