@@ -13,6 +13,8 @@ add_library(selfassess_nao
   sim_options.h
   sim_random.cc
   sim_random.h
+  whole_body_motion.cc
+  whole_body_motion.h
 )
 add_library(selfassess::nao ALIAS selfassess_nao)
 target_link_libraries(selfassess_nao

@@ -11,7 +11,7 @@
 namespace selfassess {
 namespace {
 
-enum class Group { kArm, kHead, kLegs, kDetect };
+enum class Group { kArm, kHead, kLegs, kDetect, kLocomotion, kKick, kGesture, kSpeech };
 
 Group GroupOf(PrimitiveKind kind) {
   switch (kind) {
@@ -25,8 +25,27 @@ Group GroupOf(PrimitiveKind kind) {
       return Group::kLegs;
     case PrimitiveKind::kDetect:
       return Group::kDetect;
+    case PrimitiveKind::kTurn:
+    case PrimitiveKind::kWalk:
+      return Group::kLocomotion;
+    case PrimitiveKind::kKick:
+      return Group::kKick;
+    case PrimitiveKind::kWave:
+      return Group::kGesture;
+    case PrimitiveKind::kSpeak:
+      return Group::kSpeech;
   }
   return Group::kArm;
+}
+
+// The groups whose balance suffers on grass (slower, more variable).
+bool StandsOnTheFloor(Group group) {
+  return group == Group::kLegs || group == Group::kLocomotion || group == Group::kKick;
+}
+
+// The groups that move no joint: no battery slowdown or variability.
+bool IsPerception(Group group) {
+  return group == Group::kDetect || group == Group::kSpeech;
 }
 
 Primitive MustParse(const Signature& primitive) {
@@ -129,17 +148,52 @@ double GroundTruth::SuccessProbability(const Signature& primitive,
   if (!PlanMotion(parsed, CanonicalStart(primitive), options_)) return 0.0;
   const Group group = GroupOf(parsed.kind);
   if (group == Group::kDetect) return DetectionProbability(parsed.argument, context);
+  if (group == Group::kSpeech) return 0.998;
 
-  double p = group == Group::kLegs ? 0.98 : 0.995;
   const std::string floor = CategoryOf(context, "floor");
-  if (group == Group::kLegs && floor == "tile") p *= 0.97;
-  if (group == Group::kLegs && floor == "grass") p *= 0.85;
   const std::string clutter = CategoryOf(context, "clutter");
-  if (group == Group::kArm && clutter == "medium") p *= 0.985;
-  if (group == Group::kArm && clutter == "high") p *= 0.93;
-  if (group == Group::kLegs && clutter == "medium") p *= 0.99;
-  if (group == Group::kLegs && clutter == "high") p *= 0.97;
-  p *= 1.0 - 0.5 * BatteryDeficit(context);
+  const double deficit = BatteryDeficit(context);
+  double p = 0.0;
+  switch (group) {
+    case Group::kLocomotion: {
+      const bool turn = parsed.kind == PrimitiveKind::kTurn;
+      p = turn ? 0.97 : 0.96;
+      if (floor == "tile") p *= 0.93;
+      if (floor == "grass") p *= 0.80;
+      if (!turn && clutter == "medium") p *= 0.97;
+      if (!turn && clutter == "high") p *= 0.88;
+      if (parsed.argument == "closer") {
+        const std::string light = CategoryOf(context, "light");
+        if (light == "dim") p *= 0.95;
+        if (light == "dark") p *= 0.75;
+      }
+      p *= 1.0 - 0.5 * deficit;
+      break;
+    }
+    case Group::kKick:
+      p = 0.92;
+      if (floor == "tile") p *= 0.92;
+      if (floor == "grass") p *= 0.70;
+      p *= 1.0 - 0.8 * deficit;
+      p *= 0.3 + 0.7 * DetectionProbability("ball", context);
+      break;
+    case Group::kGesture:
+      p = 0.99;
+      if (clutter == "medium") p *= 0.97;
+      if (clutter == "high") p *= 0.85;
+      p *= 1.0 - 0.5 * deficit;
+      break;
+    default:
+      p = group == Group::kLegs ? 0.98 : 0.995;
+      if (group == Group::kLegs && floor == "tile") p *= 0.97;
+      if (group == Group::kLegs && floor == "grass") p *= 0.85;
+      if (group == Group::kArm && clutter == "medium") p *= 0.985;
+      if (group == Group::kArm && clutter == "high") p *= 0.93;
+      if (group == Group::kLegs && clutter == "medium") p *= 0.99;
+      if (group == Group::kLegs && clutter == "high") p *= 0.97;
+      p *= 1.0 - 0.5 * deficit;
+      break;
+  }
   return std::clamp(p, 0.0, 1.0);
 }
 
@@ -152,8 +206,11 @@ double GroundTruth::SlowdownFactor(const Signature& primitive,
     if (light == "dark") return 1.5;
     return 1.0;
   }
+  if (group == Group::kSpeech) return 1.0;
   double factor = 1.0 + 1.5 * BatteryDeficit(context);
-  if (group == Group::kLegs && CategoryOf(context, "floor") == "grass") factor *= 1.3;
+  const std::string floor = CategoryOf(context, "floor");
+  if (StandsOnTheFloor(group) && floor == "grass") factor *= 1.3;
+  if (group == Group::kLocomotion && floor == "tile") factor *= 1.1;
   return factor;
 }
 
@@ -173,8 +230,8 @@ double GroundTruth::DurationLogSd(const Signature& primitive,
                                   const Context& context) const {
   const Group group = GroupOf(MustParse(primitive).kind);
   double sd = options_.duration_log_sd;
-  if (group != Group::kDetect) sd *= 1.0 + BatteryDeficit(context);
-  if (group == Group::kLegs && CategoryOf(context, "floor") == "grass") sd *= 1.5;
+  if (!IsPerception(group)) sd *= 1.0 + BatteryDeficit(context);
+  if (StandsOnTheFloor(group) && CategoryOf(context, "floor") == "grass") sd *= 1.5;
   return sd;
 }
 
@@ -211,13 +268,15 @@ std::optional<double> GroundTruth::ObservationProbability(const Term& condition,
   if ((condition.name() == "near" || condition.name() == "far") &&
       argument.name() == "person") {
     const World& world = options_.world;
+    // In the dark the camera's distance estimate is twice as noisy.
+    const double sd =
+        world.distance_log_sd * (CategoryOf(context, "light") == "dark" ? 2.0 : 1.0);
     double p_near = 0.0;
-    if (world.distance_log_sd == 0.0) {
+    if (sd == 0.0) {
       p_near = world.person_distance_m < world.near_threshold_m ? 1.0 : 0.0;
     } else {
       p_near = StandardNormalCdf(
-          (std::log(world.near_threshold_m) - std::log(world.person_distance_m)) /
-          world.distance_log_sd);
+          (std::log(world.near_threshold_m) - std::log(world.person_distance_m)) / sd);
     }
     return condition.name() == "near" ? p_near : 1.0 - p_near;
   }

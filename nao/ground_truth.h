@@ -18,8 +18,9 @@
 
 namespace selfassess {
 
-// The model. Primitives fall in four groups: arm (raise, lower), head (look), legs
-// (stand, sit) and detect. Context features it reads (any other feature is ignored):
+// The model. Primitives fall in eight groups: arm (raise, lower), head (look), legs
+// (stand, sit), detect, locomotion (turn, walk), kick, gesture (wave) and speech
+// (speak). Context features it reads (any other feature is ignored):
 //   floor   = carpet | tile | grass      (absent: carpet-like)
 //   clutter = low | medium | high        (absent: low)
 //   light   = bright | dim | dark        (absent: bright)
@@ -30,29 +31,56 @@ namespace selfassess {
 //   base:   arm 0.995, head 0.995, legs 0.98,
 //           detect(ball) 0.95 * world.ball_visible_probability,
 //           detect(person) 0.97 * range, range = 1 up to 4 m, then
-//           max(0.1, 1 - 0.25 * (distance_m - 4))
+//           max(0.1, 1 - 0.25 * (distance_m - 4)),
+//           turn 0.97, walk 0.96, kick 0.92, wave 0.99, speak 0.998
 //   floor:  legs: tile 0.97, grass 0.85 (slipping, uneven ground);
-//           detect(ball): grass 0.9 (the ball hides in grass); others 1
+//           turn, walk: tile 0.93, grass 0.80 (the feet slip or catch);
+//           kick: tile 0.92 (the support foot slides), grass 0.70 (balancing on one
+//           leg on uneven ground); detect(ball): grass 0.9 (the ball hides in grass);
+//           others 1
 //   clutter: arm: medium 0.985, high 0.93 (collisions); legs: medium 0.99, high 0.97;
-//           detect: medium 0.93, high 0.8 (occlusion, distractors); head 1
-//   light:  detect: dim 0.8, dark 0.25; motions 1
-//   battery b < 0.3: motions (arm, head, legs) 1 - 0.5 * (0.3 - b) / 0.3
-//           (0.5 at an empty battery); detect 1
+//           walk: medium 0.97, high 0.88 (obstacles on the way); wave: medium 0.97,
+//           high 0.85 (a wide gesture hits things); detect: medium 0.93, high 0.8
+//           (occlusion, distractors); head, turn, kick, speak 1
+//   light:  detect: dim 0.8, dark 0.25; walk(closer): dim 0.95, dark 0.75 (it
+//           steers towards what it sees: the ball or person it walks up to);
+//           kick through q_ball below; other motions 1
+//   battery b < 0.3: motions (arm, head, legs, turn, walk, wave)
+//           1 - 0.5 * (0.3 - b) / 0.3 (0.5 at an empty battery); kick
+//           1 - 0.8 * (0.3 - b) / 0.3 (one-leg balance needs full torque: 0.2 at an
+//           empty battery); detect and speak 1
+//   ball in view: kick(ball) aims at the ball it sees: * (0.3 + 0.7 * q_ball), with
+//           q_ball = DetectionProbability("ball", context). So a kick fails more
+//           often exactly where the ball is hard to detect (dark, clutter, grass),
+//           which is where detect(ball) fails too: with probability
+//           q_ball it sees the ball and hits as well as its balance allows; otherwise
+//           it kicks blind and connects 30 % as often. Execute reads only the context,
+//           never whether an earlier detect(ball) succeeded, so a kick's outcome
+//           depends on its context alone, like every other primitive's.
 // In the empty context (the demo) arm and head primitives succeed with probability
-// 0.995 and stand/sit with 0.98. A primitive whose target is outside a joint's limits
-// (a misconfigured PrimitiveTargets) always fails: p = 0.
+// 0.995 and stand/sit with 0.98; turn 0.97, walk 0.96, kick 0.92 * 0.8985 = 0.827,
+// wave 0.99, speak 0.998.
+// A primitive whose target is outside a joint's limits (a misconfigured
+// PrimitiveTargets) always fails: p = 0.
 //
 // Duration of a successful run, log-normal:
 //   log D ~ Normal(log median, sd^2)
 //   median = kinematic(from) * slowdown
 //     kinematic: MotionPlan::DurationS() of nao/motion.h from the start state: per
-//       segment, the largest joint distance / (speed_fraction * max speed) + settle_s;
-//       detect: detect_time_s
+//       segment, the largest joint distance / (speed_fraction * max speed) + settle_s
+//       (turn 3.08 s, walk 4.97 s, kick 2.39 s, wave 2.17 s from the canonical start
+//       at the defaults; nao/whole_body_motion.h); detect: detect_time_s; speak:
+//       speech_time_s
 //     slowdown: battery b < 0.3: motions * (1 + 1.5 * (0.3 - b) / 0.3);
-//       grass: legs * 1.3; light dim: detect * 1.2, dark: detect * 1.5
-//   sd = duration_log_sd * (1 + (0.3 - b) / 0.3 when b < 0.3) * (1.5 for legs on grass)
-// A failed motion stalls after a fraction U ~ Uniform(0.2, 0.9) of its drawn duration
-// (the joints stay where they got to); a failed detect takes its full duration.
+//       grass: legs, turn, walk, kick * 1.3; tile: turn, walk * 1.1;
+//       light dim: detect * 1.2, dark: detect * 1.5; speak 1
+//   sd = duration_log_sd * (1 + (0.3 - b) / 0.3 when b < 0.3, motions only)
+//        * (1.5 for legs, turn, walk and kick on grass)
+// A failed arm, head, legs or wave motion stalls after a fraction U ~ Uniform(0.2,
+// 0.9) of its drawn duration (the joints stay where they got to). A failed detect or
+// speak takes its full duration; so does a failed turn, walk or kick, whose failure is
+// in the world (the feet slipped and it fell short, the kick missed the ball): the
+// walk engine finishes the step pattern and the body ends standing.
 //
 // Immutable after construction; thread-safe.
 class GroundTruth {
@@ -86,13 +114,17 @@ class GroundTruth {
   double DurationLogSd(const Signature& primitive, const Context& context) const;
   // The state a primitive is normally run from, standing: arms down for raise, the
   // part raised for lower, head forward for look (looking left for look(forward)),
-  // sitting for stand, standing for sit and detect.
+  // sitting for stand, the rest posture standing for sit, detect, turn, walk, kick,
+  // wave and speak.
   JointState CanonicalStart(const Signature& primitive) const;
 
   // The probability that Observe(condition) answers true for the world conditions:
-  // detected(ball), detected(person), near(person) = P(measured distance <
-  // near_threshold_m) = Phi((log threshold - log distance) / distance_log_sd),
-  // far(person) = 1 - near(person). nullopt for any other condition.
+  // detected(ball), detected(person) = DetectionProbability (so light=dark, clutter
+  // and grass lower them as for detect), near(person) = P(measured distance <
+  // near_threshold_m) = Phi((log threshold - log distance) / sd), sd =
+  // distance_log_sd, doubled when light=dark (a noisier estimate), far(person) =
+  // 1 - near(person). nullopt for any other condition. The world is static: walking
+  // closer does not move the simulated person.
   std::optional<double> ObservationProbability(const Term& condition,
                                                const Context& context) const;
 

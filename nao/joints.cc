@@ -11,8 +11,9 @@ namespace {
 // the NAO documentation and the values ALMotionProxy::getLimits reports), rounded and
 // quoted from memory: treat them as approximate. Speeds group by motor and gearing:
 // about 8.27 rad/s (head yaw, shoulder pitch, elbow yaw), 7.19 rad/s (head pitch,
-// shoulder roll, elbow roll), 24.6 rad/s (the light wrist yaw) and 6.40 rad/s (the
-// strongly geared leg pitch joints).
+// shoulder roll, elbow roll), 24.6 rad/s (the light wrist yaw), 6.40 rad/s (the
+// strongly geared leg pitch joints) and 4.16 rad/s (hip yaw-pitch, hip and ankle
+// rolls).
 constexpr std::array<JointSpec, kJointCount> kJoints = {{
     {Joint::kHeadYaw, "HeadYaw", -2.0857, 2.0857, 8.26797},
     {Joint::kHeadPitch, "HeadPitch", -0.6720, 0.5149, 7.19407},
@@ -32,6 +33,11 @@ constexpr std::array<JointSpec, kJointCount> kJoints = {{
     {Joint::kRHipPitch, "RHipPitch", -1.5359, 0.4841, 6.40239},
     {Joint::kRKneePitch, "RKneePitch", -0.1031, 2.1202, 6.40239},
     {Joint::kRAnklePitch, "RAnklePitch", -1.1863, 0.9320, 6.40239},
+    {Joint::kLHipYawPitch, "LHipYawPitch", -1.1453, 0.7408, 4.16174},
+    {Joint::kLHipRoll, "LHipRoll", -0.3795, 0.7905, 4.16174},
+    {Joint::kLAnkleRoll, "LAnkleRoll", -0.3979, 0.7690, 4.16174},
+    {Joint::kRHipRoll, "RHipRoll", -0.7905, 0.3795, 4.16174},
+    {Joint::kRAnkleRoll, "RAnkleRoll", -0.7690, 0.3979, 4.16174},
 }};
 
 constexpr bool TableIsInEnumOrder() {

@@ -15,8 +15,11 @@
 
 namespace selfassess {
 
-// The joints this simulation moves (Aldebaran's names). The hip yaw-pitch and roll
-// joints, ankle rolls and hands are not simulated: no primitive uses them.
+// The joints this simulation moves (Aldebaran's names). The hands and RHipYawPitch
+// are not simulated: no primitive uses the hands, and on the real robot one motor
+// drives both hip yaw-pitch joints, so LHipYawPitch stands for the pair. The joints
+// after kRAnklePitch were added for the walking gait, the turn and the kick; they are
+// listed last so the order of the first eighteen stays as it was.
 enum class Joint {
   kHeadYaw,
   kHeadPitch,
@@ -36,8 +39,13 @@ enum class Joint {
   kRHipPitch,
   kRKneePitch,
   kRAnklePitch,
+  kLHipYawPitch,
+  kLHipRoll,
+  kLAnkleRoll,
+  kRHipRoll,
+  kRAnkleRoll,
 };
-inline constexpr std::size_t kJointCount = 18;
+inline constexpr std::size_t kJointCount = 23;
 
 // A joint's fixed properties. Angles in radians, speeds in radians per second.
 struct JointSpec {

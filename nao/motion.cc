@@ -6,6 +6,8 @@
 #include <cmath>
 #include <span>
 
+#include "nao/whole_body_motion.h"
+
 namespace selfassess {
 namespace {
 
@@ -22,6 +24,11 @@ const PrimitiveName kPrimitives[] = {
     {"stand", PrimitiveKind::kStand, {}},
     {"sit", PrimitiveKind::kSit, {}},
     {"detect", PrimitiveKind::kDetect, kDetectableObjects},
+    {"turn", PrimitiveKind::kTurn, kTurnSides},
+    {"walk", PrimitiveKind::kWalk, kWalkHeadings},
+    {"kick", PrimitiveKind::kKick, kKickables},
+    {"wave", PrimitiveKind::kWave, kArms},
+    {"speak", PrimitiveKind::kSpeak, kUtterances},
 };
 
 std::string JoinVocabulary(std::span<const std::string_view> vocabulary) {
@@ -38,13 +45,39 @@ constexpr Joint kLegJoints[2][3] = {
     {Joint::kRHipPitch, Joint::kRKneePitch, Joint::kRAnklePitch},
 };
 
-std::vector<JointTarget> LegTargets(const LegPosture& legs) {
+// Zero in every posture: feet parallel, weight centred.
+constexpr Joint kLegYawAndRolls[] = {Joint::kLHipYawPitch, Joint::kLHipRoll,
+                                     Joint::kLAnkleRoll, Joint::kRHipRoll,
+                                     Joint::kRAnkleRoll};
+
+// LegTargets(legs) without the hip yaw-pitch and roll targets that `start` already
+// holds at 0: from the usual postures stand and sit move (and may stall) the six
+// pitch joints only, as before the rolls were simulated; after a canceled gait they
+// also bring the rolls back.
+std::vector<JointTarget> PostureTargets(const LegPosture& legs, const JointState& start) {
   std::vector<JointTarget> targets;
-  for (const auto& side : kLegJoints) {
-    targets.push_back({side[0], legs.hip_pitch_rad});
-    targets.push_back({side[1], legs.knee_pitch_rad});
-    targets.push_back({side[2], legs.ankle_pitch_rad});
+  for (const JointTarget& target : LegTargets(legs)) {
+    const bool idle =
+        std::ranges::find(kLegYawAndRolls, target.joint) != std::end(kLegYawAndRolls) &&
+        start.angle(target.joint) == target.angle_rad;
+    if (!idle) targets.push_back(target);
   }
+  return targets;
+}
+
+}  // namespace
+
+std::vector<JointTarget> OneLegTargets(const LegPosture& legs, bool left) {
+  const auto& side = kLegJoints[left ? 0 : 1];
+  return {{side[0], legs.hip_pitch_rad},
+          {side[1], legs.knee_pitch_rad},
+          {side[2], legs.ankle_pitch_rad}};
+}
+
+std::vector<JointTarget> LegTargets(const LegPosture& legs) {
+  std::vector<JointTarget> targets = OneLegTargets(legs, true);
+  for (const JointTarget& target : OneLegTargets(legs, false)) targets.push_back(target);
+  for (Joint joint : kLegYawAndRolls) targets.push_back({joint, 0.0});
   return targets;
 }
 
@@ -54,10 +87,9 @@ void ApplyTargets(const std::vector<JointTarget>& targets, JointState& state) {
   }
 }
 
-// A segment moving `targets` from `start`, paced by the slowest joint.
 Result<MotionSegment> MakeSegment(std::vector<JointTarget> targets,
                                   const JointState& start,
-                                  const SimulatedNaoOptions& options) {
+                                  const SimulatedNaoOptions& options, double settle_s) {
   double move_s = 0.0;
   for (const JointTarget& target : targets) {
     if (auto ok = CheckWithinLimits(target.joint, target.angle_rad); !ok) {
@@ -67,10 +99,17 @@ Result<MotionSegment> MakeSegment(std::vector<JointTarget> targets,
     const double speed = options.speed_fraction * SpecOf(target.joint).max_speed_rad_s;
     move_s = std::max(move_s, distance / speed);
   }
-  return MotionSegment{std::move(targets), move_s, options.settle_s};
+  return MotionSegment{std::move(targets), move_s, settle_s};
 }
 
-}  // namespace
+bool MovesNoJoint(PrimitiveKind kind) {
+  return kind == PrimitiveKind::kDetect || kind == PrimitiveKind::kSpeak;
+}
+
+bool NeedsStanding(PrimitiveKind kind) {
+  return kind == PrimitiveKind::kTurn || kind == PrimitiveKind::kWalk ||
+         kind == PrimitiveKind::kKick;
+}
 
 std::vector<Joint> ShoulderPitchJoints(std::string_view part) {
   if (part == "leftarm") return {Joint::kLShoulderPitch};
@@ -160,8 +199,8 @@ JointState MotionPlan::StateAt(const JointState& from, double fraction) const {
   double remaining_s = fraction * DurationS();
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const MotionSegment& segment = segments[i];
-    const bool last = i + 1 == segments.size();
-    if (remaining_s >= segment.move_s + segment.settle_s || (last && fraction >= 1.0)) {
+    // At fraction 1 every segment is applied whole, whatever the rounding of the sums.
+    if (remaining_s >= segment.move_s + segment.settle_s || fraction >= 1.0) {
       ApplyTargets(segment.targets, state);
       remaining_s -= segment.move_s + segment.settle_s;
       continue;
@@ -204,10 +243,16 @@ std::vector<Joint> MotionPlan::MovingJointsAt(const JointState& from,
 
 Result<MotionPlan> PlanMotion(const Primitive& primitive, const JointState& from,
                               const SimulatedNaoOptions& options) {
+  if (NeedsStanding(primitive.kind) && !LegsAt(from, kStandingLegs)) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("{}({}) needs the standing posture; the legs are not in "
+                                 "it (stand up first)",
+                                 ToString(primitive.kind), primitive.argument));
+  }
   MotionPlan plan;
   auto add = [&](std::vector<JointTarget> targets,
                  const JointState& start) -> Result<void> {
-    auto segment = MakeSegment(std::move(targets), start, options);
+    auto segment = MakeSegment(std::move(targets), start, options, options.settle_s);
     if (!segment) return std::unexpected(segment.error());
     plan.segments.push_back(std::move(*segment));
     return Ok();
@@ -242,16 +287,28 @@ Result<MotionPlan> PlanMotion(const Primitive& primitive, const JointState& from
       JointState start = from;
       if (!LegsAt(from, goal, 0.0)) {
         // A posture change goes through the crouch, as Nao's posture transitions do.
-        if (auto ok = add(LegTargets(kCrouchLegs), from); !ok)
+        if (auto ok = add(PostureTargets(kCrouchLegs, from), from); !ok)
           return std::unexpected(ok.error());
         ApplyTargets(LegTargets(kCrouchLegs), start);
       }
-      if (auto ok = add(LegTargets(goal), start); !ok) return std::unexpected(ok.error());
+      if (auto ok = add(PostureTargets(goal, start), start); !ok)
+        return std::unexpected(ok.error());
       break;
     }
     case PrimitiveKind::kDetect:
       plan.segments.push_back(MotionSegment{{}, options.detect_time_s, 0.0});
       break;
+    case PrimitiveKind::kSpeak:
+      plan.segments.push_back(MotionSegment{{}, options.speech_time_s, 0.0});
+      break;
+    case PrimitiveKind::kTurn:
+      return PlanTurn(primitive.argument, from, options);
+    case PrimitiveKind::kWalk:
+      return PlanWalk(primitive.argument, from, options);
+    case PrimitiveKind::kKick:
+      return PlanKick(from, options);
+    case PrimitiveKind::kWave:
+      return PlanWave(primitive.argument, from, options);
   }
   return plan;
 }

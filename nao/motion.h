@@ -18,26 +18,55 @@
 
 namespace selfassess {
 
-// The kinds of primitive the simulated body runs.
-enum class PrimitiveKind { kRaise, kLower, kLook, kStand, kSit, kDetect };
-// "raise", "lower", "look", "stand", "sit", "detect".
+// The kinds of primitive the simulated body runs. The whole-body ones (turn, walk,
+// kick, wave) are planned in nao/whole_body_motion.h.
+enum class PrimitiveKind {
+  kRaise,
+  kLower,
+  kLook,
+  kStand,
+  kSit,
+  kDetect,
+  kTurn,
+  kWalk,
+  kKick,
+  kWave,
+  kSpeak,
+};
+// "raise", "lower", "look", "stand", "sit", "detect", "turn", "walk", "kick", "wave",
+// "speak".
 std::string_view ToString(PrimitiveKind kind);
 
-// The accepted arguments: raise/lower(bodypart), look(direction), detect(object).
+// The accepted arguments: raise/lower(bodypart), look(direction), detect(object),
+// turn(side), walk(heading), kick(kickable), wave(arm), speak(utterance).
 inline constexpr std::array<std::string_view, 3> kBodyParts = {"arms", "leftarm",
                                                                "rightarm"};
 inline constexpr std::array<std::string_view, 5> kDirections = {"left", "right",
                                                                 "forward", "up", "down"};
 inline constexpr std::array<std::string_view, 2> kDetectableObjects = {"ball", "person"};
+inline constexpr std::array<std::string_view, 2> kTurnSides = {"left", "right"};
+// walk(forward): straight ahead; walk(closer): up to the ball or person in view.
+inline constexpr std::array<std::string_view, 2> kWalkHeadings = {"forward", "closer"};
+inline constexpr std::array<std::string_view, 1> kKickables = {"ball"};
+inline constexpr std::array<std::string_view, 2> kArms = {"leftarm", "rightarm"};
+// speak(greeting): "Hello!"; speak(name): the robot says its name.
+inline constexpr std::array<std::string_view, 2> kUtterances = {"greeting", "name"};
 
 // A primitive call whose name, arity and argument value are valid.
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::kStand;
-  std::string argument;  // the bodypart, direction or object; empty for stand and sit
+  std::string argument;  // the argument's constant; empty for stand and sit
 };
 
-// Parses raise(arms), look(left), stand, detect(ball), ... Errors: kNotFound for an
-// unknown action name, kInvalidArgument for a wrong arity or an argument outside the
+// True for the primitives that move no joint (detect, speak): their plan is one
+// segment without targets.
+bool MovesNoJoint(PrimitiveKind kind);
+// True for the primitives that need the standing posture (turn, walk, kick).
+bool NeedsStanding(PrimitiveKind kind);
+
+// Parses raise(arms), look(left), stand, detect(ball), turn(left), walk(closer),
+// kick(ball), wave(rightarm), speak(greeting), ... Errors: kNotFound for an unknown
+// action name, kInvalidArgument for a wrong arity or an argument outside the
 // vocabulary, naming the signature and the accepted values.
 [[nodiscard]] Result<Primitive> ParsePrimitive(const Signature& signature);
 
@@ -54,7 +83,8 @@ struct HeadAngles {
 };
 HeadAngles HeadTargetsOf(std::string_view direction, const PrimitiveTargets& targets);
 
-// Leg pitch angles of a posture, the same on both sides.
+// Leg pitch angles of a posture, the same on both sides. In every posture the hip
+// yaw-pitch and the hip and ankle rolls are at 0 (feet parallel, weight centred).
 struct LegPosture {
   double hip_pitch_rad;
   double knee_pitch_rad;
@@ -72,13 +102,22 @@ inline constexpr LegPosture kSittingLegs = {-1.45, 0.30, 0.50};
 // (SimulatedNaoOptions::Validate checks it).
 JointState RestPosture(const PrimitiveTargets& targets, bool standing);
 
-// True when every leg pitch joint is within `tolerance_rad` of `legs`.
+// True when every leg joint is within `tolerance_rad` of `legs`: the pitch joints at
+// the posture's angles, the hip yaw-pitch and the rolls at 0.
 bool LegsAt(const JointState& state, const LegPosture& legs, double tolerance_rad = 0.02);
 
 struct JointTarget {
   Joint joint;
   double angle_rad;
 };
+
+// The targets of a leg posture on both sides: hip, knee and ankle pitch of the left
+// leg, then of the right, then LHipYawPitch and the four rolls at 0.
+std::vector<JointTarget> LegTargets(const LegPosture& legs);
+// The pitch targets of one leg (`left` true: the left leg).
+std::vector<JointTarget> OneLegTargets(const LegPosture& legs, bool left);
+// Sets every target in `state`. REQUIRES: every target within its joint's limits.
+void ApplyTargets(const std::vector<JointTarget>& targets, JointState& state);
 
 // One segment of a motion: the targets are reached after move_s (every listed joint
 // moving linearly and arriving together), then held for settle_s. A segment without
@@ -103,9 +142,20 @@ struct MotionPlan {
   std::vector<Joint> MovingJointsAt(const JointState& from, double fraction) const;
 };
 
+// A segment moving `targets` from `start` at options.speed_fraction of each joint's
+// maximum speed, paced by the slowest joint (its distance / speed), then held for
+// `settle_s`. Errors: kInvalidArgument (from CheckWithinLimits) for a target outside
+// its joint's limits.
+[[nodiscard]] Result<MotionSegment> MakeSegment(std::vector<JointTarget> targets,
+                                                const JointState& start,
+                                                const SimulatedNaoOptions& options,
+                                                double settle_s);
+
 // The motion of `primitive` from `from` with the speeds and targets of `options`.
 // Errors: kInvalidArgument (from CheckWithinLimits) when a target is outside its
 // joint's limits, naming the joint and the limit; nothing is clamped.
+// kFailedPrecondition for turn, walk and kick when the legs are not in the standing
+// posture (LegsAt(from, kStandingLegs)): Nao walks and kicks only from standing.
 // REQUIRES: options.Validate() is ok.
 [[nodiscard]] Result<MotionPlan> PlanMotion(const Primitive& primitive,
                                             const JointState& from,

@@ -28,6 +28,35 @@ struct ExecutionDraws {
   double joint_u;
 };
 
+// The primitives whose failure is in the world rather than a stalled joint.
+bool FailsInTheWorld(PrimitiveKind kind) {
+  return MovesNoJoint(kind) || NeedsStanding(kind);
+}
+
+// Why a detect, speak, turn, walk or kick failed, with the context when there is one:
+// "no ball detected (light=dark)", "kick(ball): missed the ball (floor=grass)".
+std::string WorldFailure(const Signature& signature, const Primitive& primitive,
+                         const Context& context) {
+  const std::string where =
+      context.empty() ? "" : fmt::format(" ({})", context.ToString());
+  switch (primitive.kind) {
+    case PrimitiveKind::kDetect:
+      return fmt::format("no {} detected{}", primitive.argument, where);
+    case PrimitiveKind::kSpeak:
+      return fmt::format("{}: text-to-speech failed", signature.key());
+    case PrimitiveKind::kTurn:
+      return fmt::format("{}: the feet slipped and the turn fell short{}",
+                         signature.key(), where);
+    case PrimitiveKind::kWalk:
+      return fmt::format("{}: the feet slipped and the walk fell short{}",
+                         signature.key(), where);
+    case PrimitiveKind::kKick:
+      return fmt::format("{}: missed the ball{}", signature.key(), where);
+    default:
+      return fmt::format("{} failed{}", signature.key(), where);
+  }
+}
+
 }  // namespace
 
 SimulatedNao::SimulatedNao(Clock& clock, Options options, Context context)
@@ -74,9 +103,10 @@ PrimitiveResult SimulatedNao::Execute(const Signature& primitive, std::stop_toke
   const double full_s =
       median_s *
       std::exp(ground_truth_.DurationLogSd(primitive, context) * draws.noise_z);
-  const bool is_detect = parsed->kind == PrimitiveKind::kDetect;
+  // A failed detect, speak, turn, walk or kick runs to its end; other motions stall.
+  const bool runs_to_end = FailsInTheWorld(parsed->kind);
   // The fraction of the motion that runs before it ends (success) or stalls.
-  const double end_fraction = success || is_detect ? 1.0 : 0.2 + 0.7 * draws.stall_u;
+  const double end_fraction = success || runs_to_end ? 1.0 : 0.2 + 0.7 * draws.stall_u;
   const double planned_s = end_fraction * full_s;
 
   const double slept_s = clock_.SleepFor(planned_s, stop);
@@ -84,7 +114,7 @@ PrimitiveResult SimulatedNao::Execute(const Signature& primitive, std::stop_toke
   const double reached_fraction =
       canceled ? (full_s > 0.0 ? std::clamp(slept_s / full_s, 0.0, 1.0) : 0.0)
                : end_fraction;
-  const JointState reached = is_detect ? from : plan->StateAt(from, reached_fraction);
+  const JointState reached = plan->StateAt(from, reached_fraction);
   {
     std::lock_guard lock(mutex_);
     joints_ = reached;
@@ -96,11 +126,9 @@ PrimitiveResult SimulatedNao::Execute(const Signature& primitive, std::stop_toke
         fmt::format("{} canceled after {:.2f} s", primitive.key(), slept_s)};
   }
   if (success) return PrimitiveResult{Outcome::kSuccess, slept_s, ""};
-  if (is_detect) {
-    const std::string where =
-        context.empty() ? "" : fmt::format(" ({})", context.ToString());
+  if (runs_to_end) {
     return PrimitiveResult{Outcome::kFailure, slept_s,
-                           fmt::format("no {} detected{}", parsed->argument, where)};
+                           WorldFailure(primitive, *parsed, context)};
   }
   std::vector<Joint> moving = plan->MovingJointsAt(from, end_fraction);
   if (moving.empty()) {

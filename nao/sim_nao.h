@@ -29,7 +29,21 @@ namespace selfassess {
 //   look(left|right|forward|up|down): HeadYaw/HeadPitch to +1.0/0, -1.0/0, 0/0,
 //     0/-0.5, 0/0.45 rad
 //   stand, sit: the leg pitch joints to the standing / sitting posture via the crouch
+//     (and the hip yaw-pitch and rolls back to 0 when a canceled gait left them off)
 //   detect(ball|person): camera processing only, no joint moves
+//   turn(left|right): a walking turn in place (about 90 degrees): four gait steps with
+//     the hip rolls shifting the weight, the swing leg's pitch joints lifting and
+//     placing the foot and LHipYawPitch opening to -0.35 rad (about 3.1 s)
+//   walk(forward|closer): seven gait steps (about 5.0 s); closer walks up to the ball
+//     or person in view
+//   kick(ball): weight onto the left leg (rolls 0.25 rad, then balance), the right leg
+//     drawn up, extended in the kick, put down, weight centred (about 2.4 s)
+//   wave(leftarm|rightarm): shoulder pitch, shoulder roll, elbow yaw and roll up into
+//     the wave, the forearm waves (elbow roll), the arm returns where it started
+//     (about 2.2 s)
+//   speak(greeting|name): text-to-speech, no joint moves (speech_time_s, 1.5 s)
+// turn, walk and kick need the standing posture (they are rejected otherwise); their
+// plans, durations and targets are in nao/whole_body_motion.h.
 //
 // One Execute() draws, in this fixed order and whatever the outcome: a normal variate
 // for the duration noise, a uniform for success, a uniform for the stall point, a
@@ -50,20 +64,29 @@ class SimulatedNao final : public Robot {
   SimulatedNao(Clock& clock, Options options = {}, Context context = {});
 
   // True for the primitives above with a valid argument; false for raise(tail),
-  // look(sideways), stand(now), fly, ...
+  // look(sideways), stand(now), fly, turn(up), kick(person), wave(arms), ... (true
+  // whatever the posture: a walk while sitting is rejected by Execute).
   bool CanExecute(const Signature& primitive) const override;
 
   // Runs the primitive: the kinematic duration from the current joints (nao/motion.h),
   // times the context's slowdown, times a log-normal noise factor, slept on the clock.
   //   success:  the joints reach the targets; duration = the drawn duration.
-  //   failure:  a motion stalls after a fraction U ~ Uniform(0.2, 0.9) of it, the
-  //             joints stay where they got to: "LShoulderPitch stalled at 0.53 rad";
-  //             a detect takes its full time: "no ball detected (light=dark)".
+  //   failure:  an arm, head, legs or wave motion stalls after a fraction
+  //             U ~ Uniform(0.2, 0.9) of it, the joints stay where they got to:
+  //             "LShoulderPitch stalled at 0.53 rad". A detect, speak, turn, walk or
+  //             kick takes its full time and ends as on success (standing, for the
+  //             motions); the failure is in the world: "no ball detected
+  //             (light=dark)", "speak(name): text-to-speech failed", "turn(left): the
+  //             feet slipped and the turn fell short (floor=grass)", "walk(closer):
+  //             the feet slipped and the walk fell short", "kick(ball): missed the
+  //             ball (floor=grass)".
   //   canceled: `stop` requested before the end: the motion ends at once, the joints
   //             stay proportionally where they got to; duration = time slept.
-  //   rejected: a target outside a joint's limits, or a signature CanExecute()
-  //             refuses: kFailure at once (duration 0), the justification naming the
-  //             joint and the limit (or the bad argument); the joints do not move.
+  //   rejected: a target outside a joint's limits, a turn, walk or kick when not
+  //             standing, or a signature CanExecute() refuses: kFailure at once
+  //             (duration 0), the justification naming the joint and the limit (or
+  //             the posture, or the bad argument); the joints do not move. The four
+  //             draws are taken all the same.
   PrimitiveResult Execute(const Signature& primitive, std::stop_token stop) override;
 
   // The configured context (floor, clutter, light, battery).
@@ -75,7 +98,8 @@ class SimulatedNao final : public Robot {
   // Body conditions from the joint angles (within 0.02 rad of a posture, no draw):
   //   standing(self), sitting(self), up(arms|leftarm|rightarm),
   //   down(arms|leftarm|rightarm), looking(left|right|forward|up|down).
-  // World conditions by a seeded draw with GroundTruth::ObservationProbability:
+  // World conditions by a seeded draw with GroundTruth::ObservationProbability (which
+  // reads the current context: light=dark lowers detected(...) and blurs near/far):
   //   detected(ball), detected(person), near(person), far(person).
   // nullopt for anything else.
   std::optional<bool> Observe(const Term& condition) override;

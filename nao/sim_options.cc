@@ -69,6 +69,9 @@ Result<void> SimulatedNaoOptions::Validate() const {
   if (!(std::isfinite(detect_time_s) && detect_time_s > 0.0)) {
     return Bad("detect_time_s", detect_time_s, "a positive time");
   }
+  if (!(std::isfinite(speech_time_s) && speech_time_s > 0.0)) {
+    return Bad("speech_time_s", speech_time_s, "a positive time");
+  }
   if (auto ok = targets.Validate(); !ok) return ok;
   return world.Validate();
 }

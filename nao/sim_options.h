@@ -57,6 +57,9 @@ struct SimulatedNaoOptions {
   double duration_log_sd = 0.1;
   // Time one detect() takes to grab and process camera frames, seconds. Default 1.0.
   double detect_time_s = 1.0;
+  // Time one speak() takes: text-to-speech of a short sentence ("Hello!", "I am
+  // Dempster.") at Nao's default speaking rate, seconds. Default 1.5. Must be > 0.
+  double speech_time_s = 1.5;
   // Start standing (true, the demo: Table 1's operating condition) or sitting.
   bool start_standing = true;
   PrimitiveTargets targets;

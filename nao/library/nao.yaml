@@ -6,6 +6,15 @@
 #   look:        head yaw 0 <-> 1.0 rad at 0.3 * 8.27 rad/s, + 0.2 s           = 0.60 s
 #   stand/sit:   two leg segments through the crouch at 0.3 * 6.40 rad/s       = 2.01 s
 #   detect:      camera frames and processing                                   = 1.00 s
+#   turn:        4 gait steps, hip yaw-pitch 0.35 rad at 0.3 * 4.16 rad/s       = 3.08 s
+#   walk:        7 gait steps, knee 0.5 rad at 0.3 * 6.40 rad/s                 = 4.97 s
+#   kick:        weight shift, balance, chamber, kick, foot down, centre        = 2.39 s
+#   wave:        shoulder pitch 1.45 -> -0.3 rad and back, two forearm strokes  = 2.17 s
+#   speak:       text-to-speech of a short sentence                             = 1.50 s
+# (nao/whole_body_motion.h has the segments.) The scripts after the primitives use
+# every control step: retry (find_ball, kick_ball), if with p: and without it
+# (greet_person, exercise), choose by success (greet_person) and by duration
+# (look_around), repeat (exercise, look_around); kick_ball nests find_ball.
 robot:
   name: Dempster
 
@@ -13,6 +22,11 @@ types:
   bodypart: [arms, leftarm, rightarm]
   direction: [left, right, forward, up, down]
   object: [ball, person]
+  side: [left, right]
+  heading: [forward, closer]
+  kickable: [ball]
+  arm: [leftarm, rightarm]
+  utterance: [greeting, name]
 
 # The world at the start: Table 1's pre-conditions (arms down, head straight) and its
 # operating condition (standing).
@@ -73,3 +87,103 @@ actions:
     post: [detected(?object)]
     say: look for the ?object
     duration_prior: {median_s: 1.0, spread: 0.3}
+
+  - name: turn
+    args: [?side:side]
+    primitive: true
+    operating: [standing(?actor)]
+    post: [not(detected(?any)), turned(?side)]
+    say: turn ?side
+    duration_prior: {median_s: 3.08, spread: 0.3}
+
+  - name: walk
+    args: [?heading:heading]
+    primitive: true
+    operating: [standing(?actor)]
+    post: [walked(?heading)]
+    say: walk ?heading
+    duration_prior: {median_s: 4.97, spread: 0.3}
+
+  - name: kick
+    args: [?object:kickable]
+    primitive: true
+    operating: [standing(?actor)]
+    post: [not(detected(?object)), struck(?object)]
+    say: kick the ?object
+    duration_prior: {median_s: 2.39, spread: 0.3}
+
+  - name: wave
+    args: [?arm:arm]
+    primitive: true
+    post: [waved(?arm)]
+    say: wave my ?arm
+    duration_prior: {median_s: 2.17, spread: 0.3}
+
+  - name: speak
+    args: [?utterance:utterance]
+    primitive: true
+    post: [said(?utterance)]
+    say: say my ?utterance
+    duration_prior: {median_s: 1.5, spread: 0.3}
+
+  # Turn and look until the ball is in view: at most four quarter turns.
+  - name: find_ball
+    args: []
+    operating: [standing(?actor)]
+    steps:
+      - retry: [turn(left), detect(ball)]
+        attempts: 4
+    post: [detected(ball)]
+    say: find the ball
+
+  # The ball rolls away when struck; kicked(ball), the goal state, is this script's.
+  - name: kick_ball
+    args: []
+    operating: [standing(?actor)]
+    steps:
+      - find_ball
+      - walk(closer)
+      - retry: kick(ball)
+        attempts: 2
+    post: [kicked(ball)]
+    say: find and kick the ball
+
+  # Whether the person is far is found out on the way (p: its prior probability).
+  - name: greet_person
+    args: []
+    steps:
+      - detect(person)
+      - if: [far(person)]
+        p: 0.4
+        then: [walk(closer)]
+      - choose:
+          - [wave(rightarm)]
+          - [speak(greeting)]
+        by: success
+      - speak(name)
+    post: [greeted(person)]
+    say: greet the person
+
+  # Arm exercises, then up on its feet if it did them sitting (decided by beliefs).
+  - name: exercise
+    args: []
+    pre: [down(arms)]
+    steps:
+      - repeat: [raise(arms), lower(arms)]
+        times: 3
+      - if: [sitting(self)]
+        then: [stand]
+    post: [exercised(?actor)]
+    say: exercise
+
+  # A look around, the quicker way: a head sweep or a full turn on the spot.
+  - name: look_around
+    args: []
+    steps:
+      - choose:
+          - [look(left), look(right), look(forward)]
+          - repeat: turn(left)
+            times: 4
+        by: duration
+    post: [looked_around(?actor)]
+    say: look around
