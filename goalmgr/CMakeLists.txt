@@ -4,6 +4,7 @@ add_library(selfassess_goalmgr
   action_selector.h
   clock.cc
   clock.h
+  control_steps.cc
   execution_tree.cc
   execution_tree.h
   executor.cc

@@ -44,6 +44,7 @@ std::string_view ToString(Justification::Reason reason) {
     case Justification::Reason::kCanceled: return "canceled";
     case Justification::Reason::kNotRun: return "not-run";
     case Justification::Reason::kUnsupported: return "unsupported";
+    case Justification::Reason::kConditionFalse: return "condition-false";
   }
   return "none";
 }

@@ -47,6 +47,7 @@ struct Justification {
     kCanceled,                   // canceled by request
     kNotRun,                     // an earlier step failed, so it never ran
     kUnsupported,                // it asks for something this version cannot do
+    kConditionFalse,             // an if's `condition` did not hold (its else branch ran)
   };
   Reason reason = Reason::kNone;
   std::optional<Term> condition;
@@ -69,13 +70,21 @@ struct ExecutionNode {
   NodeId parent = kNoNode;
   std::vector<NodeId> children;
   Kind kind = Kind::kAction;
-  // For kAction: the ground action term (the signature). For kCondition: the checked
-  // conjunction as a term list. For kControl: the step's one-line form.
+  // For kAction: the ground action term (the signature). For kCondition: the label as
+  // a constant (the checked conjunction is `conditions`). For kControl: the step's
+  // one-line form as a string ("retry 3 [grasp(cup)]"); for a group: its label.
   Term action;
   std::vector<Term> conditions;        // kCondition
-  std::string label;                   // kCondition: "pre", "operating", "post"; kControl: kind
+  // kCondition: "pre", "operating", "post", or "if" (an if's condition). kControl: "if",
+  // "retry 3", "repeat 4", "choose by success"; a group under a control node:
+  // "attempt 2", "run 1", "alternative 2".
+  std::string label;
   const ActionScript* script = nullptr;  // kAction: the script that ran it
-  Bindings arguments;                  // kAction: the script's argument bindings
+  // kControl: the control step of the library it runs; nullptr for a group node.
+  const Step* step = nullptr;
+  // kAction: the script's argument bindings. kControl and kCondition: the bindings of
+  // the enclosing script.
+  Bindings arguments;
   Context context;                     // the situation when it started
   ActionStatus status = ActionStatus::kPending;
   Justification justification;

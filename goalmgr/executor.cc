@@ -33,14 +33,13 @@ GoalExecutor::GoalExecutor(Goal& goal, const Selection& selection,
   root.arguments = selection.match.bindings;
   NodeId id = tree_.Add(std::move(root), kNoNode);
   NotifyNode(id);
-  AddStepNodes(id);
+  const ActionScript* script = tree_.node(id).script;
+  if (script != nullptr && !script->primitive) AddStepNodes(id, script->steps);
 }
 
-void GoalExecutor::AddStepNodes(NodeId script_node) {
-  const ActionScript* script = tree_.node(script_node).script;
-  if (script == nullptr || script->primitive) return;
-  const Bindings bindings = tree_.node(script_node).arguments;
-  for (const Step& step : script->steps) {
+void GoalExecutor::AddStepNodes(NodeId parent, const std::vector<Step>& steps) {
+  const Bindings bindings = tree_.node(parent).arguments;
+  for (const Step& step : steps) {
     ExecutionNode child;
     if (step.kind == Step::Kind::kAction) {
       child.kind = ExecutionNode::Kind::kAction;
@@ -51,10 +50,19 @@ void GoalExecutor::AddStepNodes(NodeId script_node) {
       }
     } else {
       child.kind = ExecutionNode::Kind::kControl;
-      child.label = std::string(ToString(step.kind));
       child.action = Term::String(step.ToString());
+      child.step = &step;
+      child.arguments = bindings;
+      switch (step.kind) {
+        case Step::Kind::kRetry: child.label = fmt::format("retry {}", step.attempts); break;
+        case Step::Kind::kRepeat: child.label = fmt::format("repeat {}", step.times); break;
+        case Step::Kind::kChoose:
+          child.label = fmt::format("choose by {}", ToString(step.by));
+          break;
+        default: child.label = std::string(ToString(step.kind)); break;
+      }
     }
-    NotifyNode(tree_.Add(std::move(child), script_node));
+    NotifyNode(tree_.Add(std::move(child), parent));
   }
 }
 
@@ -74,6 +82,8 @@ void GoalExecutor::Advance(std::unique_lock<std::mutex>& lock) {
       }
       return;
     }
+    // Canceling the next step (or the innermost node) ends every frame through the
+    // usual propagation: each enclosing node ends canceled.
     Frame& top = frames_.back();
     NodeId next = top.next < top.steps.size() ? top.steps[top.next] : kNoNode;
     if (next != kNoNode) {
@@ -96,11 +106,15 @@ void GoalExecutor::Advance(std::unique_lock<std::mutex>& lock) {
   if (frames_.empty()) return;  // nothing left: the goal has ended
   if (!WatchOperatingConditions()) return;
   Frame& top = frames_.back();
+  // A loop is never innermost between events: its next group starts as the last ends.
+  SELFASSESS_CHECK(top.kind != Frame::Kind::kLoop);
   if (top.next < top.steps.size()) {
     NodeId child = top.steps[top.next++];
     Start(child, lock);
-  } else {
+  } else if (top.kind == Frame::Kind::kScript) {
     CompleteScript();
+  } else {
+    CompleteGroup();
   }
 }
 
@@ -115,9 +129,7 @@ void GoalExecutor::Start(NodeId id, std::unique_lock<std::mutex>& lock) {
   NotifyNode(id);
   const ExecutionNode& node = tree_.node(id);
   if (node.kind == ExecutionNode::Kind::kControl) {
-    Finish(id, ActionStatus::kFailed,
-           Because(Justification::Reason::kUnsupported,
-                   fmt::format("the {} step is not supported yet by the executor", node.label)));
+    StartControl(id);
     return;
   }
   if (node.script == nullptr) {
@@ -146,11 +158,15 @@ void GoalExecutor::Start(NodeId id, std::unique_lock<std::mutex>& lock) {
     RunPrimitive(id, lock);
     return;
   }
-  if (tree_.StepChildren(id).empty()) AddStepNodes(id);  // the root's exist already
+  if (tree_.StepChildren(id).empty()) AddStepNodes(id, script.steps);  // the root's exist
   tree_.node(id).status = ActionStatus::kRunning;
   tree_.node(id).ran = true;
   NotifyNode(id);
-  frames_.push_back(Frame{id, tree_.StepChildren(id), 0});
+  Frame frame;
+  frame.kind = Frame::Kind::kScript;
+  frame.node = id;
+  frame.steps = tree_.StepChildren(id);
+  frames_.push_back(std::move(frame));
 }
 
 void GoalExecutor::RunPrimitive(NodeId id, std::unique_lock<std::mutex>& lock) {
@@ -222,6 +238,15 @@ void GoalExecutor::CompleteScript() {
          Because(Justification::Reason::kSucceeded, "every step succeeded"));
 }
 
+void GoalExecutor::CompleteGroup() {
+  Frame frame = std::move(frames_.back());
+  frames_.pop_back();
+  Finish(frame.node, ActionStatus::kSucceeded,
+         Because(Justification::Reason::kSucceeded,
+                 frame.why.empty() ? "every step succeeded"
+                                   : frame.why + " and every step succeeded"));
+}
+
 void GoalExecutor::Finish(NodeId id, ActionStatus status, Justification justification) {
   ExecutionNode& node = tree_.node(id);
   node.status = status;
@@ -244,30 +269,39 @@ void GoalExecutor::Finish(NodeId id, ActionStatus status, Justification justific
     EndGoal();
     return;
   }
-  if (status != ActionStatus::kSucceeded && !frames_.empty() &&
-      tree_.node(id).parent == frames_.back().node) {
+  if (frames_.empty() || tree_.node(id).parent != frames_.back().node) return;
+  const Frame& top = frames_.back();
+  if (top.kind == Frame::Kind::kLoop) {
+    GroupEnded(id);
+  } else if (status != ActionStatus::kSucceeded) {
     PropagateFailure(id);
+  } else if (top.kind == Frame::Kind::kGroup && top.next >= top.steps.size()) {
+    // A group ends with its last step, so that what follows (the next attempt or run,
+    // or the step after the control step) is the next thing to start.
+    CompleteGroup();
+  }
+}
+
+void GoalExecutor::SkipRemaining(const Frame& frame, const std::string& text) {
+  for (std::size_t i = frame.next; i < frame.steps.size(); ++i) {
+    ExecutionNode& skipped = tree_.node(frame.steps[i]);
+    if (IsTerminal(skipped.status)) continue;
+    skipped.status = ActionStatus::kCanceled;
+    skipped.justification = Because(Justification::Reason::kNotRun, text);
+    NotifyNode(skipped.id);
   }
 }
 
 void GoalExecutor::PropagateFailure(NodeId failed_child) {
-  Frame frame = frames_.back();
+  Frame frame = std::move(frames_.back());
   frames_.pop_back();
   const ExecutionNode& child = tree_.node(failed_child);
   int step_index = 0;
   for (std::size_t i = 0; i < frame.steps.size(); ++i) {
     if (frame.steps[i] == failed_child) step_index = static_cast<int>(i);
   }
-  for (std::size_t i = frame.next; i < frame.steps.size(); ++i) {
-    ExecutionNode& skipped = tree_.node(frame.steps[i]);
-    if (IsTerminal(skipped.status)) continue;
-    skipped.status = ActionStatus::kCanceled;
-    skipped.justification =
-        Because(Justification::Reason::kNotRun,
-                fmt::format("it never ran because step {} ({}) did not succeed", step_index + 1,
-                            child.action.ToString()));
-    NotifyNode(skipped.id);
-  }
+  SkipRemaining(frame, fmt::format("it never ran because step {} ({}) did not succeed",
+                                   step_index + 1, child.action.ToString()));
   const bool canceled = child.status == ActionStatus::kCanceled;
   Finish(frame.node, canceled ? ActionStatus::kCanceled : ActionStatus::kFailed,
          Because(canceled ? Justification::Reason::kCanceled : Justification::Reason::kStepFailed,
@@ -279,22 +313,20 @@ void GoalExecutor::PropagateFailure(NodeId failed_child) {
 bool GoalExecutor::WatchOperatingConditions() {
   for (std::size_t i = 0; i < frames_.size(); ++i) {
     const ExecutionNode& node = tree_.node(frames_[i].node);
-    if (node.script == nullptr || node.script->operating.empty()) continue;
+    if (frames_[i].kind != Frame::Kind::kScript || node.script == nullptr ||
+        node.script->operating.empty()) {
+      continue;
+    }
     auto holds = env_.beliefs->HoldsAll(node.script->operating, node.arguments);
     if (holds && *holds) continue;
     std::optional<Term> failing = CheckConditions(node.id, "operating", node.script->operating);
     std::string what = failing ? failing->ToString() : JoinTerms(node.script->operating);
-    // The frames inside the violated one end with it.
+    const std::string not_run = "it never ran because an operating condition failed";
+    // The frames inside the violated one (scripts, control steps, groups) end with it.
     while (frames_.size() > i + 1) {
-      Frame inner = frames_.back();
+      Frame inner = std::move(frames_.back());
       frames_.pop_back();
-      for (std::size_t j = inner.next; j < inner.steps.size(); ++j) {
-        ExecutionNode& skipped = tree_.node(inner.steps[j]);
-        skipped.status = ActionStatus::kCanceled;
-        skipped.justification = Because(Justification::Reason::kNotRun,
-                                        "it never ran because an operating condition failed");
-        NotifyNode(skipped.id);
-      }
+      SkipRemaining(inner, not_run);
       ExecutionNode& inner_node = tree_.node(inner.node);
       inner_node.status = ActionStatus::kFailed;
       inner_node.end_s = env_.clock->NowS();
@@ -303,18 +335,14 @@ bool GoalExecutor::WatchOperatingConditions() {
                   fmt::format("the operating condition {} of {} stopped holding", what,
                               node.action.ToString()),
                   failing);
-      Record(inner_node.id, Outcome::kFailure);
+      if (inner_node.kind == ExecutionNode::Kind::kAction) {
+        Record(inner_node.id, Outcome::kFailure);
+      }
       NotifyNode(inner_node.id);
     }
-    Frame violated = frames_.back();
+    Frame violated = std::move(frames_.back());
     frames_.pop_back();
-    for (std::size_t j = violated.next; j < violated.steps.size(); ++j) {
-      ExecutionNode& skipped = tree_.node(violated.steps[j]);
-      skipped.status = ActionStatus::kCanceled;
-      skipped.justification = Because(Justification::Reason::kNotRun,
-                                      "it never ran because an operating condition failed");
-      NotifyNode(skipped.id);
-    }
+    SkipRemaining(violated, not_run);
     Finish(violated.node, ActionStatus::kFailed,
            Because(Justification::Reason::kOperatingConditionFailed,
                    fmt::format("the operating condition {} stopped holding", what), failing));
@@ -401,6 +429,8 @@ void GoalExecutor::MarkPaused() {
     next = tree_.root();
   } else {
     for (auto frame = frames_.rbegin(); frame != frames_.rend(); ++frame) {
+      // A loop's next group does not exist yet (it starts when the last one ends).
+      if (frame->kind == Frame::Kind::kLoop) break;
       if (frame->next < frame->steps.size()) {
         next = frame->steps[frame->next];
         break;
@@ -430,9 +460,11 @@ void GoalExecutor::RequestCancel() {
 
 void GoalExecutor::Predict(NodeId id) {
   ExecutionNode& node = tree_.node(id);
-  SuccessEstimator estimator(*env_.library, *env_.model, env_.estimator_options);
-  auto estimate = estimator.Estimate(node.action, node.context);
-  if (!estimate) return;  // e.g. control steps this estimator cannot compose yet
+  Result<SuccessEstimate> estimate =
+      env_.predict ? env_.predict(node.action, node.context)
+                   : SuccessEstimator(*env_.library, *env_.model, env_.estimator_options)
+                         .Estimate(node.action, node.context);
+  if (!estimate) return;  // no prediction: the node says why nothing was predicted
   node.prediction = *estimate;
   for (ExecutionObserver* observer : env_.observers) {
     observer->OnPrediction(goal_, node, *estimate, env_.clock->NowS());

@@ -1,15 +1,19 @@
 // The executor of one goal: walks its action script through the execution tree, one
 // event at a time. Pre-conditions are checked against the BeliefStore before a step,
 // operating conditions are watched between steps, post-conditions are applied and
-// checked after; primitives run through the Robot. After every step it records the
-// outcome in the PerformanceModel and tells every ExecutionObserver. The GoalManager
-// owns executors and serializes access to them with its lock.
+// checked after; primitives run through the Robot. The control steps run for real:
+// `if` decided by the beliefs (or by an observation, for a condition marked `p:`),
+// `retry`, `repeat` and `choose` (goalmgr/control_steps.cc). After every action it
+// records the outcome in the PerformanceModel and tells every ExecutionObserver. The
+// GoalManager owns executors and serializes access to them with its lock.
 #ifndef SELFASSESS_GOALMGR_EXECUTOR_H_
 #define SELFASSESS_GOALMGR_EXECUTOR_H_
 
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <stop_token>
+#include <string>
 #include <vector>
 
 #include "estimators/success_estimator.h"
@@ -25,6 +29,14 @@
 
 namespace selfassess {
 
+// How a `choose` step picks its alternative when the executor reaches it: returns the
+// 0-based index of the alternative of `choose_step` to run, given the bindings of the
+// enclosing script and the robot's context at that moment. Called with the goal
+// manager's lock held: it must be quick and must not call back into the GoalManager.
+// An index out of range fails the choose step (naming the index).
+using ChooseAlternativeFunction = std::function<int(
+    const Step& choose_step, const Bindings& bindings, const Context& context)>;
+
 // What the executor works with; nothing here is owned.
 struct ExecutorEnvironment {
   const ActionLibrary* library = nullptr;
@@ -34,8 +46,50 @@ struct ExecutorEnvironment {
   Clock* clock = nullptr;
   EstimatorOptions estimator_options;
   std::vector<ExecutionObserver*> observers;
+  // Default unset: ChooseByStepEstimates below, a stand-in until the compositional
+  // plan estimator (estimators/plan.h) is wired in here.
+  ChooseAlternativeFunction choose_alternative;
+  // The prediction made before a node runs; when unset, the SuccessEstimator's.
+  std::function<Result<SuccessEstimate>(const Term& action, const Context& context)> predict;
 };
 
+// The alternative a `choose` step takes and why.
+struct AlternativeChoice {
+  int index = 0;       // 0-based
+  std::string reason;  // "by success: 0.81 vs 0.64", "by duration: 2.0 s vs 3.5 s"
+};
+
+// The executor's default choice for a `choose` step. A STAND-IN for the plan estimator:
+//  - by success: the product over the alternative's steps of each action step's
+//    SuccessEstimator mean in `context` (highest wins). A nested control step counts
+//    0.5; so does an action the estimator cannot answer for, except a script, which is
+//    composed here over its own steps by the same rule.
+//  - by duration: the sum over the alternative's steps of each action step's
+//    DurationEstimator median (lowest wins). A nested control step counts one pass: an
+//    `if` its longer branch, a `retry` its body once, a `repeat` its body `times` times,
+//    a `choose` its shortest alternative; a script the estimator cannot answer for is
+//    summed over its own steps; an action still unknown counts as infinitely long.
+// Ties go to the first alternative. Nothing is modified; thread-safe for a model not
+// being written meanwhile. REQUIRES: choose_step.kind == Step::Kind::kChoose.
+AlternativeChoice ChooseByStepEstimates(const Step& choose_step, const Bindings& bindings,
+                                        const Context& context, const ActionLibrary& library,
+                                        const PerformanceModel& model,
+                                        const EstimatorOptions& estimator_options);
+
+// The tree a script grows. A script node's step children are one node per step of the
+// script, in order (a top-level control step is one top-level step). Control steps:
+//   if      kControl "if": a kCondition "if" check (succeeded when the conjunction held,
+//           failed with kConditionFalse when not), then the chosen branch's step nodes
+//           (none for the branch not taken, none for an omitted else).
+//   retry   kControl "retry N": one kControl "attempt k" group per attempt started, each
+//           holding that attempt's step nodes.
+//   repeat  kControl "repeat N": one kControl "run k" group per run started.
+//   choose  kControl "choose by success|duration": one kControl "alternative k" group with
+//           the chosen alternative's step nodes; the node's justification names the choice.
+// Group and control nodes carry the enclosing script's bindings; they are never recorded
+// as executions. An observed `if` condition is recorded (PerformanceModel and
+// OnExecution) under its check node, with the condition (or and(c1, c2, ...)) as its
+// signature, success when it held, duration 0.
 class GoalExecutor {
  public:
   // Builds the tree's root node (and, for a script, its pending step nodes) for the
@@ -43,7 +97,8 @@ class GoalExecutor {
   GoalExecutor(Goal& goal, const Selection& selection, ExecutorEnvironment& environment);
 
   // Performs the next event: starting a step (pre-condition check, prediction, and for
-  // a primitive, running it to its end) or finishing a script. `lock` is held on entry
+  // a primitive, running it to its end; for a control step, deciding it and adding its
+  // first inner step nodes) or finishing a script. `lock` is held on entry
   // and on return; it is released while a primitive runs on the robot, so that other
   // threads can query and suspend meanwhile. Sets the goal's status when it ends.
   // REQUIRES: !finished().
@@ -54,7 +109,10 @@ class GoalExecutor {
   bool in_primitive() const { return in_primitive_; }
 
   // Marks the step that would start next as paused (the goal was suspended at a step
-  // boundary), or clears that mark on resume.
+  // boundary), or clears that mark on resume. The step may be inside a control step
+  // (a branch, an attempt, a run): the innermost frame with a step left is searched.
+  // Nothing is marked when the next step would be in a group not started yet (a script
+  // ending a retry's attempt still has to apply its post-conditions).
   void MarkPaused();
   void ClearPaused();
   // Cancels: a running primitive is asked to stop; the next Advance() ends the goal.
@@ -64,23 +122,51 @@ class GoalExecutor {
   Goal& goal() { return goal_; }
 
  private:
-  // One script being executed: its node and the step nodes still to start.
+  // One level of the frame machine.
+  //  kScript  a script's steps; when they are done its post-conditions are applied and
+  //           checked (an event of its own).
+  //  kGroup   a list of steps run for a control step: the chosen branch of an `if`
+  //           (node: the if node) or one attempt / run / alternative (node: a group
+  //           node under the retry / repeat / choose node). It ends as soon as its last
+  //           step ends.
+  //  kLoop    a retry, repeat or choose node running its groups one after the other;
+  //           a kGroup frame for its current group is always above it.
+  // The first failed step ends its kScript or kGroup frame (the rest are kNotRun); a
+  // kLoop decides what a group's end means (another attempt, the next run, the end).
   struct Frame {
+    enum class Kind { kScript, kGroup, kLoop };
+    Kind kind = Kind::kScript;
     NodeId node = kNoNode;
+    // kScript, kGroup: one node per step, created when the frame starts.
     std::vector<NodeId> steps;
     std::size_t next = 0;
+    // kLoop: the control step, the groups started so far, and at most how many.
+    const Step* control = nullptr;
+    int runs = 0;
+    int count = 0;
+    int alternative = 0;  // kChoose: the chosen alternative
+    // kGroup of an if, kLoop of a choose: how the branch or alternative was decided,
+    // for the node's justification ("far(person) held (observed)").
+    std::string why;
   };
 
-  void AddStepNodes(NodeId script_node);
+  // Adds a pending node under `parent` for each of `steps`, under the parent's
+  // arguments (a script's own bindings; a control or group node carries its script's).
+  void AddStepNodes(NodeId parent, const std::vector<Step>& steps);
   // Starts `id`: checks pre-conditions, predicts, runs a primitive or pushes a frame.
   void Start(NodeId id, std::unique_lock<std::mutex>& lock);
   void RunPrimitive(NodeId id, std::unique_lock<std::mutex>& lock);
   void CompleteScript();
+  // The top kGroup frame's steps all succeeded: its node succeeds.
+  void CompleteGroup();
   // Ends node `id` with `status`; records the observation when it ran; applies
   // failure post-conditions on failure; then propagates to the enclosing frame.
   void Finish(NodeId id, ActionStatus status, Justification justification);
-  // A step of the innermost frame ended unsuccessfully: that frame's script fails.
+  // A step of the innermost kScript / kGroup frame ended unsuccessfully: that frame's
+  // node fails (or is canceled), its remaining steps are kNotRun.
   void PropagateFailure(NodeId failed_child);
+  // Marks the not-started steps of `frame` kCanceled / kNotRun with `text`.
+  void SkipRemaining(const Frame& frame, const std::string& text);
   void EndGoal();
   // Adds a condition-check node under `parent`, evaluates `conditions`, and returns the
   // first failing condition (nullopt when all hold). A belief-store error counts as a
@@ -94,6 +180,27 @@ class GoalExecutor {
   void Record(NodeId id, Outcome outcome);
   void NotifyNode(NodeId id);
   void NotifyGoal();
+
+  // Control steps (goalmgr/control_steps.cc). StartControl starts the kControl node
+  // `id` (status running): an if decides and pushes its branch, a retry / repeat /
+  // choose pushes its kLoop frame and its first group; either may end at once.
+  void StartControl(NodeId id);
+  void StartIf(NodeId id);
+  void StartLoop(NodeId id);
+  // Decides an if's conjunction under a kCondition node added to `if_node`: by
+  // observation for a `p:` step when every condition is ground under the bindings and
+  // the robot observes each one (the observation is recorded and the observed facts
+  // asserted or retracted), else by the beliefs. Returns
+  // whether it held; nullopt when the beliefs could not be evaluated (the check node
+  // then fails, naming why).
+  std::optional<bool> DecideIf(NodeId if_node, std::string& why);
+  // Adds the next group node of the top kLoop frame and pushes its kGroup frame.
+  void StartGroup();
+  // The group `group` of the top kLoop frame ended: starts the next one or ends the
+  // loop's node.
+  void GroupEnded(NodeId group);
+  // Records an observed condition like an action's execution, under `check_node`.
+  void RecordCondition(NodeId check_node, const Term& signature, bool held);
 
   Goal& goal_;
   ExecutorEnvironment& env_;

@@ -1,5 +1,6 @@
 selfassess_test(goalmgr_test
   SOURCES
+    control_steps_test.cc
     goal_manager_test.cc
   LIBS selfassess::goalmgr
 )
