@@ -9,9 +9,12 @@
 namespace selfassess {
 namespace {
 
-boost::math::beta_distribution<double> Distribution(double alpha, double beta) {
-  return boost::math::beta_distribution<double>(alpha, beta);
-}
+// Double precision throughout: Boost's default promotes to long double internally,
+// which costs about 6x in quantiles for no accuracy a user could see (within 1 ulp).
+using DoublePolicy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+using Beta = boost::math::beta_distribution<double, DoublePolicy>;
+
+Beta Distribution(double alpha, double beta) { return Beta(alpha, beta); }
 
 bool PositiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
 

@@ -42,21 +42,21 @@ std::optional<double> ParseNumber(std::string_view text) {
 }  // namespace
 
 FeatureValue FeatureValue::Categorical(std::string category) {
-  return FeatureValue(std::move(category));
+  return FeatureValue(false, std::move(category), 0.0);
 }
 
 FeatureValue FeatureValue::Numeric(double value) {
-  return FeatureValue(value == 0.0 ? 0.0 : value);
+  return FeatureValue(true, "", value == 0.0 ? 0.0 : value);
 }
 
 const std::string& FeatureValue::category() const {
   SELFASSESS_CHECK(!is_numeric());
-  return std::get<std::string>(value_);
+  return category_;
 }
 
 double FeatureValue::number() const {
   SELFASSESS_CHECK(is_numeric());
-  return std::get<double>(value_);
+  return number_;
 }
 
 std::string FeatureValue::ToString() const {

@@ -10,7 +10,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <variant>
 #include <vector>
 
 #include "model/error.h"
@@ -23,7 +22,7 @@ class FeatureValue {
   static FeatureValue Categorical(std::string category);
   static FeatureValue Numeric(double value);
 
-  bool is_numeric() const { return std::holds_alternative<double>(value_); }
+  bool is_numeric() const { return numeric_; }
   // REQUIRES: !is_numeric().
   const std::string& category() const;
   // REQUIRES: is_numeric().
@@ -31,12 +30,19 @@ class FeatureValue {
   // "carpet" or "0.4".
   std::string ToString() const;
 
+  // Categorical values order before numeric ones; then by category or number.
   friend bool operator==(const FeatureValue&, const FeatureValue&) = default;
   friend auto operator<=>(const FeatureValue&, const FeatureValue&) = default;
 
  private:
-  explicit FeatureValue(std::variant<std::string, double> value) : value_(std::move(value)) {}
-  std::variant<std::string, double> value_;
+  FeatureValue(bool numeric, std::string category, double number)
+      : numeric_(numeric), category_(std::move(category)), number_(number) {}
+  // Plain members rather than a std::variant: g++ 12 reports a false
+  // -Wmaybe-uninitialized on variant<string, double> under the sanitizers. The unused
+  // member is kept canonical ("" or 0) so the defaulted comparisons are exact.
+  bool numeric_ = false;
+  std::string category_;
+  double number_ = 0.0;
 };
 
 // One feature: name and value, e.g. floor=carpet.

@@ -4,10 +4,18 @@
 
 #include <algorithm>
 #include <boost/math/distributions/students_t.hpp>
+#include <boost/math/policies/policy.hpp>
 #include <cmath>
 #include <limits>
 
 namespace selfassess {
+namespace {
+// Double precision throughout (Boost promotes to long double by default: ~6x slower
+// quantiles, no difference a user could see).
+using StudentT = boost::math::students_t_distribution<
+    double, boost::math::policies::policy<boost::math::policies::promote_double<false>>>;
+}  // namespace
+
 namespace {
 
 bool PositiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
@@ -129,7 +137,7 @@ double LogNormalDurationModel::PredictiveScale() const {
 
 double LogNormalDurationModel::PredictiveQuantileS(double q) const {
   SELFASSESS_CHECK(q > 0.0 && q < 1.0);
-  boost::math::students_t_distribution<double> t(PredictiveDof());
+  StudentT t(PredictiveDof());
   return std::exp(PredictiveLocation() + PredictiveScale() * boost::math::quantile(t, q));
 }
 
@@ -141,7 +149,7 @@ double LogNormalDurationModel::ProbabilityWithinS(double t_s) const {
   SELFASSESS_CHECK(!std::isnan(t_s));
   if (t_s <= 0.0) return 0.0;
   if (std::isinf(t_s)) return 1.0;
-  boost::math::students_t_distribution<double> t(PredictiveDof());
+  StudentT t(PredictiveDof());
   const double z = (std::log(t_s) - PredictiveLocation()) / PredictiveScale();
   return boost::math::cdf(t, z);
 }
