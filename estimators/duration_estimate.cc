@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace selfassess {
@@ -87,6 +88,15 @@ Result<DurationEstimate> EstimateDuration(const LogNormalDurationModel& prior,
     if (fit) {
       SummarizePredictive(*fit, quantile_levels, within_s, estimate);
       estimate.censored_fit = true;
+      {
+        const double runs = uncensored.count + static_cast<double>(censored_log_durations.size());
+        const double shape = 2.0 + runs / 2.0;
+        const double sigma_squared = std::max(fit->PosteriorMeanSigmaSquared(), 1e-12);
+        estimate.parameters = NormalInverseGamma{
+            fit->PosteriorMeanMu(),
+            sigma_squared / std::max(fit->PosteriorVarianceMu(), 1e-12), shape,
+            sigma_squared * (shape - 1.0)};
+      }
       const std::size_t count = censored_log_durations.size();
       estimate.note = fmt::format(
           "censored likelihood fitted: {} censored run{} (time-outs, cancellations) "
@@ -110,7 +120,9 @@ Result<DurationEstimate> EstimateDuration(const LogNormalDurationModel& prior,
         "{}; closed form without the {} censored run{} (biased short)", estimate.note,
         censored_log_durations.size(), censored_log_durations.size() == 1 ? "" : "s");
   }
-  SummarizePredictive(prior.Updated(uncensored), quantile_levels, within_s, estimate);
+  const LogNormalDurationModel posterior = prior.Updated(uncensored);
+  SummarizePredictive(posterior, quantile_levels, within_s, estimate);
+  estimate.parameters = posterior.parameters();
   if (HasNaN(estimate)) {
     return MakeError(
         ErrorCode::kInternal,

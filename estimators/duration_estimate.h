@@ -47,6 +47,12 @@ struct DurationEstimate {
   // Anything the user should know: "censored likelihood fitted: 3 censored runs ...",
   // or why the fit failed and that the closed form without the censored runs answered.
   std::string note;
+  // The Normal–Inverse-Gamma over (mu, sigma^2) of log duration behind the estimate,
+  // for Monte Carlo over plans: the posterior in closed form; for a censored fit, the
+  // NIG matching its posterior mean of mu, E[sigma^2] and Var[mu] (shape a = 2 + n/2
+  // with n the runs behind it); for a composed estimate, a near-point NIG at its
+  // Fenton–Wilkinson log-normal.
+  NormalInverseGamma parameters;
 };
 
 // The estimate of a cell's next duration under `prior` (the prior itself, not a model

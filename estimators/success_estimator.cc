@@ -131,6 +131,15 @@ Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int
                       "default prior Beta(1, 1) for a primitive", 0.0, ""};
   if (!script.primitive) {
     auto moments = ComposeSteps(*match, Context(), depth, stack);
+    if (!moments && moments.error().code == ErrorCode::kUnsupported) {
+      // Control steps: the plan estimator composes those; this level's prior for the
+      // script is then uniform.
+      base = SignaturePrior{BetaBernoulli(), EstimateSource::kDefault,
+                            "uniform prior Beta(1, 1): its steps include control steps, "
+                            "which the plan estimator composes",
+                            0.0, ""};
+      return base;
+    }
     if (!moments) return std::unexpected(moments.error());
     double mean = std::clamp(moments->mean, 1e-12, 1.0 - 1e-12);
     double variance = std::max(moments->second - moments->mean * moments->mean, 0.0);
@@ -383,11 +392,11 @@ Result<SuccessEstimator::Moments> SuccessEstimator::ComposeSteps(const ScriptMat
   return moments;
 }
 
-Result<SuccessEstimate> SuccessEstimator::Estimate(const Term& action,
-                                                   const Context& context) const {
+Result<ScriptMatch> SuccessEstimator::Resolve(const Term& action) const {
   if (auto valid = options_.Validate(); !valid) return std::unexpected(valid.error());
-  auto signature = Signature::FromTerm(action);
-  if (!signature) return std::unexpected(signature.error());
+  if (auto signature = Signature::FromTerm(action); !signature) {
+    return std::unexpected(signature.error());
+  }
   auto match = library_.Find(action);
   if (!match) {
     return MakeError(ErrorCode::kNotFound,
@@ -398,50 +407,76 @@ Result<SuccessEstimate> SuccessEstimator::Estimate(const Term& action,
                          : fmt::format("unknown action '{}': the library has no action '{}'",
                                        action.ToString(), action.name()));
   }
+  return *match;
+}
+
+void SuccessEstimator::FillBeta(const BetaBernoulli& beta, SuccessEstimate& estimate) const {
+  estimate.mean = beta.Mean();
+  estimate.sd = beta.Sd();
+  estimate.level = options_.level;
+  estimate.interval = beta.CredibleInterval(options_.level);
+  estimate.hdi = options_.highest_density ? beta.HighestDensityInterval(options_.level)
+                                          : estimate.interval;
+  estimate.alpha = beta.alpha();
+  estimate.beta = beta.beta();
+  estimate.threshold = options_.threshold;
+  estimate.probability_above.reset();
+  if (options_.threshold) estimate.probability_above = beta.ProbabilityAbove(*options_.threshold);
+}
+
+void SuccessEstimator::Fill(const Level& level, SuccessEstimate& estimate) const {
+  FillBeta(level.beta, estimate);
+  if (level.logistic) {
+    // The logistic model's own posterior gives mean, sd and the exact interval; the
+    // Beta is its moment match.
+    estimate.mean = level.logistic->mean;
+    estimate.sd = level.logistic->sd;
+    estimate.interval = level.logistic->interval;
+    if (options_.threshold) {
+      // P(σ(η) > t) = P(η > logit t) under the Laplace posterior of η.
+      double z = (Logit(*options_.threshold) - level.logistic->linear_mean) /
+                 std::max(level.logistic->linear_sd, 1e-12);
+      estimate.probability_above = 0.5 * std::erfc(z / std::sqrt(2.0));
+    }
+  }
+  estimate.source = level.source;
+  estimate.n = level.n;
+  estimate.prior = level.prior;
+  estimate.note = level.note;
+  estimate.exact = level.exact;
+}
+
+Result<std::optional<SuccessEstimate>> SuccessEstimator::EstimateOwn(
+    const Term& action, const Context& context) const {
+  auto match = Resolve(action);
+  if (!match) return std::unexpected(match.error());
+  Stack stack;
+  auto own = OwnLevel(Signature(action), context, 0, stack);
+  if (!own) return std::unexpected(own.error());
+  if (!*own) return std::optional<SuccessEstimate>();
   SuccessEstimate estimate;
   estimate.action = action.ToString();
   estimate.context = context;
-  auto fill = [&](const BetaBernoulli& beta) {
-    estimate.mean = beta.Mean();
-    estimate.sd = beta.Sd();
-    estimate.level = options_.level;
-    estimate.interval = beta.CredibleInterval(options_.level);
-    estimate.hdi = options_.highest_density ? beta.HighestDensityInterval(options_.level)
-                                            : estimate.interval;
-    estimate.alpha = beta.alpha();
-    estimate.beta = beta.beta();
-    estimate.threshold = options_.threshold;
-    estimate.probability_above.reset();
-    if (options_.threshold) estimate.probability_above = beta.ProbabilityAbove(*options_.threshold);
-  };
+  Fill(**own, estimate);
+  return std::optional<SuccessEstimate>(std::move(estimate));
+}
+
+Result<SuccessEstimate> SuccessEstimator::Estimate(const Term& action,
+                                                   const Context& context) const {
+  auto match = Resolve(action);
+  if (!match) return std::unexpected(match.error());
+  SuccessEstimate estimate;
+  estimate.action = action.ToString();
+  estimate.context = context;
   Stack stack;
-  auto own = OwnLevel(*signature, context, 0, stack);
+  auto own = OwnLevel(Signature(action), context, 0, stack);
   if (!own) return std::unexpected(own.error());
   if (*own) {
-    const Level& level = **own;
-    fill(level.beta);
-    if (level.logistic) {
-      // The logistic model's own posterior gives mean, sd and the exact interval; the
-      // Beta is its moment match.
-      estimate.mean = level.logistic->mean;
-      estimate.sd = level.logistic->sd;
-      estimate.interval = level.logistic->interval;
-      if (options_.threshold) {
-        // P(σ(η) > t) = P(η > logit t) under the Laplace posterior of η.
-        double z = (Logit(*options_.threshold) - level.logistic->linear_mean) /
-                   std::max(level.logistic->linear_sd, 1e-12);
-        estimate.probability_above = 0.5 * std::erfc(z / std::sqrt(2.0));
-      }
-    }
-    estimate.source = level.source;
-    estimate.n = level.n;
-    estimate.prior = level.prior;
-    estimate.note = level.note;
-    estimate.exact = level.exact;
+    Fill(**own, estimate);
     return estimate;
   }
   if (match->script->primitive) {
-    fill(BetaBernoulli());
+    FillBeta(BetaBernoulli(), estimate);
     estimate.source = EstimateSource::kDefault;
     estimate.prior = "default prior Beta(1, 1) for a primitive";
     return estimate;
@@ -450,7 +485,7 @@ Result<SuccessEstimate> SuccessEstimator::Estimate(const Term& action,
   if (!moments) return std::unexpected(moments.error());
   double mean = std::clamp(moments->mean, 1e-12, 1.0 - 1e-12);
   double variance = std::max(moments->second - moments->mean * moments->mean, 0.0);
-  fill(BetaBernoulli::MomentMatched(mean, variance));
+  FillBeta(BetaBernoulli::MomentMatched(mean, variance), estimate);
   estimate.mean = moments->mean;
   estimate.sd = std::sqrt(variance);
   estimate.source = EstimateSource::kComposed;

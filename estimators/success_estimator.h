@@ -83,6 +83,12 @@ class SuccessEstimator {
   [[nodiscard]] Result<SuccessEstimate> Estimate(const Term& action,
                                                  const Context& context = {}) const;
 
+  // The estimate of a ground action when the chain has information of its own for it
+  // (levels 1-3, or an explicit prior); nullopt when it would have to compose its steps
+  // or fall back to Beta(1, 1). Errors as Estimate().
+  [[nodiscard]] Result<std::optional<SuccessEstimate>> EstimateOwn(
+      const Term& action, const Context& context = {}) const;
+
   // The prior of a signature: the library's explicit prior; else, when sibling
   // signatures of its action have data, the pooled prior of level 3; else (a script)
   // its composed Beta capped at composed_prior_max_strength; else Beta(1, 1).
@@ -125,6 +131,10 @@ class SuccessEstimator {
   // Mean and second moment of a script's success composed over its steps.
   Result<Moments> ComposeSteps(const ScriptMatch& match, const Context& context, int depth,
                                Stack& stack) const;
+  // Fills the summary fields of `estimate` from a level.
+  void Fill(const Level& level, SuccessEstimate& estimate) const;
+  void FillBeta(const BetaBernoulli& beta, SuccessEstimate& estimate) const;
+  Result<ScriptMatch> Resolve(const Term& action) const;
   // Cached fits (keyed by what they pool), recomputed when the model changes.
   std::optional<ConcentrationFit> CachedConcentration(const std::string& key,
                                                       const std::vector<BinomialCounts>& cells,
