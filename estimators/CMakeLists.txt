@@ -5,10 +5,24 @@ set(estimators_sources
   censored_duration_fit.h
   duration_estimate.cc
   duration_estimate.h
+  duration_estimator.cc
+  duration_estimator.h
   empirical_bayes.cc
   empirical_bayes.h
   logistic_context.cc
   logistic_context.h
+  plan.cc
+  plan.h
+  plan_assessor.cc
+  plan_assessor.h
+  plan_builder.cc
+  plan_builder.h
+  plan_exact.cc
+  plan_exact.h
+  plan_monte_carlo.cc
+  plan_monte_carlo.h
+  random.cc
+  random.h
   success_estimate.cc
   success_estimate.h
   success_estimator.cc

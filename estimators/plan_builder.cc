@@ -1,0 +1,389 @@
+#include "estimators/plan_builder.h"
+
+#include <algorithm>
+#include <map>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "estimators/plan_exact.h"
+#include "estimators/plan_monte_carlo.h"
+
+namespace selfassess {
+namespace {
+
+bool OwnSource(EstimateSource source) {
+  return source == EstimateSource::kContext || source == EstimateSource::kLogistic ||
+         source == EstimateSource::kSignature || source == EstimateSource::kAction ||
+         source == EstimateSource::kPrior;
+}
+
+bool Contains(const std::vector<Term>& terms, const Term& term) {
+  return std::find(terms.begin(), terms.end(), term) != terms.end();
+}
+
+}  // namespace
+
+Result<void> PlanBuildOptions::Validate() const {
+  if (max_depth < 1) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("plan max_depth {} must be at least 1", max_depth));
+  }
+  if (max_nodes < 1) return MakeError(ErrorCode::kInvalidArgument, "plan max_nodes must be >= 1");
+  if (!(condition_prior_strength > 0.0) || !std::isfinite(condition_prior_strength)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("condition_prior_strength {} must be positive",
+                                 condition_prior_strength));
+  }
+  return Ok();
+}
+
+Term PlanBuilder::ConditionSignature(const std::vector<Term>& conditions) {
+  if (conditions.size() == 1) return conditions.front();
+  return Term::Compound("and", conditions);
+}
+
+BetaBernoulli PlanBuilder::ConditionBeta(const std::vector<Term>& conditions, double prior_mean,
+                                         const Context& context) const {
+  double mean = std::clamp(prior_mean, 1e-3, 1.0 - 1e-3);
+  BetaBernoulli beta = *BetaBernoulli::FromMeanStrength(mean, options_.condition_prior_strength);
+  auto signature = Signature::FromTerm(ConditionSignature(conditions));
+  if (!signature) return beta;
+  const SignatureCells* cells = model_.Find(*signature);
+  if (cells == nullptr) return beta;
+  // The condition's own observations in exactly this context when there are any, else
+  // all of them.
+  const CellStats* cell = &cells->total;
+  if (!context.empty()) {
+    if (const CellStats* exact = model_.FindCell(*signature, context); exact && exact->trials() > 0) {
+      cell = exact;
+    }
+  }
+  return beta.Updated(cell->successes, cell->failures);
+}
+
+PlanBuilder::PlanBuilder(const ActionLibrary& library, const PerformanceModel& model,
+                         const BeliefStore* beliefs, const SuccessEstimator& success,
+                         const DurationEstimator& success_durations,
+                         const DurationEstimator& failure_durations, PlanBuildOptions options)
+    : library_(library),
+      model_(model),
+      beliefs_(beliefs),
+      success_(success),
+      success_durations_(success_durations),
+      failure_durations_(failure_durations),
+      options_(options) {}
+
+// The state of one Build(): the plan so far, its variables by name, the stack of
+// scripts being expanded.
+class PlanBuilder::Expansion {
+ public:
+  Expansion(const PlanBuilder& builder, const Context& context, const Hypotheses& hypotheses)
+      : builder_(builder), context_(context), hypotheses_(hypotheses) {}
+
+  Result<int> RunChoose(const Step& choose, const Bindings& bindings) {
+    auto node = ExpandStep(choose, bindings, 0, -1);
+    if (!node) return std::unexpected(node.error());
+    return plan_.nodes[*node].chosen;
+  }
+
+  Result<Plan> Run(const Term& action) {
+    auto root = ExpandAction(action, 0, -1, /*is_root=*/true);
+    if (!root) return std::unexpected(root.error());
+    plan_.root = *root;
+    if (hypotheses_.completed > 0 && completed_seen_ < hypotheses_.completed) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       fmt::format("{} completed steps assumed, but {} has {} top-level steps",
+                                   hypotheses_.completed, action.ToString(), completed_seen_));
+    }
+    for (const Term& removed : hypotheses_.removed) {
+      if (!Contains(removed_seen_, removed)) {
+        return MakeError(ErrorCode::kInvalidArgument,
+                         fmt::format("no step {} in {} to leave out", removed.ToString(),
+                                     action.ToString()));
+      }
+    }
+    if (auto valid = plan_.Validate(); !valid) return std::unexpected(valid.error());
+    return std::move(plan_);
+  }
+
+ private:
+  Result<PlanNodeId> Add(PlanNode node) {
+    if (plan_.nodes.size() >= builder_.options_.max_nodes) {
+      return MakeError(ErrorCode::kLimitExceeded,
+                       fmt::format("the plan has more than {} nodes (max_nodes)",
+                                   builder_.options_.max_nodes));
+    }
+    return plan_.Add(std::move(node));
+  }
+
+  // The variable of a ground action, made once and shared by its occurrences.
+  Result<int> VariableFor(const Term& action, const std::optional<SuccessEstimate>& own) {
+    const std::string key = action.ToString();
+    if (auto it = variables_.find(key); it != variables_.end()) return it->second;
+    PlanVariable variable;
+    variable.kind = PlanVariable::Kind::kAction;
+    variable.name = key;
+    if (own) {
+      variable.beta = own->distribution();
+      variable.source = std::string(ToString(own->source));
+      variable.observations = own->n;
+    } else {
+      variable.source = std::string(ToString(EstimateSource::kDefault));
+    }
+    auto success_duration = builder_.success_durations_.Estimate(action, context_);
+    if (!success_duration) return std::unexpected(success_duration.error());
+    variable.success_duration = success_duration->parameters;
+    auto failure_duration = builder_.failure_durations_.Estimate(action, context_);
+    variable.failure_duration =
+        failure_duration ? failure_duration->parameters : success_duration->parameters;
+    int index = plan_.AddVariable(std::move(variable));
+    variables_[key] = index;
+    return index;
+  }
+
+  Result<PlanNodeId> ExpandAction(const Term& action, int depth, int top_step, bool is_root) {
+    if (depth > builder_.options_.max_depth) {
+      return MakeError(ErrorCode::kLimitExceeded,
+                       fmt::format("the plan nests deeper than {} scripts at {}",
+                                   builder_.options_.max_depth, action.ToString()));
+    }
+    auto match = builder_.library_.Find(action);
+    if (!match) {
+      return MakeError(ErrorCode::kNotFound,
+                       fmt::format("unknown action '{}' in the plan", action.ToString()));
+    }
+    auto own = builder_.success_.EstimateOwn(action, context_);
+    if (!own) return std::unexpected(own.error());
+    const bool has_own = own->has_value() && OwnSource((*own)->source);
+    const bool expand = !match->script->primitive &&
+                        (!has_own || (is_root && builder_.options_.expand_root));
+    if (!expand) {
+      auto variable = VariableFor(action, *own);
+      if (!variable) return std::unexpected(variable.error());
+      PlanNode leaf;
+      leaf.kind = PlanNode::Kind::kLeaf;
+      leaf.variable = *variable;
+      leaf.label = action.ToString();
+      leaf.top_level_step = top_step;
+      return Add(std::move(leaf));
+    }
+    const std::string name = fmt::format("{}/{}", match->script->name, match->script->arity());
+    if (Contains(stack_, Term::Constant(name))) {
+      return MakeError(ErrorCode::kLimitExceeded,
+                       fmt::format("script '{}' includes itself", match->script->name));
+    }
+    stack_.push_back(Term::Constant(name));
+    auto sequence = ExpandSteps(match->script->steps, match->bindings, depth + 1, top_step,
+                                /*top_level=*/is_root, action.ToString());
+    stack_.pop_back();
+    return sequence;
+  }
+
+  Result<PlanNodeId> Sequence(std::vector<PlanNodeId> children, std::string label, int top_step) {
+    PlanNode node;
+    node.kind = PlanNode::Kind::kSequence;
+    node.children = std::move(children);
+    node.label = std::move(label);
+    node.top_level_step = top_step;
+    return Add(std::move(node));
+  }
+
+  Result<PlanNodeId> ExpandSteps(const std::vector<Step>& steps, const Bindings& bindings,
+                                 int depth, int top_step, bool top_level, std::string label) {
+    std::vector<PlanNodeId> children;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const int step_index = top_level ? static_cast<int>(i) : top_step;
+      if (top_level) {
+        completed_seen_ = static_cast<int>(steps.size());
+        if (static_cast<int>(i) < hypotheses_.completed) continue;  // already done
+      }
+      auto child = ExpandStep(steps[i], bindings, depth, step_index);
+      if (!child) return std::unexpected(child.error());
+      if (*child == kNoPlanNode) continue;  // a removed step
+      if (top_level && static_cast<int>(i) == hypotheses_.completed &&
+          hypotheses_.current_elapsed_s > 0.0) {
+        PlanNode& first = plan_.nodes[*child];
+        if (first.kind == PlanNode::Kind::kLeaf) first.elapsed_s = hypotheses_.current_elapsed_s;
+      }
+      children.push_back(*child);
+    }
+    return Sequence(std::move(children), std::move(label), top_step);
+  }
+
+  // Decides a conjunction by hypotheses, then beliefs; nullopt when neither decides.
+  Result<std::optional<bool>> Decide(const std::vector<Term>& conditions, bool observed) {
+    bool all_true = true;
+    for (const Term& condition : conditions) {
+      if (Contains(hypotheses_.assume_false, condition)) return std::optional<bool>(false);
+      if (!Contains(hypotheses_.assume_true, condition)) all_true = false;
+    }
+    if (all_true) return std::optional<bool>(true);
+    if (observed) return std::optional<bool>();
+    if (builder_.beliefs_ == nullptr) {
+      return MakeError(ErrorCode::kFailedPrecondition,
+                       fmt::format("the condition {} is decided by beliefs, and none were given",
+                                   JoinTerms(conditions, " and ")));
+    }
+    BeliefStore beliefs = *builder_.beliefs_;
+    for (const Term& fact : hypotheses_.assume_true) (void)beliefs.Assert(fact);
+    for (const Term& fact : hypotheses_.assume_false) beliefs.Retract(fact);
+    auto holds = beliefs.HoldsAll(conditions);
+    if (!holds) return std::unexpected(holds.error());
+    return std::optional<bool>(*holds);
+  }
+
+  Result<PlanNodeId> ExpandStep(const Step& step, const Bindings& bindings, int depth,
+                                int top_step) {
+    switch (step.kind) {
+      case Step::Kind::kAction: {
+        Term ground = Substitute(step.action, bindings);
+        if (Contains(hypotheses_.removed, ground)) {
+          removed_seen_.push_back(ground);
+          return kNoPlanNode;
+        }
+        return ExpandAction(ground, depth, top_step, /*is_root=*/false);
+      }
+      case Step::Kind::kIf: {
+        std::vector<Term> conditions;
+        for (const Term& condition : step.conditions) {
+          conditions.push_back(Substitute(condition, bindings));
+        }
+        auto decided = Decide(conditions, step.p.has_value());
+        if (!decided) return std::unexpected(decided.error());
+        PlanNode node;
+        node.kind = PlanNode::Kind::kIf;
+        node.label = "if " + JoinTerms(conditions, " and ");
+        node.top_level_step = top_step;
+        node.decided = *decided;
+        if (!*decided) {
+          const std::string key = "condition:" + ConditionSignature(conditions).ToString();
+          auto it = variables_.find(key);
+          if (it == variables_.end()) {
+            PlanVariable variable;
+            variable.kind = PlanVariable::Kind::kCondition;
+            variable.name = ConditionSignature(conditions).ToString();
+            variable.beta = builder_.ConditionBeta(conditions, *step.p, context_);
+            variable.source = "condition";
+            variable.observations =
+                std::max(variable.beta.strength() - builder_.options_.condition_prior_strength, 0.0);
+            it = variables_.emplace(key, plan_.AddVariable(std::move(variable))).first;
+          }
+          node.condition = it->second;
+        }
+        auto then_branch = ExpandSteps(step.then_steps, bindings, depth, top_step, false, "then");
+        if (!then_branch) return then_branch;
+        auto else_branch = ExpandSteps(step.else_steps, bindings, depth, top_step, false, "else");
+        if (!else_branch) return else_branch;
+        node.children = {*then_branch, *else_branch};
+        return Add(std::move(node));
+      }
+      case Step::Kind::kRetry:
+      case Step::Kind::kRepeat: {
+        const bool retry = step.kind == Step::Kind::kRetry;
+        auto body = ExpandSteps(step.body, bindings, depth, top_step, false, "body");
+        if (!body) return body;
+        PlanNode node;
+        node.kind = retry ? PlanNode::Kind::kRetry : PlanNode::Kind::kRepeat;
+        node.count = retry ? step.attempts : step.times;
+        node.children = {*body};
+        node.label = fmt::format("{} {}", retry ? "retry" : "repeat", node.count);
+        node.top_level_step = top_step;
+        return Add(std::move(node));
+      }
+      case Step::Kind::kChoose: {
+        PlanNode node;
+        node.kind = PlanNode::Kind::kChoose;
+        node.by = step.by;
+        node.label = fmt::format("choose by {}", ToString(step.by));
+        node.top_level_step = top_step;
+        for (std::size_t i = 0; i < step.alternatives.size(); ++i) {
+          auto alternative = ExpandSteps(step.alternatives[i], bindings, depth, top_step, false,
+                                         fmt::format("alternative {}", i + 1));
+          if (!alternative) return alternative;
+          node.children.push_back(*alternative);
+        }
+        auto chosen = Choose(node);
+        if (!chosen) return std::unexpected(chosen.error());
+        node.chosen = *chosen;
+        return Add(std::move(node));
+      }
+    }
+    return MakeError(ErrorCode::kInternal, "unknown step kind");
+  }
+
+  // The alternative the assessment prefers: highest exact success, or lowest expected
+  // duration (a seeded Monte Carlo estimate); the first on ties.
+  Result<int> Choose(const PlanNode& node) {
+    int best = 0;
+    double best_value = 0.0;
+    for (std::size_t i = 0; i < node.children.size(); ++i) {
+      Plan sub = plan_;
+      sub.root = node.children[i];
+      double value = 0.0;
+      if (node.by == ChooseBy::kSuccess) {
+        auto exact = ComputeExactSuccess(sub);
+        if (!exact) return std::unexpected(exact.error());
+        if (exact->exact) {
+          value = exact->mean;
+        } else {
+          MonteCarloOptions options;
+          options.samples = 4000;
+          options.threads = 1;
+          auto simulated = SimulatePlan(sub, options);
+          if (!simulated) return std::unexpected(simulated.error());
+          value = simulated->success.value;
+        }
+      } else {
+        MonteCarloOptions options;
+        options.samples = 4000;
+        options.threads = 1;
+        auto simulated = SimulatePlan(sub, options);
+        if (!simulated) return std::unexpected(simulated.error());
+        value = -simulated->duration_mean_s.value;
+      }
+      if (i == 0 || value > best_value) {
+        best = static_cast<int>(i);
+        best_value = value;
+      }
+    }
+    return best;
+  }
+
+  const PlanBuilder& builder_;
+  const Context& context_;
+  const Hypotheses& hypotheses_;
+  Plan plan_;
+  std::map<std::string, int> variables_;
+  std::vector<Term> stack_;
+  std::vector<Term> removed_seen_;
+  int completed_seen_ = 0;
+};
+
+Result<int> PlanBuilder::ChooseAlternative(const Step& choose, const Bindings& bindings,
+                                           const Context& context) const {
+  if (choose.kind != Step::Kind::kChoose) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("{}: not a choose step", choose.location.ToString()));
+  }
+  Hypotheses none;
+  Expansion expansion(*this, context, none);
+  return expansion.RunChoose(choose, bindings);
+}
+
+Result<Plan> PlanBuilder::Build(const Term& action, const Context& context,
+                                const Hypotheses& hypotheses) const {
+  if (auto valid = options_.Validate(); !valid) return std::unexpected(valid.error());
+  if (!action.IsGround()) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("'{}' has unbound variables", action.ToString()));
+  }
+  if (hypotheses.completed < 0) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--completed {} must not be negative", hypotheses.completed));
+  }
+  Expansion expansion(*this, context, hypotheses);
+  return expansion.Run(action);
+}
+
+}  // namespace selfassess

@@ -1,0 +1,103 @@
+// The plan builder: expands an action into a Plan (estimators/plan.h). Each step uses
+// its own model when the back-off chain has one (context, logistic, signature, pooled
+// action, or an explicit prior) and becomes a leaf; a script without one is expanded
+// through its steps and control steps. An `if` without `p:` is decided by the beliefs
+// now (as the executor will decide it); one with `p:` gets a condition variable: its
+// learned probability in that context, with `p:` as the prior mean. A `choose` picks
+// its alternative now, by success (exact) or by expected duration (Monte Carlo).
+#ifndef SELFASSESS_ESTIMATORS_PLAN_BUILDER_H_
+#define SELFASSESS_ESTIMATORS_PLAN_BUILDER_H_
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimators/duration_estimator.h"
+#include "estimators/plan.h"
+#include "estimators/success_estimator.h"
+#include "model/action_library.h"
+#include "model/belief_store.h"
+#include "model/context.h"
+#include "model/error.h"
+#include "model/performance_model.h"
+#include "model/term.h"
+
+namespace selfassess {
+
+// What-if hypotheses: the plan is built as if these held, executing nothing.
+struct Hypotheses {
+  std::vector<Term> assume_true;   // states assumed to hold (decides ifs and conditions)
+  std::vector<Term> assume_false;  // states assumed not to hold
+  int completed = 0;               // the first N top-level steps are already done
+  std::vector<Term> removed;       // steps left out wherever they occur
+  // In situ: seconds the first remaining top-level step has been running.
+  double current_elapsed_s = 0.0;
+
+  bool empty() const {
+    return assume_true.empty() && assume_false.empty() && completed == 0 && removed.empty() &&
+           current_elapsed_s == 0.0;
+  }
+};
+
+struct PlanBuildOptions {
+  // Default 32. Deepest nesting of scripts; deeper is kLimitExceeded.
+  int max_depth = 32;
+  // Default 200000. Most plan nodes; more is kLimitExceeded.
+  std::size_t max_nodes = 200000;
+  // Default 2. Prior strength (pseudo-observations) of an `if`'s p: for its condition.
+  double condition_prior_strength = 2.0;
+  // Default false. Expand the root through its steps even when it has its own model
+  // (for in situ assessment and explanations of a script with an explicit prior).
+  bool expand_root = false;
+
+  [[nodiscard]] Result<void> Validate() const;
+};
+
+class PlanBuilder {
+ public:
+  // Everything must outlive the builder. `beliefs` may be null: then every `if`
+  // without p: and without a hypothesis is an error (it cannot be decided).
+  PlanBuilder(const ActionLibrary& library, const PerformanceModel& model,
+              const BeliefStore* beliefs, const SuccessEstimator& success,
+              const DurationEstimator& success_durations,
+              const DurationEstimator& failure_durations, PlanBuildOptions options = {});
+
+  // Builds the plan of a ground action in `context` under `hypotheses`. Errors:
+  // kNotFound (unknown action, or a step naming one), kInvalidArgument (a term with
+  // variables, bad options, a removed step or completed count naming nothing),
+  // kLimitExceeded (too deep, too large), kFailedPrecondition (an `if` that cannot be
+  // decided: no beliefs given).
+  [[nodiscard]] Result<Plan> Build(const Term& action, const Context& context,
+                                   const Hypotheses& hypotheses = {}) const;
+
+  // The alternative a `choose` step would take now (by success or duration), as Build
+  // decides it inside a plan. Errors as Build, kInvalidArgument for a step that is
+  // not a choose.
+  [[nodiscard]] Result<int> ChooseAlternative(const Step& choose, const Bindings& bindings,
+                                              const Context& context) const;
+
+  // The condition variable's Beta for a conjunction in a context: Beta(p s, (1-p) s)
+  // with s = condition_prior_strength, updated by the recorded observations of the
+  // condition (its signature: the term, or and(c1, ...)).
+  BetaBernoulli ConditionBeta(const std::vector<Term>& conditions, double prior_mean,
+                              const Context& context) const;
+
+  // The signature under which a condition's observations are recorded: the term for
+  // one condition, and(c1, c2, ...) for a conjunction.
+  static Term ConditionSignature(const std::vector<Term>& conditions);
+
+ private:
+  class Expansion;
+  const ActionLibrary& library_;
+  const PerformanceModel& model_;
+  const BeliefStore* beliefs_;
+  const SuccessEstimator& success_;
+  const DurationEstimator& success_durations_;
+  const DurationEstimator& failure_durations_;
+  PlanBuildOptions options_;
+};
+
+}  // namespace selfassess
+
+#endif  // SELFASSESS_ESTIMATORS_PLAN_BUILDER_H_
