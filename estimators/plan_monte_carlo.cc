@@ -69,6 +69,9 @@ class Compiler {
   explicit Compiler(const Plan& plan) : plan_(plan) {}
 
   Result<void> Compile() {
+    // Shared nodes expand at every use: bound the size first, without emitting.
+    std::vector<std::size_t> memo(plan_.nodes.size(), kUnknown);
+    if (Size(plan_.root, memo, 0) > kMaxInstructions) return TooLarge();
     const int fail = NewLabel();
     if (auto emitted = Emit(plan_.root, fail, 0); !emitted) return emitted;
     code_.push_back({.op = Op::kSucceed});
@@ -104,6 +107,38 @@ class Compiler {
                      fmt::format("the plan compiles to more than {} instructions (shared "
                                  "nodes expand at every use)",
                                  kMaxInstructions));
+  }
+  static constexpr std::size_t kUnknown = ~std::size_t{0};
+  // The instructions Emit writes for node `id` (saturating at kMaxInstructions + 1).
+  std::size_t Size(PlanNodeId id, std::vector<std::size_t>& memo, int depth) const {
+    if (memo[id] != kUnknown) return memo[id];
+    if (depth > kMaxDepth) return kMaxInstructions + 1;  // Emit reports the depth
+    const PlanNode& node = plan_.nodes[id];
+    const auto child = [&](std::size_t index) {
+      return Size(node.children[index], memo, depth + 1);
+    };
+    std::size_t size = 0;
+    switch (node.kind) {
+      case PlanNode::Kind::kLeaf:
+        size = 1;
+        break;
+      case PlanNode::Kind::kSequence:
+        for (std::size_t i = 0; i < node.children.size(); ++i) size += child(i);
+        break;
+      case PlanNode::Kind::kChoose:
+        size = child(static_cast<std::size_t>(node.chosen));
+        break;
+      case PlanNode::Kind::kIf:
+        size = node.decided ? child(*node.decided ? 0 : 1) : 2 + child(0) + child(1);
+        break;
+      case PlanNode::Kind::kRetry:
+        size = child(0) + (node.count == 1 ? 0 : 3);
+        break;
+      case PlanNode::Kind::kRepeat:
+        size = node.count == 0 ? 0 : child(0) + (node.count == 1 ? 0 : 2);
+        break;
+    }
+    return memo[id] = std::min(size, kMaxInstructions + 1);
   }
   int NewLabel() {
     label_pc_.push_back(-1);
@@ -264,12 +299,34 @@ struct Program {
   int counter_slots = 0, in_progress_slots = 0, stack_depth = 0;
 };
 
+// A buffer with a cache line of padding on either side, so that two workers' buffers
+// never share a line (false sharing would bounce the line at every per-sample write).
+template <typename T>
+class PaddedBuffer {
+ public:
+  void Assign(std::size_t size, const T& value) {
+    size_ = size;
+    storage_.assign(size + 2 * kPad, value);
+  }
+  T* data() { return storage_.data() + kPad; }
+  const T* data() const { return storage_.data() + kPad; }
+  T& operator[](std::size_t i) { return data()[i]; }
+  const T& operator[](std::size_t i) const { return data()[i]; }
+  T* begin() { return data(); }
+  T* end() { return data() + size_; }
+
+ private:
+  static constexpr std::size_t kPad = (64 + sizeof(T) - 1) / sizeof(T);
+  std::vector<T> storage_;
+  std::size_t size_ = 0;
+};
+
 struct WorkerState {
-  std::vector<VariableState> variables;
-  std::vector<int> counters;
-  std::vector<uint64_t> in_progress_epoch;
-  std::vector<double> stack;
-  std::vector<uint64_t> failures;  // per plan node
+  PaddedBuffer<VariableState> variables;
+  PaddedBuffer<int> counters;
+  PaddedBuffer<uint64_t> in_progress_epoch;
+  PaddedBuffer<double> stack;
+  PaddedBuffer<uint64_t> failures;  // per plan node
 };
 
 // Sums of x - shift and its powers 2..4 (shift: the block's first value, for accuracy).
@@ -425,7 +482,7 @@ struct Sampler {
 };
 
 void RunBlock(const Program& program, const MonteCarloOptions& options, std::size_t block,
-              WorkerState& worker, BlockStats& stats, double* durations) {
+              WorkerState& worker, BlockStats& out, double* durations) {
   const std::size_t begin = block * options.block_size;
   const std::size_t count = std::min(options.block_size, options.samples - begin);
   Xoshiro256PlusPlus rng = StreamFor(options.seed, block);
@@ -433,7 +490,7 @@ void RunBlock(const Program& program, const MonteCarloOptions& options, std::siz
   std::fill(worker.in_progress_epoch.begin(), worker.in_progress_epoch.end(), 0);
   Sampler sampler{program, worker};
   const double deadline_s = options.deadline_s.value_or(-1.0);  // -1: never within
-  stats = BlockStats{};
+  BlockStats stats;  // local: the neighbours in block_stats belong to other workers
   stats.count = count;
   for (std::size_t i = 0; i < count; ++i) {
     for (int v : program.drawn) worker.variables[v].p = program.samplers[v].p(rng);
@@ -458,6 +515,7 @@ void RunBlock(const Program& program, const MonteCarloOptions& options, std::siz
     }
     if (durations != nullptr) durations[begin + i] = time_s;
   }
+  out = stats;
 }
 
 // Count, mean and central moments M2..M4 (sums of powers of deviations), combined
@@ -703,12 +761,12 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
     block_stats.resize(blocks);
     workers.resize(threads);
     for (WorkerState& worker : workers) {
-      worker.variables.resize(plan.variables.size());
-      worker.counters.resize(static_cast<std::size_t>(program.counter_slots));
-      worker.in_progress_epoch.resize(
-          static_cast<std::size_t>(program.in_progress_slots));
-      worker.stack.resize(static_cast<std::size_t>(program.stack_depth) + 1);
-      worker.failures.assign(plan.nodes.size(), 0);
+      worker.variables.Assign(plan.variables.size(), VariableState{});
+      worker.counters.Assign(static_cast<std::size_t>(program.counter_slots), 0);
+      worker.in_progress_epoch.Assign(static_cast<std::size_t>(program.in_progress_slots),
+                                      0);
+      worker.stack.Assign(static_cast<std::size_t>(program.stack_depth) + 1, 0.0);
+      worker.failures.Assign(plan.nodes.size(), 0);
     }
   } catch (const std::bad_alloc&) {
     return MakeError(

@@ -54,15 +54,17 @@ struct MonteCarloResult {
   // success probability itself (what a SuccessEstimate's sd and interval need), not the
   // Monte Carlo error of its mean (that is success.standard_error).
   MonteCarloFigure success_variance;
-  MonteCarloFigure
-      duration_mean_s;  // E[total time, whether it ends in success or failure]
+  // E[total time, whether the plan ends in success or in failure] (see the caveat at
+  // SimulatePlan).
+  MonteCarloFigure duration_mean_s;
   // q -> seconds, in the order of MonteCarloOptions::quantiles (order-statistic SE).
   std::vector<std::pair<double, MonteCarloFigure>> duration_quantiles_s;
   // E[time | success] (value 0, se 0 when no sample succeeded).
   MonteCarloFigure success_duration_mean_s;
-  std::optional<MonteCarloFigure> within_deadline;  // P(done within T)
-  std::optional<MonteCarloFigure>
-      success_within_deadline;  // P(succeeded and done within T)
+  // With MonteCarloOptions::deadline_s = T: P(done within T), P(succeeded and done
+  // within T).
+  std::optional<MonteCarloFigure> within_deadline;
+  std::optional<MonteCarloFigure> success_within_deadline;
   // Per plan node: the fraction of samples whose failure happened at that leaf (the
   // failing leaf that ended the plan), for "which step is most likely to fail". Indexed
   // by PlanNodeId; 0 for non-leaves. Sums to 1 - success.value (up to rounding).
@@ -112,8 +114,10 @@ struct MonteCarloResult {
 //     the order-statistic interval (x_(j+k) - x_(j-k)) / 2 with j = round(h) and
 //     k = ceil(sqrt(n q (1 - q))), the sd of the rank of the q-quantile; clamped to the
 //     sample. Asymptotically sqrt(q (1 - q) / n) / f(x_q).
-// Sums are formed per block and combined in block order (Chan et al.'s pairwise update),
-// so the result is the same bit for bit whatever the thread count.
+// Threads: workers pull block indices from an atomic counter; block b always draws from
+// StreamFor(seed, b) (estimators/random.h), its sums are formed in the block, and the
+// blocks are combined in block order (Chan et al.'s and Pebay's pairwise updates; the
+// counts are integers), so the result is the same bit for bit whatever the thread count.
 //
 // Errors: kInvalidArgument from Plan::Validate, from options.Validate, for a leaf whose
 // variable is a condition or an undecided if whose variable is an action, for invalid

@@ -1,12 +1,15 @@
 // Random variates for the Monte Carlo engines: the xoshiro256++ generator (Blackman &
 // Vigna 2021), independent per-block streams derived from one seed, and standard normal,
-// gamma and beta variates. The hot paths are inline so that a sampler loop in another
-// translation unit keeps the generator state in registers.
+// exponential, gamma, beta and truncated normal variates (with the inline exp and log
+// they use). The hot paths are inline so that a sampler loop in another translation
+// unit keeps the generator state in registers.
 #ifndef SELFASSESS_ESTIMATORS_RANDOM_H_
 #define SELFASSESS_ESTIMATORS_RANDOM_H_
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -149,19 +152,6 @@ SELFASSESS_HOT_INLINE double OnCopy(Xoshiro256PlusPlus& rng, Slow slow) {
   return value;
 }
 
-// exp(x) to a few ulp for |x| < 700 (std::exp beyond), inline: exp(x) = 2^(k / 64)
-// exp(r) with k = round(64 x / ln 2), r = x - k ln 2 / 64 by Cody & Waite's two-part
-// ln 2 (|r| <= ln 2 / 128), the degree-5 Taylor polynomial of exp(r) (truncation below
-// 4e-17) and a table of 2^(j / 64). For the variates and the samplers' hot loops, where
-// a libm call would make the generator's state spill to memory.
-struct ExpTable {
-  std::array<double, 64> powers;  // 2^(j / 64)
-};
-ExpTable MakeExpTable();
-inline const ExpTable& ExpTableInstance() {
-  static const ExpTable table = MakeExpTable();
-  return table;
-}
 // log(x) for the acceptance tests of the variates, inline: x = 2^e m with m in [1, 2),
 // c the centre of m's 1/128-wide cell, log x = e ln 2 + log c + log1p(m / c - 1), with
 // |m / c - 1| <= 1/256 and the degree-6 series of log1p (truncation below 2e-18). The
@@ -180,13 +170,11 @@ SELFASSESS_HOT_INLINE double FastLog(double x) {
   if (!(x >= 0x1p-1022 && x < HUGE_VAL)) return std::log(x);
   constexpr double kLn2High = 6.93147180369123816490e-01;  // 21 trailing zero bits
   constexpr double kLn2Low = 1.90821492927058770002e-10;
-  uint64_t bits;
-  __builtin_memcpy(&bits, &x, sizeof bits);
+  const auto bits = std::bit_cast<uint64_t>(x);
   const double e = static_cast<double>(static_cast<int64_t>(bits >> 52) - 1023);
   const std::size_t cell = (bits >> 45) & 127;
   const uint64_t mantissa_bits = (bits & 0xFFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL;
-  double m;
-  __builtin_memcpy(&m, &mantissa_bits, sizeof m);
+  const auto m = std::bit_cast<double>(mantissa_bits);
   const LogTable& table = LogTableInstance();
   const double r = m * table.inverse_centre[cell] - 1.0;
   const double r2 = r * r;
@@ -195,6 +183,19 @@ SELFASSESS_HOT_INLINE double FastLog(double x) {
   return (e * kLn2High + table.log_centre[cell]) + (e * kLn2Low + series);
 }
 
+// exp(x) to a few ulp for |x| < 700 (std::exp beyond), inline: exp(x) = 2^(k / 64)
+// exp(r) with k = round(64 x / ln 2), r = x - k ln 2 / 64 by Cody & Waite's two-part
+// ln 2 (|r| <= ln 2 / 128), the degree-5 Taylor polynomial of exp(r) (truncation below
+// 4e-17) and a table of 2^(j / 64). For the variates and the samplers' hot loops, where
+// a libm call would make the generator's state spill to memory.
+struct ExpTable {
+  std::array<double, 64> powers;  // 2^(j / 64)
+};
+ExpTable MakeExpTable();
+inline const ExpTable& ExpTableInstance() {
+  static const ExpTable table = MakeExpTable();
+  return table;
+}
 SELFASSESS_HOT_INLINE double FastExp(double x) {
   if (!(std::fabs(x) < 700.0)) return std::exp(x);          // overflow, underflow, NaN
   constexpr double kScale = 64.0 / 0.69314718055994530942;  // 64 / ln 2
@@ -202,8 +203,7 @@ SELFASSESS_HOT_INLINE double FastExp(double x) {
   constexpr double kLn2Low = 1.90821492927058770002e-10 / 64.0;
   constexpr double kShifter = 0x1.8p52;  // adding it rounds 64 x / ln 2 to an integer k
   const double shifted = x * kScale + kShifter;
-  uint64_t bits;
-  __builtin_memcpy(&bits, &shifted, sizeof bits);
+  const auto bits = std::bit_cast<uint64_t>(shifted);
   const double k = shifted - kShifter;
   const double r = (x - k * kLn2High) - k * kLn2Low;
   const double r2 = r * r;
@@ -212,8 +212,7 @@ SELFASSESS_HOT_INLINE double FastExp(double x) {
   // The low 52 bits of `shifted` are 2^51 + k; 2^(k / 64) = 2^(k >> 6) table[k & 63].
   const auto n = static_cast<int64_t>(bits & 0xFFFFFFFFFFFFFULL) - (int64_t{1} << 51);
   const uint64_t exponent_bits = static_cast<uint64_t>((n >> 6) + 1023) << 52;
-  double scale;
-  __builtin_memcpy(&scale, &exponent_bits, sizeof scale);
+  const auto scale = std::bit_cast<double>(exponent_bits);
   return ExpTableInstance().powers[static_cast<std::size_t>(n & 63)] * (poly * scale);
 }
 
@@ -238,7 +237,7 @@ SELFASSESS_HOT_INLINE double StandardNormal(Xoshiro256PlusPlus& rng) {
 
 // A standard exponential variate (rate 1) by the ziggurat of Marsaglia & Tsang (2000)
 // with 256 layers: one 64-bit draw per try (top 53 bits: the uniform, low 8 bits: the
-// layer). About 99% of draws take the first rectangle test, with no log; the tail
+// layer). About 99% of draws end at the first rectangle test, with no log; the tail
 // beyond R is R plus a fresh exponential (memorylessness).
 SELFASSESS_HOT_INLINE double StandardExponential(Xoshiro256PlusPlus& rng) {
   const internal::ExponentialZigguratTable& table = internal::ExponentialZiggurat();
@@ -253,13 +252,14 @@ SELFASSESS_HOT_INLINE double StandardExponential(Xoshiro256PlusPlus& rng) {
 
 // Gamma(shape, scale 1) by Marsaglia & Tsang (2000), "A simple method for generating
 // gamma variables", ACM TOMS 26(3): with d = a - 1/3 and c = 1 / sqrt(9 d), draw
-// x ~ N(0, 1) and v = (1 + c x)^3 until v > 0 and U < 1 - 0.0331 x^4 (the squeeze) or
-// log U < x^2 / 2 + d (1 - v + log v); return d v. Acceptance is above 95% for every
-// a >= 1. For a < 1 it draws Gamma(a + 1) and multiplies by U^(1/a) (their section 6),
-// computed as exp(-E / a) with E = -log U exponential; for tiny a that product may
-// underflow to 0, which LogSample avoids. Shape 1 is the exponential itself. The
-// constants are computed once per distribution: build it once and draw many times in a
-// hot loop. An immutable value; thread-compatible.
+// x ~ N(0, 1) and v = (1 + c x)^3 until v > 0 and U < 1 - 0.0331 x^4 (the squeeze,
+// which about 90% of tries pass) or log U < x^2 / 2 + d (1 - v + log v) (with FastLog);
+// return d v. Acceptance is above 95% for every a >= 1. For a < 1 it draws Gamma(a + 1)
+// and multiplies by U^(1/a) (their section 6), computed as exp(-E / a) with E = -log U
+// an exponential variate; for tiny a that product may underflow to 0, which LogSample
+// avoids. Shape 1 is the exponential itself. The constants are computed once per
+// distribution: build it once and draw many times in a hot loop. An immutable value;
+// thread-compatible.
 class GammaDistribution {
  public:
   // REQUIRES: shape > 0 and finite.
@@ -306,18 +306,17 @@ class GammaDistribution {
   double c_ = 0.0;
   double inverse_shape_ = 1.0;
   bool boosted_ = false;
-  bool exponential_ = false;  // shape 1: -log U, exactly Exp(1), cheaper than the loop
+  bool exponential_ = false;  // shape 1: the exponential ziggurat, cheaper than the loop
 };
 
 // Beta(a, b) as X / (X + Y) with X ~ Gamma(a), Y ~ Gamma(b) independent. A boosted
-// gamma (shape s < 1) is G exp(-E / s) with the ziggurat's E below about 45 (the tail
-// beyond R = 7.7 recurses, each step with probability e^-7.7), so it stays above
-// G exp(-45 / s): positive for s >= 0.1 (e^-450), and X + Y > 0. For a shape below 0.1
-// both may underflow to 0 (0/0 = NaN): the draw is then made in the log domain, 1 / (1 +
-// exp(log Y - log X)), exact and finite for every positive a and b (values within 2^-53
-// of 0 or 1 round to 0 or 1). A shape of exactly 1 (a posterior with no failures, or no
-// successes, on a uniform prior) inverts the CDF: Beta(a, 1) is U^(1/a), Beta(1, b) is 1
-// - U^(1/b), Beta(1, 1) is U. An immutable value.
+// gamma (shape s < 1) is G exp(-E / s), which underflows to 0 only when the exponential
+// E exceeds about 708 s, a chance of e^-70 or less for s >= 0.1, so 0/0 (both
+// underflowing) does not happen there. Below 0.1 it could (NaN): the draw is then made
+// in the log domain, 1 / (1 + exp(log Y - log X)), exact and finite for every positive
+// a and b (values within 2^-53 of 0 or 1 round to 0 or 1). A shape of exactly 1 (a
+// posterior with no failures, or no successes, on a uniform prior) inverts the CDF:
+// Beta(a, 1) is U^(1/a), Beta(1, b) is 1 - U^(1/b), Beta(1, 1) is U. An immutable value.
 class BetaDistribution {
  public:
   // REQUIRES: a > 0, b > 0, both finite.
