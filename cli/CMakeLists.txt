@@ -8,6 +8,7 @@ add_library(selfassess_cli_lib STATIC
   paths.h
   robot_commands.cc
   session.cc
+  simulate_command.cc
   session.h
   snapshots.cc
   snapshots.h

@@ -23,6 +23,14 @@ struct QueryFlags {
   std::vector<std::string> context;
   double level = 0.9;
   std::optional<double> threshold;
+  std::optional<double> within_s;  // also report P(done within this many seconds)
+  // What-if hypotheses: states assumed (not(P) for false), steps assumed done, steps
+  // left out.
+  std::vector<std::string> assume;
+  int completed = 0;
+  std::vector<std::string> without;
+  std::size_t samples = 100000;  // Monte Carlo samples for plans
+  uint64_t seed = 1;
   bool json = false;
 };
 [[nodiscard]] Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags);
@@ -34,6 +42,17 @@ struct RecordFlags {
   std::vector<std::string> context;
 };
 [[nodiscard]] Result<void> RunRecord(const GlobalFlags& global, const RecordFlags& flags);
+
+struct CompareFlags {
+  std::string first;
+  std::string second;
+  std::string by = "success";  // success | duration | deadline=SECONDS
+  std::vector<std::string> context;
+  std::size_t samples = 100000;
+  uint64_t seed = 1;
+  bool json = false;
+};
+[[nodiscard]] Result<void> RunCompare(const GlobalFlags& global, const CompareFlags& flags);
 
 [[nodiscard]] Result<void> RunActions(const GlobalFlags& global);
 [[nodiscard]] Result<void> RunDescribe(const GlobalFlags& global, const std::string& term);
@@ -53,6 +72,15 @@ struct ChatFlags {
   std::string report_dir;           // empty: <db dir>/reports
 };
 [[nodiscard]] Result<void> RunChat(const GlobalFlags& global, const ChatFlags& flags);
+
+struct SimulateFlags {
+  int missions = 10;
+  uint64_t seed = 1;
+  std::string goal = "dance";
+  std::vector<std::string> context;  // fixed features
+  std::vector<std::string> vary;     // features drawn anew each mission
+};
+[[nodiscard]] Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags);
 
 struct DemoFlags {
   std::string out = "selfassess-demo";  // the demo's database and report go here

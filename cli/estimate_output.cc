@@ -1,5 +1,7 @@
 #include "cli/estimate_output.h"
 
+#include "dialogue/responder.h"
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -20,25 +22,8 @@ nlohmann::ordered_json ContextJson(const Context& context) {
   return json;
 }
 
-}  // namespace
-
-std::string Number(double value) {
-  if (value == 0.0) return "0";
-  double magnitude = std::fabs(value);
-  if (magnitude >= 1e-5 && magnitude < 1e6) {
-    int digits_before = static_cast<int>(std::floor(std::log10(magnitude))) + 1;
-    int decimals = std::max(0, 5 - digits_before);
-    std::string text = fmt::format("{:.{}f}", value, decimals);
-    if (text.find('.') != std::string::npos) {
-      while (text.back() == '0') text.pop_back();
-      if (text.back() == '.') text.pop_back();
-    }
-    return text;
-  }
-  return fmt::format("{:.5g}", value);
-}
-
-std::string EstimateJson(const SuccessEstimate& estimate) {
+nlohmann::ordered_json EstimateObject(const SuccessEstimate& estimate,
+                                      const DurationEstimate* duration) {
   nlohmann::ordered_json json;
   json["action"] = estimate.action;
   json["context"] = ContextJson(estimate.context);
@@ -60,10 +45,100 @@ std::string EstimateJson(const SuccessEstimate& estimate) {
     json["p_above"] = estimate.probability_above.value_or(0.0);
   }
   if (!estimate.note.empty()) json["note"] = estimate.note;
+  if (duration != nullptr) {
+    nlohmann::ordered_json time;
+    time["mean_s"] = duration->mean_s;
+    time["median_s"] = duration->median_s;
+    nlohmann::ordered_json quantiles = nlohmann::ordered_json::object();
+    for (const auto& [q, seconds] : duration->quantiles) quantiles[fmt::format("{}", q)] = seconds;
+    time["quantiles"] = quantiles;
+    time["n"] = duration->n;
+    time["censored"] = duration->censored;
+    time["source"] = std::string(ToString(duration->source));
+    time["prior"] = duration->prior;
+    if (duration->within_s) {
+      time["within_s"] = *duration->within_s;
+      time["p_within"] = duration->probability_within.value_or(0.0);
+    }
+    if (!duration->note.empty()) time["note"] = duration->note;
+    json["duration"] = time;
+  }
+  return json;
+}
+
+nlohmann::ordered_json AssessmentObject(const PlanAssessment& assessment) {
+  const bool has_duration = !assessment.duration.quantiles.empty();
+  nlohmann::ordered_json json =
+      EstimateObject(assessment.success, has_duration ? &assessment.duration : nullptr);
+  json["method"] = assessment.method;
+  if (assessment.simulation) {
+    json["monte_carlo"] = {{"samples", assessment.simulation->samples},
+                           {"success", assessment.simulation->success.value},
+                           {"success_se", assessment.simulation->success.standard_error},
+                           {"duration_mean_se_s",
+                            assessment.simulation->duration_mean_s.standard_error}};
+  }
+  if (assessment.success_within_deadline) {
+    json["success_within_deadline"] = assessment.success_within_deadline->value;
+    json["success_within_deadline_se"] = assessment.success_within_deadline->standard_error;
+  }
+  return json;
+}
+
+}  // namespace
+
+std::string Number(double value) { return FormatNumber(value); }
+
+std::string EstimateJson(const SuccessEstimate& estimate, const DurationEstimate* duration) {
+  return EstimateObject(estimate, duration).dump(2);
+}
+
+std::string AssessmentJson(const PlanAssessment& assessment) {
+  return AssessmentObject(assessment).dump(2);
+}
+
+std::string AssessmentText(const PlanAssessment& assessment) {
+  const bool has_duration = !assessment.duration.quantiles.empty();
+  std::string text =
+      EstimateText(assessment.success, has_duration ? &assessment.duration : nullptr);
+  text += fmt::format("  method       {}\n", assessment.method);
+  if (assessment.simulation) {
+    text += fmt::format("  monte carlo  {} samples; P(success) {} ± {} (standard error)\n",
+                        assessment.simulation->samples,
+                        Number(assessment.simulation->success.value),
+                        Number(assessment.simulation->success.standard_error));
+  }
+  if (assessment.success_within_deadline) {
+    text += fmt::format("  P(success and done within {} s) {}\n",
+                        Number(assessment.duration.within_s.value_or(0.0)),
+                        Number(assessment.success_within_deadline->value));
+  }
+  return text;
+}
+
+std::string ComparisonJson(const Comparison& comparison) {
+  nlohmann::ordered_json json;
+  json["by"] = std::string(ToString(comparison.by));
+  if (comparison.deadline_s) json["deadline_s"] = *comparison.deadline_s;
+  json["better"] = comparison.better;
+  json["better_action"] = comparison.better == 0 ? comparison.first.success.action
+                                                 : comparison.second.success.action;
+  json["first_value"] = comparison.first_value;
+  json["second_value"] = comparison.second_value;
+  json["reason"] = comparison.reason;
+  json["first"] = AssessmentObject(comparison.first);
+  json["second"] = AssessmentObject(comparison.second);
   return json.dump(2);
 }
 
-std::string EstimateText(const SuccessEstimate& estimate) {
+std::string ComparisonText(const Comparison& comparison) {
+  const std::string& better = comparison.better == 0 ? comparison.first.success.action
+                                                     : comparison.second.success.action;
+  return fmt::format("{} is better by {}: {}\n", better, ToString(comparison.by),
+                     comparison.reason);
+}
+
+std::string EstimateText(const SuccessEstimate& estimate, const DurationEstimate* duration) {
   std::string context = estimate.context.empty() ? "any context" : estimate.context.ToString();
   std::string text = fmt::format("{} ({})\n", estimate.action, context);
   text += fmt::format("  P(success)   mean {}, sd {}\n", Number(estimate.mean), Number(estimate.sd));
@@ -81,6 +156,25 @@ std::string EstimateText(const SuccessEstimate& estimate) {
                       Number(estimate.n));
   if (!estimate.prior.empty()) text += fmt::format("  prior        {}\n", estimate.prior);
   if (!estimate.note.empty()) text += fmt::format("  note         {}\n", estimate.note);
+  if (duration != nullptr) {
+    std::string quantiles;
+    for (const auto& [q, seconds] : duration->quantiles) {
+      quantiles += fmt::format("{}{}: {} s", quantiles.empty() ? "" : ", ", Number(q),
+                               Number(seconds));
+    }
+    text += fmt::format("  duration     median {} s, mean {} s; quantiles {}\n",
+                        Number(duration->median_s), Number(duration->mean_s), quantiles);
+    if (duration->within_s) {
+      text += fmt::format("  P(done within {} s) {}\n", Number(*duration->within_s),
+                          Number(duration->probability_within.value_or(0.0)));
+    }
+    text += fmt::format("  duration     source {} (n = {}{})\n", ToString(duration->source),
+                        Number(duration->n),
+                        duration->censored > 0
+                            ? fmt::format(", {} censored", Number(duration->censored))
+                            : "");
+    if (!duration->note.empty()) text += fmt::format("  note         {}\n", duration->note);
+  }
   return text;
 }
 

@@ -11,6 +11,8 @@
 #include "cli/paths.h"
 #include "data/sqlite_experience_store.h"
 #include "dialogue/description.h"
+#include "estimators/duration_estimator.h"
+#include "estimators/plan_assessor.h"
 #include "estimators/success_estimator.h"
 #include "model/action_library.h"
 #include "notebooks-free-reports/mission_report.h"
@@ -45,16 +47,16 @@ Result<Term> ParseKnownAction(const ActionLibrary& library, const std::string& t
   return term;
 }
 
-Result<double> ParseDuration(const std::string& text) {
+Result<double> ParseSeconds(const std::string& text, std::string_view flag) {
   double value = 0.0;
   auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size()) {
     return MakeError(ErrorCode::kInvalidArgument,
-                     fmt::format("--duration '{}' is not a number of seconds", text));
+                     fmt::format("{} '{}' is not a number of seconds", flag, text));
   }
   if (!std::isfinite(value) || value < 0.0) {
     return MakeError(ErrorCode::kInvalidArgument,
-                     fmt::format("--duration {}: a duration must be finite and not negative",
+                     fmt::format("{} {}: a duration must be finite and not negative", flag,
                                  text));
   }
   return value;
@@ -75,31 +77,107 @@ Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags) {
   if (auto valid = ValidateLevel(flags.level, fmt::format("--level {}", flags.level)); !valid) {
     return valid;
   }
+  if (flags.within_s && (!std::isfinite(*flags.within_s) || *flags.within_s < 0.0)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--within {}: seconds must be finite and not negative",
+                                 *flags.within_s));
+  }
   if (flags.threshold) {
     auto valid = ValidateProbability(*flags.threshold, fmt::format("--threshold {}",
                                                                    *flags.threshold));
     if (!valid) return valid;
   }
+  if (flags.completed < 0) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--completed {}: must not be negative", flags.completed));
+  }
   auto context = Context::Parse(flags.context);
   if (!context) return std::unexpected(context.error().WithContext("--context"));
+  Hypotheses hypotheses;
+  hypotheses.completed = flags.completed;
+  for (const std::string& text : flags.assume) {
+    auto state = Term::Parse(text);
+    if (!state) return std::unexpected(state.error().WithContext(fmt::format("--assume '{}'", text)));
+    if (state->name() == "not" && state->arity() == 1) {
+      hypotheses.assume_false.push_back(state->args()[0]);
+    } else {
+      hypotheses.assume_true.push_back(*state);
+    }
+  }
   auto library = LoadLibrary(global);
   if (!library) return std::unexpected(library.error());
+  for (const std::string& text : flags.without) {
+    auto step = ParseKnownAction(*library, text);
+    if (!step) return std::unexpected(step.error().WithContext("--without"));
+    hypotheses.removed.push_back(*step);
+  }
   auto term = ParseKnownAction(*library, flags.term);
   if (!term) return std::unexpected(term.error());
+  auto beliefs = library->MakeInitialBeliefs();
+  if (!beliefs) return std::unexpected(beliefs.error());
   auto store = OpenStore(global);
   if (!store) return std::unexpected(store.error());
   auto model = (*store)->RebuildModel();
   if (!model) return std::unexpected(model.error());
-  EstimatorOptions options;
-  options.level = flags.level;
-  options.threshold = flags.threshold;
-  SuccessEstimator estimator(*library, *model, options);
-  auto estimate = estimator.Estimate(*term, *context);
-  if (!estimate) return std::unexpected(estimate.error());
+  AssessorOptions options;
+  options.success.level = flags.level;
+  options.success.threshold = flags.threshold;
+  options.duration.within_s = flags.within_s;
+  options.monte_carlo.deadline_s = flags.within_s;
+  options.monte_carlo.samples = flags.samples;
+  options.monte_carlo.seed = flags.seed;
+  PlanAssessor assessor(*library, *model, &*beliefs, options);
+  auto assessment = assessor.Assess(*term, *context, hypotheses);
+  if (!assessment) return std::unexpected(assessment.error());
   if (flags.json) {
-    fmt::print("{}\n", EstimateJson(*estimate));
+    fmt::print("{}\n", AssessmentJson(*assessment));
   } else {
-    fmt::print("{}", EstimateText(*estimate));
+    fmt::print("{}", AssessmentText(*assessment));
+  }
+  return Ok();
+}
+
+Result<void> RunCompare(const GlobalFlags& global, const CompareFlags& flags) {
+  CompareBy by = CompareBy::kSuccess;
+  std::optional<double> deadline_s;
+  if (flags.by == "success") {
+    by = CompareBy::kSuccess;
+  } else if (flags.by == "duration") {
+    by = CompareBy::kDuration;
+  } else if (flags.by.rfind("deadline=", 0) == 0) {
+    by = CompareBy::kDeadline;
+    auto seconds = ParseSeconds(flags.by.substr(9), "--by deadline=");
+    if (!seconds) return std::unexpected(seconds.error());
+    deadline_s = *seconds;
+  } else {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--by '{}': expected success, duration or deadline=SECONDS",
+                                 flags.by));
+  }
+  auto context = Context::Parse(flags.context);
+  if (!context) return std::unexpected(context.error().WithContext("--context"));
+  auto library = LoadLibrary(global);
+  if (!library) return std::unexpected(library.error());
+  auto first = ParseKnownAction(*library, flags.first);
+  if (!first) return std::unexpected(first.error());
+  auto second = ParseKnownAction(*library, flags.second);
+  if (!second) return std::unexpected(second.error());
+  auto beliefs = library->MakeInitialBeliefs();
+  if (!beliefs) return std::unexpected(beliefs.error());
+  auto store = OpenStore(global);
+  if (!store) return std::unexpected(store.error());
+  auto model = (*store)->RebuildModel();
+  if (!model) return std::unexpected(model.error());
+  AssessorOptions options;
+  options.monte_carlo.samples = flags.samples;
+  options.monte_carlo.seed = flags.seed;
+  PlanAssessor assessor(*library, *model, &*beliefs, options);
+  auto comparison = assessor.Compare(*first, *second, by, deadline_s, *context);
+  if (!comparison) return std::unexpected(comparison.error());
+  if (flags.json) {
+    fmt::print("{}\n", ComparisonJson(*comparison));
+  } else {
+    fmt::print("{}", ComparisonText(*comparison));
   }
   return Ok();
 }
@@ -109,7 +187,7 @@ Result<void> RunRecord(const GlobalFlags& global, const RecordFlags& flags) {
   if (!outcome) return std::unexpected(outcome.error().WithContext("--outcome"));
   std::optional<double> duration_s;
   if (flags.duration) {
-    auto parsed = ParseDuration(*flags.duration);
+    auto parsed = ParseSeconds(*flags.duration, "--duration");
     if (!parsed) return std::unexpected(parsed.error());
     duration_s = *parsed;
   }

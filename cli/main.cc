@@ -58,15 +58,56 @@ int main(int argc, char** argv) {
   chat->add_option("--report-dir", chat_flags.report_dir,
                    "Where the mission report goes (default: reports/ next to the database)");
 
+  SimulateFlags simulate_flags;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "Run simulated missions of the Nao and record everything (known truth)");
+  simulate->add_option("--missions", simulate_flags.missions, "How many missions")
+      ->capture_default_str();
+  simulate->add_option("--seed", simulate_flags.seed, "Seed of the first mission (then +1 each)")
+      ->capture_default_str();
+  simulate->add_option("--goal", simulate_flags.goal, "The goal of every mission")
+      ->capture_default_str();
+  simulate->add_option("--context", simulate_flags.context,
+                       "A fixed context feature k=v (repeatable): floor, clutter, light, battery");
+  simulate->add_option("--vary", simulate_flags.vary,
+                       "A feature drawn anew for each mission (floor, clutter, light, battery)");
+
   QueryFlags query_flags;
-  CLI::App* query = app.add_subcommand("query", "Success distribution of an action");
+  CLI::App* query =
+      app.add_subcommand("query", "Success and duration distributions of an action");
   query->add_option("TERM", query_flags.term, "The action, e.g. dance or 'raise(arms)'")
       ->required();
   query->add_option("--context", query_flags.context, "A context feature k=v (repeatable)");
   query->add_option("--level", query_flags.level, "Credible level of the intervals")
       ->capture_default_str();
   query->add_option("--threshold", query_flags.threshold, "Also report P(p > threshold)");
+  query->add_option("--within", query_flags.within_s,
+                    "Also report P(done within this many seconds)");
+  query->add_option("--assume", query_flags.assume,
+                    "What-if: a state assumed to hold, or not(STATE) assumed not to (repeatable)");
+  query->add_option("--completed", query_flags.completed,
+                    "What-if: the first N top-level steps are already done");
+  query->add_option("--without", query_flags.without,
+                    "What-if: leave this step out wherever it occurs (repeatable)");
+  query->add_option("--samples", query_flags.samples, "Monte Carlo samples for plans")
+      ->capture_default_str();
+  query->add_option("--seed", query_flags.seed, "Monte Carlo seed")->capture_default_str();
   query->add_flag("--json", query_flags.json, "Print one JSON object");
+
+  CompareFlags compare_flags;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Which of two actions or plans is better: by success, duration or deadline");
+  compare->add_option("FIRST", compare_flags.first, "An action or plan")->required();
+  compare->add_option("SECOND", compare_flags.second, "Another action or plan")->required();
+  compare->add_option("--by", compare_flags.by,
+                      "success (P(success)), duration (expected seconds) or deadline=SECONDS "
+                      "(P(success within it))")
+      ->capture_default_str();
+  compare->add_option("--context", compare_flags.context, "A context feature k=v (repeatable)");
+  compare->add_option("--samples", compare_flags.samples, "Monte Carlo samples for plans")
+      ->capture_default_str();
+  compare->add_option("--seed", compare_flags.seed, "Monte Carlo seed")->capture_default_str();
+  compare->add_flag("--json", compare_flags.json, "Print one JSON object");
 
   RecordFlags record_flags;
   CLI::App* record = app.add_subcommand(
@@ -105,10 +146,14 @@ int main(int argc, char** argv) {
     result = RunDemo(global, demo_flags);
   } else if (*chat) {
     result = RunChat(global, chat_flags);
+  } else if (*simulate) {
+    result = RunSimulate(global, simulate_flags);
   } else if (*query) {
     result = RunQuery(global, query_flags);
   } else if (*record) {
     result = RunRecord(global, record_flags);
+  } else if (*compare) {
+    result = RunCompare(global, compare_flags);
   } else if (*actions) {
     result = RunActions(global);
   } else if (*describe) {

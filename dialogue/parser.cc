@@ -204,7 +204,11 @@ Request UtteranceParser::ParseWords(std::vector<Word> words, bool allow_greeting
   if (words.empty()) return Simple(Request::Kind::kUnknown);
 
   if (auto request = ParseControl(words)) return *request;
+  if (auto request = ParseCompare(words)) return *request;
+  if (auto request = ParseWeakestStep(words)) return *request;
   if (auto request = ParseStepOf(words)) return *request;
+  if (auto request = ParseDuration(words)) return *request;
+  if (auto request = ParseConfidence(words)) return *request;
   if (auto request = ParseProbability(words)) return *request;
   if (auto request = ParseDescribe(words)) return *request;
   if (auto request = ParseKnowHow(words, polite)) return *request;
@@ -344,6 +348,97 @@ std::optional<Request> UtteranceParser::ParseProbability(const std::vector<Word>
   }
   if (auto end = MatchAt(words, *pos, "successfully")) pos = end;
   return About(Request::Kind::kProbability, words, *pos);
+}
+
+std::optional<Request> UtteranceParser::ParseDuration(const std::vector<Word>& words) const {
+  static constexpr std::array<std::string_view, 5> kPatterns = {
+      "how long will|would|does|could|might it take ~you to",
+      "how long do|would|will you need to",
+      "how much time will|would|does|do it take ~you to",
+      "how much time do|would|will you need to",
+      "how long will|would|does|do ~it take ~you to",
+  };
+  auto pos = MatchAny(words, 0, kPatterns);
+  if (!pos) return std::nullopt;
+  return About(Request::Kind::kDuration, words, *pos);
+}
+
+std::optional<Request> UtteranceParser::ParseConfidence(const std::vector<Word>& words) const {
+  auto end = MatchAt(words, 0, "how sure|confident|certain are you");
+  if (!end) return std::nullopt;
+  std::size_t pos = *end;
+  if (auto you = MatchAt(words, pos, "~that you")) pos = *you;
+  if (auto can = MatchAny(words, pos,
+                          std::array<std::string_view, 3>{
+                              "are able to",
+                              "would|will be able to",
+                              "can|will|could|would",
+                          })) {
+    pos = *can;
+  } else if (auto of = MatchAt(words, *end, "of|about")) {
+    pos = *of;
+  }
+  return About(Request::Kind::kConfidence, words, pos);
+}
+
+std::optional<Request> UtteranceParser::ParseWeakestStep(const std::vector<Word>& words) const {
+  // "Which step of dance is most likely to fail?", "What is the weakest step of dance?",
+  // "Which step of dance is the riskiest?"
+  std::optional<std::size_t> of;
+  if (auto step = MatchAt(words, 0, "which|what step ~of|in")) of = step;
+  if (!of) {
+    if (auto weakest = MatchAt(words, 0, "what|which is the weakest|riskiest step of|in")) {
+      return About(Request::Kind::kWeakestStep, words, *weakest);
+    }
+    return std::nullopt;
+  }
+  // Find where the action phrase ends: at "is most likely to fail" / "is the riskiest".
+  for (std::size_t i = *of; i < words.size(); ++i) {
+    if (words[i].lower != "is" && words[i].lower != "would" && words[i].lower != "will") {
+      continue;
+    }
+    auto tail = MatchAny(words, i,
+                         std::array<std::string_view, 4>{
+                             "is most likely to fail",
+                             "is the most likely to fail",
+                             "would|will most likely fail",
+                             "is the riskiest|weakest",
+                         });
+    if (tail && *tail == words.size() && i > *of) {
+      return About(Request::Kind::kWeakestStep, Slice(words, 0, i), *of);
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<Request> UtteranceParser::ParseCompare(const std::vector<Word>& words) const {
+  // "Which is more likely to succeed, X or Y?", "Which is faster, X or Y?",
+  // "Which would be quicker, X or Y?"
+  bool by_duration = false;
+  std::optional<std::size_t> pos;
+  if (auto end = MatchAt(words, 0,
+                         "which|what is|would|will ~be more likely to succeed|work")) {
+    pos = end;
+  } else if (auto faster = MatchAt(words, 0,
+                                   "which|what is|would|will ~be faster|quicker|shorter")) {
+    pos = faster;
+    by_duration = true;
+  }
+  if (!pos) return std::nullopt;
+  if (auto of = MatchAt(words, *pos, "for you")) pos = of;
+  if (auto to = MatchAt(words, *pos, "to")) pos = to;
+  std::size_t or_at = words.size();
+  for (std::size_t i = *pos; i < words.size(); ++i) {
+    if (words[i].lower == "or") or_at = i;
+  }
+  if (or_at == words.size() || or_at == *pos || or_at + 1 == words.size()) return std::nullopt;
+  auto first = About(Request::Kind::kCompare, Slice(words, 0, or_at), *pos);
+  auto second = About(Request::Kind::kCompare, words, or_at + 1);
+  if (!first || !second) return std::nullopt;
+  first->other_action = std::move(second->action);
+  first->other_phrase = std::move(second->phrase);
+  first->by_duration = by_duration;
+  return first;
 }
 
 std::optional<Request> UtteranceParser::ParseDescribe(const std::vector<Word>& words) const {

@@ -64,6 +64,10 @@ class UtteranceParser {
   std::optional<Request> ParseControl(const std::vector<Word>& words) const;
   std::optional<Request> ParseStepOf(const std::vector<Word>& words) const;
   std::optional<Request> ParseProbability(const std::vector<Word>& words) const;
+  std::optional<Request> ParseDuration(const std::vector<Word>& words) const;
+  std::optional<Request> ParseConfidence(const std::vector<Word>& words) const;
+  std::optional<Request> ParseWeakestStep(const std::vector<Word>& words) const;
+  std::optional<Request> ParseCompare(const std::vector<Word>& words) const;
   std::optional<Request> ParseDescribe(const std::vector<Word>& words) const;
   std::optional<Request> ParseKnowHow(const std::vector<Word>& words, bool polite) const;
   std::optional<Request> ParseDo(const std::vector<Word>& words) const;

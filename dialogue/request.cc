@@ -8,7 +8,7 @@
 namespace selfassess {
 namespace {
 
-constexpr std::array<std::pair<Request::Kind, std::string_view>, 10> kKindNames = {{
+constexpr std::array<std::pair<Request::Kind, std::string_view>, 14> kKindNames = {{
     {Request::Kind::kGreet, "greet"},
     {Request::Kind::kKnowHow, "knowHow"},
     {Request::Kind::kDescribe, "describe"},
@@ -18,6 +18,10 @@ constexpr std::array<std::pair<Request::Kind, std::string_view>, 10> kKindNames 
     {Request::Kind::kResume, "resume"},
     {Request::Kind::kCancel, "cancel"},
     {Request::Kind::kStepOf, "stepOf"},
+    {Request::Kind::kDuration, "durationOf"},
+    {Request::Kind::kConfidence, "confidenceIn"},
+    {Request::Kind::kWeakestStep, "weakestStepOf"},
+    {Request::Kind::kCompare, "compare"},
     {Request::Kind::kUnknown, "unknown"},
 }};
 
@@ -58,6 +62,15 @@ std::string ToString(const Request& request) {
     case Request::Kind::kStepOf:
       return fmt::format("stepOf({},{})", ToString(request.location),
                          request.about_current_goal() ? "?goal" : action);
+    case Request::Kind::kDuration:
+      return fmt::format("durationOf({})", action);
+    case Request::Kind::kConfidence:
+      return fmt::format("confidenceIn({})", action);
+    case Request::Kind::kWeakestStep:
+      return fmt::format("weakestStepOf({})", action);
+    case Request::Kind::kCompare:
+      return fmt::format("compare({},{},{})", request.by_duration ? "duration" : "success",
+                         action, request.other_action.ToString());
   }
   return "unknown";
 }

@@ -24,6 +24,10 @@ struct Request {
     kResume,       // "Resume."
     kCancel,       // "Stop."
     kStepOf,       // "What is the current step of dance?"
+    kDuration,     // "How long will it take you to dance?"
+    kConfidence,   // "How sure are you that you can dance?"
+    kWeakestStep,  // "Which step of dance is most likely to fail?"
+    kCompare,      // "Which is more likely to succeed, X or Y?" / "Which is faster, X or Y?"
     kUnknown,      // anything else
   };
 
@@ -38,6 +42,10 @@ struct Request {
   StepLocation location = StepLocation::kCurrent;
   // kGreet: the name addressed, as written ("Dempster"); empty when none.
   std::string name;
+  // kCompare: the second action and how to compare (by success, else by duration).
+  Term other_action;
+  std::string other_phrase;
+  bool by_duration = false;
 
   // True for a kStepOf request about whatever the robot is doing now.
   bool about_current_goal() const { return kind == Kind::kStepOf && phrase.empty(); }

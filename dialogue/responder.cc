@@ -39,6 +39,18 @@ std::string FormatNumber(double value) {
   return text;
 }
 
+std::string FormatSeconds(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0) return "an unknown time";
+  auto round_to = [](double value, double step) { return std::round(value / step) * step; };
+  if (seconds >= 120.0) {
+    double minutes = seconds / 60.0;
+    return fmt::format("{} minutes", FormatNumber(round_to(minutes, minutes < 10 ? 0.1 : 1.0)));
+  }
+  double shown = seconds < 1.0 ? std::round(seconds * 100.0) / 100.0
+                               : round_to(seconds, seconds < 100.0 ? 0.1 : 1.0);
+  return fmt::format("{} second{}", FormatNumber(shown), shown == 1.0 ? "" : "s");
+}
+
 Conversation::Conversation(GoalManager& manager, std::string speaker)
     : manager_(manager), speaker_(std::move(speaker)), parser_(manager.library()) {}
 
@@ -65,6 +77,10 @@ std::string Conversation::Answer(const Request& request) {
     case Request::Kind::kResume: return Resume();
     case Request::Kind::kCancel: return Cancel();
     case Request::Kind::kStepOf: return StepOf(request);
+    case Request::Kind::kDuration: return Duration(request);
+    case Request::Kind::kConfidence: return Confidence(request);
+    case Request::Kind::kWeakestStep: return WeakestStep(request);
+    case Request::Kind::kCompare: return Compare(request);
     case Request::Kind::kUnknown: break;
   }
   return std::string(kNotUnderstood);
@@ -99,6 +115,111 @@ std::string Conversation::Probability(const Request& request) const {
   }
   return fmt::format("The probability that I {} is {}.", SayAction(library, request.action),
                      FormatNumber(estimate->mean));
+}
+
+namespace {
+
+// "between 8.1 and 11.9 seconds": the unit once when both ends share it.
+std::string Between(double low_s, double high_s) {
+  std::string low = FormatSeconds(low_s);
+  std::string high = FormatSeconds(high_s);
+  auto unit = [](const std::string& text) { return text.substr(text.find(' ') + 1); };
+  auto number = [](const std::string& text) { return text.substr(0, text.find(' ')); };
+  std::string low_unit = unit(low);
+  std::string high_unit = unit(high);
+  if (low_unit.rfind("second", 0) == 0 && high_unit.rfind("second", 0) == 0) {
+    return fmt::format("between {} and {}", number(low), high);
+  }
+  if (low_unit == high_unit) return fmt::format("between {} and {}", number(low), high);
+  return fmt::format("between {} and {}", low, high);
+}
+
+double QuantileOf(const DurationEstimate& estimate, double q, double otherwise) {
+  for (const auto& [level, seconds] : estimate.quantiles) {
+    if (std::fabs(level - q) < 1e-9) return seconds;
+  }
+  return otherwise;
+}
+
+}  // namespace
+
+std::string Conversation::Duration(const Request& request) const {
+  const ActionLibrary& library = manager_.library();
+  if (!library.Find(request.action)) return DoNotKnow(request);
+  auto estimate = manager_.AssessDuration(request.action);
+  if (!estimate) return fmt::format("I cannot estimate that: {}.", estimate.error().message);
+  if (estimate->median_s <= 0.0 && estimate->quantiles.empty()) {
+    return fmt::format("I have finished: nothing is left to {}.", SayAction(library, request.action));
+  }
+  const double low = QuantileOf(*estimate, 0.1, estimate->median_s);
+  const double high = QuantileOf(*estimate, 0.9, estimate->median_s);
+  return fmt::format("It will take me about {}, most likely {}.", FormatSeconds(estimate->median_s),
+                     Between(low, high));
+}
+
+std::string Conversation::Confidence(const Request& request) const {
+  const ActionLibrary& library = manager_.library();
+  if (!library.Find(request.action)) return DoNotKnow(request);
+  auto estimate = manager_.Assess(request.action);
+  if (!estimate) return fmt::format("I cannot assess that: {}.", estimate.error().message);
+  std::string basis =
+      estimate->n <= 0.0
+          ? "but I have no experience of it yet"
+          : fmt::format("from {} attempt{}", FormatNumber(estimate->n), estimate->n == 1.0 ? "" : "s");
+  return fmt::format("I am {}% sure that the probability that I {} is between {} and {}: my "
+                     "best estimate is {}, {}.",
+                     FormatNumber(estimate->level * 100.0), SayAction(library, request.action),
+                     FormatNumber(estimate->interval.lower), FormatNumber(estimate->interval.upper),
+                     FormatNumber(estimate->mean), basis);
+}
+
+std::string Conversation::WeakestStep(const Request& request) const {
+  const ActionLibrary& library = manager_.library();
+  if (!library.Find(request.action)) return DoNotKnow(request);
+  auto explanation = manager_.Explain(request.action);
+  if (!explanation) return fmt::format("I cannot assess that: {}.", explanation.error().message);
+  if (!explanation->most_likely_to_fail) {
+    return fmt::format("{} has no step that can fail.", Capitalize(request.phrase));
+  }
+  const StepRisk& weakest = *explanation->most_likely_to_fail;
+  auto step = Term::Parse(weakest.step);
+  std::string clause = step ? SayAction(library, *step) : weakest.step;
+  std::string answer = fmt::format(
+      "The step of {} most likely to fail is that I {}: about {}% of my attempts would fail "
+      "there.",
+      request.phrase, clause, FormatNumber(std::round(weakest.failure_share * 100.0)));
+  if (explanation->best_improvement && explanation->best_improvement->step != weakest.step &&
+      explanation->best_improvement->success_if_perfect > explanation->success) {
+    auto best = Term::Parse(explanation->best_improvement->step);
+    answer += fmt::format(" Improving how I {} would help most.",
+                          best ? SayAction(library, *best) : explanation->best_improvement->step);
+  }
+  return answer;
+}
+
+std::string Conversation::Compare(const Request& request) const {
+  const ActionLibrary& library = manager_.library();
+  if (!library.Find(request.action)) return DoNotKnow(request);
+  if (!library.Find(request.other_action)) {
+    Request other = request;
+    other.phrase = request.other_phrase;
+    return DoNotKnow(other);
+  }
+  auto comparison = manager_.Compare(request.action, request.other_action,
+                                     request.by_duration ? CompareBy::kDuration : CompareBy::kSuccess);
+  if (!comparison) return fmt::format("I cannot compare them: {}.", comparison.error().message);
+  const Term& better = comparison->better == 0 ? request.action : request.other_action;
+  const Term& worse = comparison->better == 0 ? request.other_action : request.action;
+  const double better_value = comparison->better == 0 ? comparison->first_value : comparison->second_value;
+  const double worse_value = comparison->better == 0 ? comparison->second_value : comparison->first_value;
+  if (request.by_duration) {
+    return fmt::format("It is faster if I {}: about {} against {} if I {}.",
+                       SayAction(library, better), FormatSeconds(better_value),
+                       FormatSeconds(worse_value), SayAction(library, worse));
+  }
+  return fmt::format("I am more likely to succeed if I {}: {} against {} if I {}.",
+                     SayAction(library, better), FormatNumber(better_value),
+                     FormatNumber(worse_value), SayAction(library, worse));
 }
 
 std::string Conversation::Do(const Request& request) {

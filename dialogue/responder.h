@@ -19,6 +19,9 @@ namespace selfassess {
 // "-inf" for non-finite values.
 std::string FormatNumber(double value);
 
+// Seconds for speech: "0.62 seconds", "9.8 seconds", "12 seconds", "3.5 minutes".
+std::string FormatSeconds(double seconds);
+
 // One conversation between the robot and a speaker. Not thread-safe (one speaker at a
 // time); the goal manager it talks to is, so a worker may run meanwhile.
 class Conversation {
@@ -56,6 +59,10 @@ class Conversation {
   std::string Resume();
   std::string Cancel();
   std::string StepOf(const Request& request) const;
+  std::string Duration(const Request& request) const;
+  std::string Confidence(const Request& request) const;
+  std::string WeakestStep(const Request& request) const;
+  std::string Compare(const Request& request) const;
   std::string StepOfCurrentGoal(StepLocation location) const;
   // "I look right" (or a control step in words) for a step of goal `id`.
   std::string StepClause(GoalId id, const StepInfo& step) const;

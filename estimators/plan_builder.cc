@@ -180,6 +180,35 @@ class PlanBuilder::Expansion {
     return sequence;
   }
 
+  // The step that has been running for `elapsed_s`: the first leaf it runs is in
+  // progress (both branches' first leaves for an if, the chosen alternative's for a
+  // choose; only one of them runs).
+  void MarkInProgress(PlanNodeId id, double elapsed_s) {
+    PlanNode& node = plan_.nodes[id];
+    switch (node.kind) {
+      case PlanNode::Kind::kLeaf:
+        node.elapsed_s = elapsed_s;
+        return;
+      case PlanNode::Kind::kSequence:
+        if (!node.children.empty()) MarkInProgress(node.children.front(), elapsed_s);
+        return;
+      case PlanNode::Kind::kIf:
+        if (node.decided) {
+          MarkInProgress(node.children[*node.decided ? 0 : 1], elapsed_s);
+        } else {
+          for (PlanNodeId child : node.children) MarkInProgress(child, elapsed_s);
+        }
+        return;
+      case PlanNode::Kind::kRetry:
+      case PlanNode::Kind::kRepeat:
+        if (node.count > 0) MarkInProgress(node.children.front(), elapsed_s);
+        return;
+      case PlanNode::Kind::kChoose:
+        MarkInProgress(node.children[node.chosen], elapsed_s);
+        return;
+    }
+  }
+
   Result<PlanNodeId> Sequence(std::vector<PlanNodeId> children, std::string label, int top_step) {
     PlanNode node;
     node.kind = PlanNode::Kind::kSequence;
@@ -203,8 +232,7 @@ class PlanBuilder::Expansion {
       if (*child == kNoPlanNode) continue;  // a removed step
       if (top_level && static_cast<int>(i) == hypotheses_.completed &&
           hypotheses_.current_elapsed_s > 0.0) {
-        PlanNode& first = plan_.nodes[*child];
-        if (first.kind == PlanNode::Kind::kLeaf) first.elapsed_s = hypotheses_.current_elapsed_s;
+        MarkInProgress(*child, hypotheses_.current_elapsed_s);
       }
       children.push_back(*child);
     }

@@ -34,6 +34,23 @@ GoalManager::GoalManager(const ActionLibrary& library, BeliefStore beliefs,
   environment_.robot = &robot;
   environment_.clock = &clock_;
   environment_.estimator_options = options_.estimator;
+  options_.assessment.success = options_.estimator;
+  // Predictions (made under the lock, before every step) and choices of `choose` steps
+  // come from the plan assessor, over the manager's own beliefs.
+  environment_.predict = [this](const Term& action, const Context& context)
+      -> Result<SuccessEstimate> {
+    auto assessment = MakeAssessor(/*durations=*/false).Assess(action, context);
+    if (!assessment) return std::unexpected(assessment.error());
+    return assessment->success;
+  };
+  if (!options_.choose_alternative) {
+    environment_.choose_alternative = [this](const selfassess::Step& step, const Bindings& bindings,
+                                             const Context& context) {
+      auto chosen = MakeAssessor(/*durations=*/false).ChooseAlternative(step, bindings, context);
+      return chosen ? *chosen : 0;
+    };
+  }
+  environment_.choose_alternative = options_.choose_alternative;
 }
 
 GoalManager::~GoalManager() {
@@ -187,11 +204,11 @@ GoalManager::Entry* GoalManager::Schedule() {
     if (success_a != success_b) return success_a > success_b;
     return a.goal->id < b.goal->id;
   };
-  SuccessEstimator estimator(library_, model_, options_.estimator);
+  PlanAssessor assessor = MakeAssessor(/*durations=*/false);
   Context context = environment_.robot->CurrentContext();
   auto success_of = [&](const Entry& entry) {
-    auto estimate = estimator.Estimate(entry.goal->action, context);
-    return estimate ? estimate->mean : 0.0;
+    auto assessment = assessor.Assess(entry.goal->action, context);
+    return assessment ? assessment->success.mean : 0.0;
   };
   Entry* best = nullptr;
   double best_success = 0.0;
@@ -240,6 +257,12 @@ bool GoalManager::StepLocked(std::unique_lock<std::mutex>& lock) {
   if (entry == nullptr) return false;
   GoalExecutor* executor = entry->executor.get();
   Goal* goal = entry->goal.get();
+  if (!goal->started_s && !entry->baseline) {
+    // Frozen now, so that in situ answers stay coherent while the model learns.
+    auto baseline = MakeAssessor(/*durations=*/false)
+                        .Baseline(goal->action, environment_.robot->CurrentContext());
+    if (baseline) entry->baseline = *baseline;
+  }
   stepping_ = true;
   executor->Advance(lock);  // may release the lock while a primitive runs
   stepping_ = false;
@@ -441,13 +464,98 @@ Result<std::optional<StepInfo>> GoalManager::StepOf(StepLocation location, GoalI
   return std::optional<StepInfo>();
 }
 
+PlanAssessor GoalManager::MakeAssessor(bool durations) const {
+  AssessorOptions options = options_.assessment;
+  options.durations = durations;
+  return PlanAssessor(library_, model_, &beliefs_, options);
+}
+
+const GoalManager::Entry* GoalManager::RunningEntryFor(const Term& action) const {
+  for (auto it = active_.rbegin(); it != active_.rend(); ++it) {
+    const Goal& goal = *it->goal;
+    if (!goal.started_s || IsTerminal(goal.status) || !it->baseline) continue;
+    Bindings target;
+    Bindings chosen;
+    if (Unify(goal.target, action, target) || Unify(goal.action, action, chosen)) return &*it;
+  }
+  return nullptr;
+}
+
+Result<PlanAssessment> GoalManager::AssessInSituLocked(const Entry& entry) const {
+  const ExecutionTree& tree = entry.executor->tree();
+  const ExecutionNode& root = tree.node(tree.root());
+  std::vector<NodeId> steps = tree.StepChildren(root.id);
+  if (root.script != nullptr && root.script->primitive) steps = {root.id};
+  Progress progress;
+  for (NodeId id : steps) {
+    const ExecutionNode& step = tree.node(id);
+    if (step.status == ActionStatus::kSucceeded) {
+      ++progress.completed;
+      continue;
+    }
+    if (step.status == ActionStatus::kRunning && step.start_s) {
+      progress.elapsed_s = std::max(clock_.NowS() - *step.start_s, 0.0);
+    }
+    break;
+  }
+  return MakeAssessor(/*durations=*/true)
+      .AssessInSitu(entry.goal->action, root.context, *entry.baseline, progress);
+}
+
+Result<PlanAssessment> GoalManager::AssessInSitu(GoalId id) const {
+  std::lock_guard lock(mutex_);
+  const Entry* entry = FindEntry(id);
+  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
+  if (!entry->goal->started_s || IsTerminal(entry->goal->status) || !entry->baseline) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("goal {} ({}) is not running: {}", id,
+                                 entry->goal->target.ToString(), ToString(entry->goal->status)));
+  }
+  return AssessInSituLocked(*entry);
+}
+
 Result<SuccessEstimate> GoalManager::Assess(const Term& action, std::optional<Context> context,
                                             std::optional<double> level) const {
   std::lock_guard lock(mutex_);
-  EstimatorOptions options = options_.estimator;
-  if (level) options.level = *level;
-  SuccessEstimator estimator(library_, model_, options);
-  return estimator.Estimate(action, context ? *context : environment_.robot->CurrentContext());
+  if (const Entry* running = RunningEntryFor(action); running != nullptr && !context && !level) {
+    auto in_situ = AssessInSituLocked(*running);
+    if (!in_situ) return std::unexpected(in_situ.error());
+    return in_situ->success;
+  }
+  AssessorOptions options = options_.assessment;
+  options.durations = false;
+  if (level) options.success.level = *level;
+  PlanAssessor assessor(library_, model_, &beliefs_, options);
+  auto assessment =
+      assessor.Assess(action, context ? *context : environment_.robot->CurrentContext());
+  if (!assessment) return std::unexpected(assessment.error());
+  return assessment->success;
+}
+
+Result<DurationEstimate> GoalManager::AssessDuration(const Term& action,
+                                                     std::optional<Context> context) const {
+  std::lock_guard lock(mutex_);
+  if (const Entry* running = RunningEntryFor(action); running != nullptr && !context) {
+    auto in_situ = AssessInSituLocked(*running);
+    if (!in_situ) return std::unexpected(in_situ.error());
+    return in_situ->duration;
+  }
+  auto assessment = MakeAssessor(/*durations=*/true)
+                        .Assess(action, context ? *context : environment_.robot->CurrentContext());
+  if (!assessment) return std::unexpected(assessment.error());
+  return assessment->duration;
+}
+
+Result<PlanExplanation> GoalManager::Explain(const Term& action) const {
+  std::lock_guard lock(mutex_);
+  return MakeAssessor(/*durations=*/true).Explain(action, environment_.robot->CurrentContext());
+}
+
+Result<Comparison> GoalManager::Compare(const Term& first, const Term& second, CompareBy by,
+                                        std::optional<double> deadline_s) const {
+  std::lock_guard lock(mutex_);
+  return MakeAssessor(/*durations=*/true)
+      .Compare(first, second, by, deadline_s, environment_.robot->CurrentContext());
 }
 
 Context GoalManager::CurrentContext() const {

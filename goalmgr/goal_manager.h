@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include "estimators/duration_estimator.h"
+#include "estimators/plan_assessor.h"
 #include "estimators/success_estimator.h"
 #include "goalmgr/action_selector.h"
 #include "goalmgr/clock.h"
@@ -39,6 +41,13 @@ struct GoalManagerOptions {
   bool preempt = true;
   // Estimator settings for the predictions made before goals and steps.
   EstimatorOptions estimator;
+  // Plan assessment for answers (a priori, in situ, explanations, comparisons); its
+  // `success` options are replaced by `estimator`.
+  AssessorOptions assessment;
+  // Default unset: ChooseByStepEstimates (goalmgr/executor.h), a stand-in. How a
+  // `choose` step picks its alternative when execution reaches it; called with the
+  // manager's lock held, so it must not call back into the manager.
+  ChooseAlternativeFunction choose_alternative;
 
   [[nodiscard]] Result<void> Validate() const;
 };
@@ -123,11 +132,26 @@ class GoalManager {
   // (no current step once the goal has ended; no previous before the first).
   [[nodiscard]] Result<std::optional<StepInfo>> StepOf(StepLocation location, GoalId id) const;
 
-  // A priori success estimate of `action` in `context` (default: the robot's current
-  // context) from the model as it is now.
+  // The success estimate of `action` now: in situ while a goal for it runs or is
+  // suspended (conditioned on the steps done; estimators/plan_assessor.h gives the
+  // rule), else a priori for a new attempt, in `context` (default: the robot's).
   [[nodiscard]] Result<SuccessEstimate> Assess(const Term& action,
                                                std::optional<Context> context = std::nullopt,
                                                std::optional<double> level = std::nullopt) const;
+  // The duration of `action`: while a goal for it runs, the remaining time; else a
+  // priori (successful runs).
+  [[nodiscard]] Result<DurationEstimate> AssessDuration(
+      const Term& action, std::optional<Context> context = std::nullopt) const;
+  // The step of `action`'s plan most likely to fail, and the one whose improvement
+  // would raise its success most (a priori).
+  [[nodiscard]] Result<PlanExplanation> Explain(const Term& action) const;
+  // Which of two actions is better, by success, by expected duration, or by P(success
+  // within `deadline_s`).
+  [[nodiscard]] Result<Comparison> Compare(const Term& first, const Term& second, CompareBy by,
+                                           std::optional<double> deadline_s = std::nullopt) const;
+  // The in situ assessment of a goal that has started and not ended. Errors: kNotFound,
+  // kFailedPrecondition when it has not started or has ended.
+  [[nodiscard]] Result<PlanAssessment> AssessInSitu(GoalId id) const;
   // The robot's current context.
   Context CurrentContext() const;
   // A copy of the beliefs.
@@ -138,7 +162,14 @@ class GoalManager {
   struct Entry {
     std::unique_ptr<Goal> goal;
     std::unique_ptr<GoalExecutor> executor;
+    std::optional<InSituBaseline> baseline;  // frozen when the goal starts
   };
+
+  // A plan assessor over the manager's library, model and beliefs. REQUIRES: the lock.
+  PlanAssessor MakeAssessor(bool durations) const;
+  // The goal of `action` that has started and not ended, newest first; or nullptr.
+  const Entry* RunningEntryFor(const Term& action) const;
+  Result<PlanAssessment> AssessInSituLocked(const Entry& entry) const;
 
   Entry* FindEntry(GoalId id);
   const Entry* FindEntry(GoalId id) const;

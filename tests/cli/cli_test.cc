@@ -221,7 +221,7 @@ TEST_F(CliTest, ACorruptDatabaseIsReportedNotOverwritten) {
 
 TEST_F(CliTest, EveryCommandHasHelp) {
   for (const char* command : {"", "demo", "chat", "query", "record", "actions", "describe",
-                              "report"}) {
+                              "report", "compare", "simulate"}) {
     CommandResult help = RunCommand(ShellQuote(kBinary) + " " + command + " --help");
     EXPECT_EQ(help.exit_code, 0) << command;
     EXPECT_THAT(help.out, HasSubstr("Usage")) << command;
@@ -278,6 +278,73 @@ TEST_F(CliTest, InteractiveChatReadsLinesUntilTheEnd) {
   EXPECT_EQ(lines[1], "Robot: No, I do not know how to fly.");
   EXPECT_EQ(lines[2], "Robot: The probability that I dance is 0.9.");
   EXPECT_THAT(lines[3], HasSubstr("Mission report:"));
+}
+
+TEST_F(CliTest, QueryAnswersPlansWithControlStepsAndWhatIfs) {
+  CommandResult plan = Run("query kick_ball --json --within 30 --samples 20000");
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  auto json = nlohmann::json::parse(plan.out);
+  EXPECT_EQ(json["source"], "composed");
+  EXPECT_EQ(json["method"], "exact composition");
+  EXPECT_TRUE(json.contains("duration"));
+  EXPECT_TRUE(json.contains("success_within_deadline"));
+  EXPECT_EQ(json["monte_carlo"]["samples"], 20000);
+  // Assuming the first three dance steps done raises the answer above the prior's 0.9.
+  CommandResult done = Run("query dance --completed 3 --json --samples 5000");
+  ASSERT_EQ(done.exit_code, 0) << done.err;
+  EXPECT_GT(nlohmann::json::parse(done.out)["mean"].get<double>(), 0.9);
+  CommandResult assumed = Run("query exercise --assume 'sitting(self)' --json --samples 5000");
+  ASSERT_EQ(assumed.exit_code, 0) << assumed.err;
+  CommandResult standing = Run("query exercise --assume 'not(sitting(self))' --json --samples 5000");
+  ASSERT_EQ(standing.exit_code, 0) << standing.err;
+  EXPECT_LT(nlohmann::json::parse(assumed.out)["mean"].get<double>(),
+            nlohmann::json::parse(standing.out)["mean"].get<double>())
+      << "sitting adds a stand step that can fail";
+  for (const char* bad : {"query dance --completed 99", "query dance --completed -1",
+                          "query exercise --without 'kick(ball)'", "query dance --assume 'x('",
+                          "query dance --without fly"}) {
+    CommandResult result = Run(bad);
+    EXPECT_EQ(result.exit_code, 2) << bad;
+    ExpectOneLineError(result);
+  }
+  EXPECT_EQ(ExecutionCount(), 0) << "a query, what-ifs included, records nothing";
+}
+
+TEST_F(CliTest, CompareNamesTheBetterOne) {
+  CommandResult by_success = Run("compare dance 'look(left)' --samples 5000");
+  ASSERT_EQ(by_success.exit_code, 0) << by_success.err;
+  EXPECT_THAT(by_success.out, HasSubstr("dance is better by success"));
+  CommandResult by_duration = Run("compare dance 'look(left)' --by duration --json --samples 5000");
+  ASSERT_EQ(by_duration.exit_code, 0) << by_duration.err;
+  auto json = nlohmann::json::parse(by_duration.out);
+  EXPECT_EQ(json["better_action"], "look(left)");
+  CommandResult by_deadline = Run("compare find_ball kick_ball --by deadline=10 --samples 5000");
+  ASSERT_EQ(by_deadline.exit_code, 0) << by_deadline.err;
+  EXPECT_THAT(by_deadline.out, HasSubstr("within 10 s"));
+  for (const char* bad : {"compare dance fly", "compare dance dance --by speed",
+                          "compare dance dance --by deadline=-3", "compare dance"}) {
+    CommandResult result = Run(bad);
+    EXPECT_EQ(result.exit_code, 2) << bad;
+    ExpectOneLineError(result);
+  }
+}
+
+TEST_F(CliTest, SimulateRecordsMissionsWithKnownTruth) {
+  CommandResult simulate =
+      Run("simulate --missions 5 --seed 3 --context floor=carpet --vary clutter");
+  ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
+  EXPECT_THAT(simulate.out, HasSubstr("simulated 5 missions of dance (seeds 3..7)"));
+  EXPECT_GE(ExecutionCount(), 5);
+  CommandResult query = Run("query dance --json");
+  ASSERT_EQ(query.exit_code, 0);
+  EXPECT_GE(nlohmann::json::parse(query.out)["n"].get<double>(), 5.0);
+  for (const char* bad : {"simulate --missions 0", "simulate --vary weather",
+                          "simulate --context floor=lava", "simulate --goal fly",
+                          "simulate --vary floor --context floor=tile"}) {
+    CommandResult result = Run(bad);
+    EXPECT_EQ(result.exit_code, 2) << bad;
+    ExpectOneLineError(result);
+  }
 }
 
 }  // namespace
