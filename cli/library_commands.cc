@@ -71,6 +71,24 @@ std::string ArgsText(const ActionScript& script) {
   return fmt::format("{}({})", script.name, fmt::join(args, ", "));
 }
 
+// What an assessment needs: the library's initial beliefs and the model rebuilt from
+// the store.
+struct AssessmentInputs {
+  BeliefStore beliefs;
+  PerformanceModel model;
+};
+
+Result<AssessmentInputs> LoadAssessmentInputs(const GlobalFlags& global,
+                                              const ActionLibrary& library) {
+  auto beliefs = library.MakeInitialBeliefs();
+  if (!beliefs) return std::unexpected(beliefs.error());
+  auto store = OpenStore(global);
+  if (!store) return std::unexpected(store.error());
+  auto model = (*store)->RebuildModel();
+  if (!model) return std::unexpected(model.error());
+  return AssessmentInputs{std::move(*beliefs), std::move(*model)};
+}
+
 }  // namespace
 
 Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags) {
@@ -113,12 +131,8 @@ Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags) {
   }
   auto term = ParseKnownAction(*library, flags.term);
   if (!term) return std::unexpected(term.error());
-  auto beliefs = library->MakeInitialBeliefs();
-  if (!beliefs) return std::unexpected(beliefs.error());
-  auto store = OpenStore(global);
-  if (!store) return std::unexpected(store.error());
-  auto model = (*store)->RebuildModel();
-  if (!model) return std::unexpected(model.error());
+  auto inputs = LoadAssessmentInputs(global, *library);
+  if (!inputs) return std::unexpected(inputs.error());
   AssessorOptions options;
   options.success.level = flags.level;
   options.success.threshold = flags.threshold;
@@ -126,7 +140,7 @@ Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags) {
   options.monte_carlo.deadline_s = flags.within_s;
   options.monte_carlo.samples = flags.samples;
   options.monte_carlo.seed = flags.seed;
-  PlanAssessor assessor(*library, *model, &*beliefs, options);
+  PlanAssessor assessor(*library, inputs->model, &inputs->beliefs, options);
   auto assessment = assessor.Assess(*term, *context, hypotheses);
   if (!assessment) return std::unexpected(assessment.error());
   if (flags.json) {
@@ -162,16 +176,12 @@ Result<void> RunCompare(const GlobalFlags& global, const CompareFlags& flags) {
   if (!first) return std::unexpected(first.error());
   auto second = ParseKnownAction(*library, flags.second);
   if (!second) return std::unexpected(second.error());
-  auto beliefs = library->MakeInitialBeliefs();
-  if (!beliefs) return std::unexpected(beliefs.error());
-  auto store = OpenStore(global);
-  if (!store) return std::unexpected(store.error());
-  auto model = (*store)->RebuildModel();
-  if (!model) return std::unexpected(model.error());
+  auto inputs = LoadAssessmentInputs(global, *library);
+  if (!inputs) return std::unexpected(inputs.error());
   AssessorOptions options;
   options.monte_carlo.samples = flags.samples;
   options.monte_carlo.seed = flags.seed;
-  PlanAssessor assessor(*library, *model, &*beliefs, options);
+  PlanAssessor assessor(*library, inputs->model, &inputs->beliefs, options);
   auto comparison = assessor.Compare(*first, *second, by, deadline_s, *context);
   if (!comparison) return std::unexpected(comparison.error());
   if (flags.json) {

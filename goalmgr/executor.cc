@@ -386,7 +386,7 @@ std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::stri
   } else {
     node.status = ActionStatus::kSucceeded;
     node.justification = Because(Justification::Reason::kSucceeded,
-                                 fmt::format("{} held", JoinTerms(conditions, " and ")));
+                                 fmt::format("{} held", JoinTerms(node.conditions, " and ")));
   }
   NotifyNode(id);
   return result;

@@ -86,9 +86,19 @@ std::vector<TreeRow> TreeOrder(const GoalReport& goal) {
     if (parent && (!ids.contains(*parent) || *parent == node.id)) parent.reset();
     children[parent].push_back(&node);
   }
+  // Among siblings, the checks made before a step starts come first and the check of
+  // its post-conditions last, whatever order the executor created them in.
+  const auto phase = [](const NodeRecord* node) {
+    if (node->kind != "condition") return 2;
+    if (node->signature.starts_with("pre:")) return 0;
+    if (node->signature.starts_with("operating:")) return 1;
+    if (node->signature.starts_with("post:")) return 3;
+    return 2;
+  };
   for (auto& [parent, list] : children) {
-    std::ranges::stable_sort(list, [](const NodeRecord* a, const NodeRecord* b) {
-      return std::tie(a->ordinal, a->id) < std::tie(b->ordinal, b->id);
+    std::ranges::stable_sort(list, [&](const NodeRecord* a, const NodeRecord* b) {
+      return std::make_tuple(phase(a), a->ordinal, a->id) <
+             std::make_tuple(phase(b), b->ordinal, b->id);
     });
   }
   std::vector<TreeRow> rows;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/demo_transcript.h"
 #include "tests/support/run_command.h"
 
 namespace selfassess {
@@ -24,32 +25,7 @@ using testing_support::WriteFile;
 const std::string kBinary = SELFASSESS_CLI_BINARY;
 const std::string kSource = SELFASSESS_SOURCE_DIR;
 
-// The paper's demonstration, line for line (DESIGN.md section 6).
-const std::vector<std::string> kDemoTranscript = {
-    "Human: Hello Dempster.",
-    "Robot: Hello Tyler.",
-    "Human: Do you know how to dance?",
-    "Robot: Yes.",
-    "Human: Describe how to dance.",
-    "Robot: To dance, I raise my arms, I lower my arms, I look left, I look right, I look "
-    "forward, I raise my arms, and I lower my arms.",
-    "Human: What is the probability that you can dance?",
-    "Robot: The probability that I dance is 0.9.",
-    "Human: Please dance.",
-    "Robot: Okay.",
-    "Human: Pause.",
-    "Robot: Okay.",
-    "Human: What is the current step of dance?",
-    "Robot: The current step of dance is that I look right.",
-    "Human: What is the previous step of dance?",
-    "Robot: The previous step of dance is that I look left.",
-    "Human: What is the next step of dance?",
-    "Robot: The next step of dance is that I look forward.",
-    "Human: Resume.",
-    "Robot: Okay.",
-    "Human: What is the probability that you can dance?",
-    "Robot: The probability that I dance is 0.91667.",
-};
+const std::vector<std::string>& kDemoTranscript = testing_support::DemoTranscript();
 
 class CliTest : public testing::Test {
  protected:

@@ -4,6 +4,8 @@
 // Nao library and demo script from nao/.
 #include <gtest/gtest.h>
 
+#include "tests/support/demo_transcript.h"
+
 #include <string>
 #include <vector>
 
@@ -33,31 +35,7 @@ Human: Resume.
 Human: What is the probability that you can dance?
 )";
 
-const std::vector<std::string> kExpectedTranscript = {
-    "Human: Hello Dempster.",
-    "Robot: Hello Tyler.",
-    "Human: Do you know how to dance?",
-    "Robot: Yes.",
-    "Human: Describe how to dance.",
-    "Robot: To dance, I raise my arms, I lower my arms, I look left, I look right, I look "
-    "forward, I raise my arms, and I lower my arms.",
-    "Human: What is the probability that you can dance?",
-    "Robot: The probability that I dance is 0.9.",
-    "Human: Please dance.",
-    "Robot: Okay.",
-    "Human: Pause.",
-    "Robot: Okay.",
-    "Human: What is the current step of dance?",
-    "Robot: The current step of dance is that I look right.",
-    "Human: What is the previous step of dance?",
-    "Robot: The previous step of dance is that I look left.",
-    "Human: What is the next step of dance?",
-    "Robot: The next step of dance is that I look forward.",
-    "Human: Resume.",
-    "Robot: Okay.",
-    "Human: What is the probability that you can dance?",
-    "Robot: The probability that I dance is 0.91667.",
-};
+const std::vector<std::string>& kExpectedTranscript = testing_support::DemoTranscript();
 
 void ExpectTranscript(const std::vector<std::string>& actual) {
   ASSERT_EQ(actual.size(), kExpectedTranscript.size());
