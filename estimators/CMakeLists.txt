@@ -11,6 +11,8 @@ set(estimators_sources
   empirical_bayes.h
   logistic_context.cc
   logistic_context.h
+  monte_carlo_summary.cc
+  monte_carlo_summary.h
   plan.cc
   plan.h
   plan_assessor.cc
@@ -21,6 +23,10 @@ set(estimators_sources
   plan_exact.h
   plan_monte_carlo.cc
   plan_monte_carlo.h
+  plan_program.cc
+  plan_program.h
+  positive_polynomial.cc
+  positive_polynomial.h
   random.cc
   random.h
   success_estimate.cc

@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
-#include <numbers>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -15,82 +14,23 @@
 #pragma GCC diagnostic pop
 #include <fmt/format.h>
 
-#include <boost/math/special_functions/gamma.hpp>
+#include "estimators/positive_polynomial.h"
 
 namespace selfassess {
 namespace {
 
 using boost::container::small_vector;
-using Exponent = std::uint32_t;
-using Vars = small_vector<int, 4>;
-constexpr double kLn2 = std::numbers::ln2;
-// Degree bound (checked on the plan before expanding): exponents, and sums of two,
-// fit an Exponent.
-constexpr double kMaxDegree = 1073741824.0;
-// A moment E[p^i (1-p)^j] is a product of ratios for i + j up to kDirectMoment (one
-// rounding per ratio), log-gamma differences beyond (relative error ~1e-16 (i+j)
-// log(i+j)); in polynomials, up to kSmallMoment it is multiplied in without a log.
-constexpr Exponent kDirectMoment = 2048;
-constexpr Exponent kSmallMoment = 32;
-
-// sum_t coefs[t] prod_l p_{vars[l]}^{row_t[2l]} (1 - p_{vars[l]})^{row_t[2l+1]}, with
-// dense rows over the sorted `vars`: distinct, in no order, positive coefficients. No
-// terms: zero. Inline storage keeps the many tiny polynomials off the heap.
-struct Poly {
-  Vars vars;
-  small_vector<Exponent, 16> exps;
-  small_vector<double, 4> coefs;
-  std::size_t terms() const { return coefs.size(); }
-  std::size_t width() const { return 2 * vars.size(); }
-  const Exponent* row(std::size_t t) const { return exps.data() + t * width(); }
-};
-
-Poly Constant(double coefficient) {
-  Poly poly;
-  poly.coefs.push_back(coefficient);
-  return poly;
-}
-
-Poly Monomial(int var, Exponent up, Exponent down) {
-  Poly poly = Constant(1.0);
-  poly.vars.push_back(var);
-  poly.exps.push_back(up);
-  poly.exps.push_back(down);
-  return poly;
-}
-
-// True when each variable has one degree in all terms (in one variable: a Bernstein
-// basis, so the terms differ in their up-exponents).
-bool Canonical(const Poly& poly) {
-  for (std::size_t t = 1; t < poly.terms(); ++t) {
-    for (std::size_t k = 0; k < poly.width(); k += 2) {
-      if (poly.row(t)[k] + poly.row(t)[k + 1] != poly.row(0)[k] + poly.row(0)[k + 1])
-        return false;
-    }
-  }
-  return true;
-}
-
-// `poly`'s rows over `vars`, a sorted superset of poly.vars.
-template <typename Out>
-void Lift(const Poly& poly, const Vars& vars, Out& lifted) {
-  const std::size_t width = 2 * vars.size();
-  lifted.assign(poly.terms() * width, 0);
-  for (std::size_t l = 0, k = 0; l < poly.vars.size(); ++l, ++k) {
-    while (vars[k] != poly.vars[l]) ++k;
-    for (std::size_t t = 0; t < poly.terms(); ++t) {
-      lifted[t * width + 2 * k] = poly.row(t)[2 * l];
-      lifted[t * width + 2 * k + 1] = poly.row(t)[2 * l + 1];
-    }
-  }
-}
-
-// One variable's part of a monomial: p^up (1 - p)^down.
-struct Power {
-  int var;
-  Exponent up;
-  Exponent down;
-};
+using internal::Constant;
+using internal::DropUnusedVariables;
+using internal::Exponent;
+using internal::kMaxDegree;
+using internal::Monomial;
+using internal::MultiplyByPower;
+using internal::Piece;
+using internal::Poly;
+using internal::PolyArithmetic;
+using internal::PolyMoments;
+using internal::Power;
 
 // A node's success S = coefficient * prod(monomial) * prod(factors), the factors over
 // pairwise disjoint variables, none in `monomial`; and its failure F when a retry
@@ -102,119 +42,23 @@ struct Value {
   Poly failure;
 };
 
-// scale * prod(shift) * poly (poly null: 1), one summand of Engine::Sum.
-struct Piece {
-  const Poly* poly = nullptr;
-  small_vector<Power, 4> shift;
-  double scale = 1.0;
-};
-
-// mantissa * 2^exponent: products of many moments, far outside the double range.
-struct Scaled {
-  double mantissa = 1.0;
-  long exponent = 0;
-  void Multiply(double x) {
-    mantissa *= x;
-    if ((mantissa < 0x1p-500 || mantissa > 0x1p500) && mantissa != 0.0) {
-      int twos = 0;
-      mantissa = std::frexp(mantissa, &twos);
-      exponent += twos;
-    }
-  }
-  void MultiplyLog(double log_x) {  // *= exp(log_x)
-    if (log_x == -std::numeric_limits<double>::infinity()) {
-      mantissa = 0.0;
-      return;
-    }
-    const double twos = std::floor(log_x / kLn2);
-    exponent += static_cast<long>(twos);
-    Multiply(std::exp(log_x - twos * kLn2));
-  }
-};
-
-// log E[p^up (1 - p)^down], p ~ Beta(alpha, beta): prod_{l<up} (alpha + l) / (s + l)
-// prod_{l<down} (beta + l) / (s + up + l), s = alpha + beta, flushed into the log
-// before it can underflow; log-gamma differences for large exponents.
-double LogBetaMoment(double alpha, double beta, Exponent up, Exponent down) {
-  const double s = alpha + beta;
-  if (up + down > kDirectMoment) {
-    using boost::math::lgamma;
-    return lgamma(alpha + up) - lgamma(alpha) + lgamma(beta + down) - lgamma(beta) -
-           lgamma(s + up + down) + lgamma(s);
-  }
-  double log_moment = 0.0, product = 1.0;
-  auto multiply = [&](double ratio) {
-    product *= ratio;
-    if (product < 1e-200) log_moment += std::log(product), product = 1.0;
-  };
-  for (Exponent l = 0; l < up; ++l) multiply((alpha + l) / (s + l));
-  for (Exponent l = 0; l < down; ++l) multiply((beta + l) / (s + up + l));
-  return log_moment + std::log(product);
+// The Beta posteriors of the plan's variables, by index.
+std::vector<BetaBernoulli> Betas(const Plan& plan) {
+  std::vector<BetaBernoulli> betas;
+  betas.reserve(plan.variables.size());
+  for (const PlanVariable& variable : plan.variables) betas.push_back(variable.beta);
+  return betas;
 }
-
-// Accumulates terms into a polynomial over fixed variables, merging equal rows through
-// an open-addressing hash table; refuses to pass `max_terms` or `max_exponents`.
-class PolyBuilder {
- public:
-  // Starts building into `target` (emptied) over `vars`.
-  void Start(Poly& target, const Vars& vars, std::size_t max_terms,
-             std::size_t max_exponents) {
-    poly_ = &target;
-    poly_->vars = vars;
-    poly_->exps.clear();
-    poly_->coefs.clear();
-    max_terms_ = max_terms;
-    max_exponents_ = max_exponents;
-    hashes_.clear();
-    slots_.assign(16, -1);
-  }
-  // Adds coefficient * row. False when the result would be too large.
-  bool Add(const Exponent* row, double coefficient) {
-    Poly& poly = *poly_;
-    const std::size_t width = poly.width();
-    std::uint64_t hash = 0x9E3779B97F4A7C15ull;
-    for (std::size_t i = 0; i < width; ++i) {
-      hash = (hash ^ row[i]) * 0xFF51AFD7ED558CCDull;
-      hash ^= hash >> 29;
-    }
-    std::size_t slot = hash & (slots_.size() - 1);
-    for (; slots_[slot] >= 0; slot = (slot + 1) & (slots_.size() - 1)) {
-      const std::size_t t = static_cast<std::size_t>(slots_[slot]);
-      if (hashes_[t] == hash && std::equal(row, row + width, poly.row(t))) {
-        poly.coefs[t] += coefficient;
-        return true;
-      }
-    }
-    if (poly.terms() >= max_terms_ || poly.exps.size() + width > max_exponents_)
-      return false;
-    slots_[slot] = static_cast<std::int32_t>(poly.terms());
-    poly.exps.insert(poly.exps.end(), row, row + width);
-    poly.coefs.push_back(coefficient);
-    hashes_.push_back(hash);
-    if (2 * poly.terms() > slots_.size()) {  // rehash at load 1/2
-      slots_.assign(2 * slots_.size(), -1);
-      for (std::size_t t = 0; t < poly.terms(); ++t) {
-        for (slot = hashes_[t] & (slots_.size() - 1); slots_[slot] >= 0;)
-          slot = (slot + 1) & (slots_.size() - 1);
-        slots_[slot] = static_cast<std::int32_t>(t);
-      }
-    }
-    return true;
-  }
-
- private:
-  Poly* poly_ = nullptr;
-  std::vector<std::uint64_t> hashes_;  // of each term's row
-  std::vector<std::int32_t> slots_;
-  std::size_t max_terms_ = 0, max_exponents_ = 0;
-};
 
 // One evaluation of one plan. Operations return false when the expansion passes the
 // limits (reason() says which); that is a fallback, not an error.
 class Engine {
  public:
   Engine(const Plan& plan, const ExactOptions& options, int pinned, double pinned_p)
-      : plan_(plan), options_(options), pinned_(pinned), pinned_p_(pinned_p) {
+      : plan_(plan),
+        options_(options),
+        arithmetic_(options.max_terms, options.max_work),
+        moments_(Betas(plan), pinned, pinned_p) {
     const std::size_t count = plan.variables.size();
     stamp_of_.assign(count, 0);
     in_factor_.assign(count, 0);
@@ -224,35 +68,14 @@ class Engine {
     group_.assign(count, -1);
   }
   bool Evaluate(ExactSuccess& result);
-  const std::string& reason() const { return reason_; }
+  // Why Evaluate gave up, at which plan node. REQUIRES: Evaluate returned false.
+  std::string reason() const;
 
  private:
   bool GiveUp(const std::string& why) {
-    const PlanNode& node = plan_.nodes[current_];
-    reason_ = fmt::format("{} at plan node {} ({})", why, current_,
-                          node.label.empty() ? "unlabelled" : node.label);
+    why_ = why;
     return false;
   }
-  bool Spend(std::size_t work) {
-    work_ += work;
-    return work_ <= options_.max_work ||
-           GiveUp(fmt::format("the expansion needs more than {} term operations "
-                              "(ExactOptions::max_work)",
-                              options_.max_work));
-  }
-  bool TooManyTerms() {
-    return GiveUp(fmt::format("a factor would exceed {} terms (ExactOptions::max_terms)",
-                              options_.max_terms));
-  }
-  // out = a * b; out may alias a or b. Products of canonical polynomials stay
-  // canonical, so only sums are Compact()ed.
-  bool Multiply(const Poly& a, const Poly& b, Poly& out);
-  // out = the sum of the pieces, in one pass.
-  bool Sum(const std::vector<Piece>& pieces, Poly& out);
-  // out = y sum_{j<n} x^j and, when x_to_n, *x_to_n = x^n.
-  bool Geometric(const Poly& x, int n, const Poly& y, Poly& out, Poly* x_to_n);
-  bool Compact(Poly& poly);
-  bool PowerOf(const Poly& a, int n, Poly& out);
   bool Expand(const Value& value, Poly& out);
   void ToValue(Poly poly, Value& value) const;
   Value LeafValue(int var, bool need_failure) const;
@@ -261,11 +84,6 @@ class Engine {
                       const int* leaf_end, Value& out);
   bool Complete(PlanNodeId id, bool need_failure, std::size_t value_base,
                 std::size_t leaf_base, Value& out);
-  double LonePowerLog(int var, Exponent up, Exponent down) const;
-  void MultiplyMoment(Scaled& x, int var, Exponent up, Exponent down) const;
-  double LogExpectation(const Poly& poly);
-  bool LogSquareExpectation(const Poly& poly, double& log_second);
-  double LogSum() const;
   // Union-find over the variables stamped in this round.
   void Touch(int var) {
     if (stamp_of_[var] == stamp_) return;
@@ -283,15 +101,10 @@ class Engine {
 
   const Plan& plan_;
   const ExactOptions& options_;
-  const int pinned_;
-  const double pinned_p_;
   PlanNodeId current_ = 0;
-  std::string reason_;
-  std::size_t work_ = 0;
-  PolyBuilder builder_;
-  std::vector<Exponent> lifted_a_, lifted_b_, row_;
-  std::vector<double> dense_;
-  std::vector<Scaled> scaled_;
+  std::string why_;  // GiveUp's reason; arithmetic_ keeps its own
+  PolyArithmetic arithmetic_;
+  PolyMoments moments_;
   std::vector<Value> values_;   // finished children of the open frames, in order
   std::vector<int> leaf_vars_;  // leaf children of open sequences (success only)
   std::vector<std::uint32_t> stamp_of_, in_factor_;
@@ -299,188 +112,26 @@ class Engine {
   std::vector<Exponent> up_, down_;
   std::vector<int> union_find_, group_, touched_;
   std::vector<Poly> pending_;
-  Poly compacted_;
 };
 
-bool Engine::Multiply(const Poly& a, const Poly& b, Poly& out) {
-  if (a.terms() == 0 || b.terms() == 0) {
-    out = Poly{};
-    return true;
+std::string Engine::reason() const {
+  std::string why = why_;
+  switch (arithmetic_.failure()) {
+    case PolyArithmetic::Failure::kNone:
+      break;
+    case PolyArithmetic::Failure::kTooManyTerms:
+      why = fmt::format("a factor would exceed {} terms (ExactOptions::max_terms)",
+                        options_.max_terms);
+      break;
+    case PolyArithmetic::Failure::kTooMuchWork:
+      why = fmt::format(
+          "the expansion needs more than {} term operations (ExactOptions::max_work)",
+          options_.max_work);
+      break;
   }
-  if (!Spend(a.terms() * b.terms())) return false;
-  Vars vars;
-  std::set_union(a.vars.begin(), a.vars.end(), b.vars.begin(), b.vars.end(),
-                 std::back_inserter(vars));
-  const std::size_t width = 2 * vars.size();
-  Poly temporary;
-  Poly& result = (&out == &a || &out == &b) ? temporary : out;
-  if (a.terms() == 1 || b.terms() == 1) {
-    // Times one term: every row shifts by the same exponents; none can merge.
-    const Poly& one = a.terms() == 1 ? a : b;
-    const Poly& many = a.terms() == 1 ? b : a;
-    Lift(one, vars, row_);
-    Lift(many, vars, result.exps);
-    for (std::size_t k = 0; k < result.exps.size(); ++k)
-      result.exps[k] += row_[k % width];
-    result.coefs = many.coefs;
-    for (double& coefficient : result.coefs) coefficient *= one.coefs[0];
-    result.vars = vars;
-  } else if (width == 2 && a.vars == b.vars && Canonical(a) && Canonical(b)) {
-    // One variable, one degree each: the product is a convolution.
-    const Exponent degree = a.exps[0] + a.exps[1] + b.exps[0] + b.exps[1];
-    dense_.assign(degree + 1, 0.0);
-    for (std::size_t i = 0; i < a.terms(); ++i) {
-      double* shifted = dense_.data() + a.exps[2 * i];
-      for (std::size_t j = 0; j < b.terms(); ++j)
-        shifted[b.exps[2 * j]] += a.coefs[i] * b.coefs[j];
-    }
-    result.vars = vars;
-    result.exps.clear();
-    result.coefs.clear();
-    result.exps.reserve(2 * degree + 2);
-    result.coefs.reserve(degree + 1);
-    for (Exponent up = 0; up <= degree; ++up) {
-      if (dense_[up] == 0.0) continue;
-      if (result.terms() == options_.max_terms) return TooManyTerms();
-      result.exps.push_back(up);
-      result.exps.push_back(degree - up);
-      result.coefs.push_back(dense_[up]);
-    }
-  } else {
-    Lift(a, vars, lifted_a_);
-    Lift(b, vars, lifted_b_);
-    builder_.Start(result, vars, options_.max_terms, 64 * options_.max_terms);
-    row_.resize(width);
-    for (std::size_t i = 0; i < a.terms(); ++i) {
-      for (std::size_t j = 0; j < b.terms(); ++j) {
-        for (std::size_t k = 0; k < width; ++k) {
-          row_[k] = lifted_a_[i * width + k] + lifted_b_[j * width + k];
-        }
-        if (!builder_.Add(row_.data(), a.coefs[i] * b.coefs[j])) return TooManyTerms();
-      }
-    }
-  }
-  if (&result != &out) out = std::move(result);
-  return true;
-}
-
-bool Engine::Sum(const std::vector<Piece>& pieces, Poly& out) {
-  Vars vars;
-  std::size_t terms = 0;
-  for (const Piece& piece : pieces) {
-    if (piece.poly != nullptr)
-      vars.insert(vars.end(), piece.poly->vars.begin(), piece.poly->vars.end());
-    for (const Power& power : piece.shift) vars.push_back(power.var);
-    terms += piece.poly != nullptr ? piece.poly->terms() : 1;
-  }
-  std::sort(vars.begin(), vars.end());
-  vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
-  if (!Spend(terms)) return false;
-  const std::size_t width = 2 * vars.size();
-  std::vector<Exponent>& shift = lifted_b_;
-  shift.resize(width);
-  bool aliased = false;
-  for (const Piece& piece : pieces) aliased = aliased || piece.poly == &out;
-  Poly temporary;
-  Poly& result = aliased ? temporary : out;
-  builder_.Start(result, vars, options_.max_terms, 64 * options_.max_terms);
-  for (const Piece& piece : pieces) {
-    std::fill(shift.begin(), shift.end(), 0);
-    for (const Power& power : piece.shift) {
-      const std::size_t k =
-          std::lower_bound(vars.begin(), vars.end(), power.var) - vars.begin();
-      shift[2 * k] += power.up;
-      shift[2 * k + 1] += power.down;
-    }
-    if (piece.poly == nullptr) {
-      if (!builder_.Add(shift.data(), piece.scale)) return TooManyTerms();
-      continue;
-    }
-    Lift(*piece.poly, vars, lifted_a_);
-    for (std::size_t t = 0; t < piece.poly->terms(); ++t) {
-      Exponent* row = lifted_a_.data() + t * width;
-      for (std::size_t k = 0; k < width; ++k) row[k] += shift[k];
-      if (!builder_.Add(row, piece.scale * piece.poly->coefs[t])) return TooManyTerms();
-    }
-  }
-  if (aliased) out = std::move(result);
-  return Compact(out);
-}
-
-bool Engine::Geometric(const Poly& x, int n, const Poly& y, Poly& out, Poly* x_to_n) {
-  if (x.terms() <= 1) {  // x = c m: the pieces c^j m^j y, in one pass
-    std::vector<Piece> pieces;
-    double scale = 1.0;
-    for (int j = 0; j < n && (j == 0 || x.terms() == 1);
-         ++j, scale *= x.terms() == 1 ? x.coefs[0] : 0.0) {
-      Piece& piece = pieces.emplace_back(Piece{&y, {}, scale});
-      for (std::size_t l = 0; l < x.vars.size(); ++l) {
-        const Exponent times = static_cast<Exponent>(j);
-        piece.shift.push_back(
-            {x.vars[l], x.exps[2 * l] * times, x.exps[2 * l + 1] * times});
-      }
-    }
-    return (x_to_n == nullptr || PowerOf(x, n, *x_to_n)) && Sum(pieces, out);
-  }
-  std::vector<Poly> powers(1, Constant(1.0));
-  powers.reserve(n + 1);
-  for (int j = 1; j < n + (x_to_n != nullptr ? 1 : 0); ++j) {
-    powers.emplace_back();
-    if (!Multiply(powers[j - 1], x, powers[j])) return false;
-  }
-  std::vector<Piece> pieces;
-  for (int j = 0; j < n; ++j) pieces.push_back(Piece{&powers[j], {}, 1.0});
-  Poly sum;
-  if (!Sum(pieces, sum) || !Multiply(y, sum, out)) return false;
-  if (x_to_n != nullptr) *x_to_n = std::move(powers[n]);
-  return true;
-}
-
-// The basis p^i (1-p)^j is redundant (p + (1 - p) = 1): sums of different degrees in a
-// variable multiply out into ever more (i, j) pairs. For each variable whose degree
-// varies over the terms that hold it, re-express them in the Bernstein basis of the
-// largest degree D, p^i (1-p)^j = sum_{r<=D-d} C(D-d, r) p^{i+r} (1-p)^{j+D-d-r}
-// (positive: still no cancellation); keep the result unless it has more terms. In
-// one variable the constant is raised too, making the polynomial canonical (at most
-// D + 1 terms) for the convolution path of Multiply.
-bool Engine::Compact(Poly& poly) {
-  const std::size_t width = poly.width();
-  const bool univariate = poly.vars.size() == 1;
-  for (std::size_t l = 0; l < poly.vars.size(); ++l) {
-    Exponent low = std::numeric_limits<Exponent>::max(), high = 0;
-    for (std::size_t t = 0; t < poly.terms(); ++t) {
-      const Exponent degree = poly.row(t)[2 * l] + poly.row(t)[2 * l + 1];
-      if (degree > 0 || univariate)
-        low = std::min(low, degree), high = std::max(high, degree);
-    }
-    if (low >= high) continue;
-    builder_.Start(compacted_, poly.vars, poly.terms(), poly.exps.size());
-    bool smaller = true;
-    for (std::size_t t = 0; t < poly.terms() && smaller; ++t) {
-      row_.assign(poly.row(t), poly.row(t) + width);
-      const Exponent degree = row_[2 * l] + row_[2 * l + 1];
-      const Exponent raise = degree == 0 && !univariate ? 0 : high - degree;
-      if (!Spend(raise + 1)) return false;
-      row_[2 * l + 1] += raise;
-      double binomial = 1.0;
-      for (Exponent r = 0; r <= raise && smaller; ++r, ++row_[2 * l], --row_[2 * l + 1]) {
-        smaller = builder_.Add(row_.data(), poly.coefs[t] * binomial);
-        binomial = binomial * (raise - r) / (r + 1);
-      }
-    }
-    if (smaller) std::swap(poly, compacted_);
-  }
-  return true;
-}
-
-bool Engine::PowerOf(const Poly& a, int n, Poly& out) {
-  if (n <= 1) {
-    out = n == 1 ? a : Constant(1.0);
-    return true;
-  }
-  Poly half;  // a^n = (a^{n/2})^2 a^{n mod 2}
-  return PowerOf(a, n / 2, half) && Multiply(half, half, out) &&
-         (n % 2 == 0 || Multiply(out, a, out));
+  const PlanNode& node = plan_.nodes[current_];
+  return fmt::format("{} at plan node {} ({})", why, current_,
+                     node.label.empty() ? "unlabelled" : node.label);
 }
 
 bool Engine::Expand(const Value& value, Poly& out) {
@@ -491,7 +142,7 @@ bool Engine::Expand(const Value& value, Poly& out) {
     result.exps.push_back(power.down);
   }
   for (const Poly& factor : value.factors) {
-    if (!Multiply(result, factor, result)) return false;
+    if (!arithmetic_.Multiply(result, factor, result)) return false;
   }
   out = std::move(result);
   return true;
@@ -500,27 +151,7 @@ bool Engine::Expand(const Value& value, Poly& out) {
 // A success polynomial as a Value: variables whose exponents are all zero dropped; a
 // single term becomes the coefficient and the monomial.
 void Engine::ToValue(Poly poly, Value& value) const {
-  small_vector<std::size_t, 4> kept;
-  for (std::size_t l = 0; l < poly.vars.size(); ++l) {
-    for (std::size_t t = 0; t < poly.terms(); ++t) {
-      if (poly.row(t)[2 * l] != 0 || poly.row(t)[2 * l + 1] != 0) {
-        kept.push_back(l);
-        break;
-      }
-    }
-  }
-  if (kept.size() < poly.vars.size()) {
-    Poly pruned;
-    for (std::size_t l : kept) pruned.vars.push_back(poly.vars[l]);
-    for (std::size_t t = 0; t < poly.terms(); ++t) {
-      for (std::size_t l : kept) {
-        pruned.exps.push_back(poly.row(t)[2 * l]);
-        pruned.exps.push_back(poly.row(t)[2 * l + 1]);
-      }
-    }
-    pruned.coefs = std::move(poly.coefs);
-    poly = std::move(pruned);
-  }
+  DropUnusedVariables(poly);
   value = Value{};
   if (poly.terms() != 1) {
     value.factors.push_back(std::move(poly));
@@ -576,7 +207,7 @@ bool Engine::CombineProduct(std::vector<Value>::iterator begin,
     if (group < 0) {
       group = static_cast<int>(groups.size());
       groups.push_back(std::move(factor));
-    } else if (!Multiply(groups[group], factor, groups[group])) {
+    } else if (!arithmetic_.Multiply(groups[group], factor, groups[group])) {
       return false;
     }
   }
@@ -587,13 +218,7 @@ bool Engine::CombineProduct(std::vector<Value>::iterator begin,
       out.monomial.push_back({var, up_[var], down_[var]});
       continue;
     }
-    Poly& factor = groups[group_[Find(var)]];
-    const std::size_t l = std::lower_bound(factor.vars.begin(), factor.vars.end(), var) -
-                          factor.vars.begin();
-    for (std::size_t t = 0; t < factor.terms(); ++t) {
-      factor.exps[t * factor.width() + 2 * l] += up_[var];
-      factor.exps[t * factor.width() + 2 * l + 1] += down_[var];
-    }
+    MultiplyByPower(groups[group_[Find(var)]], {var, up_[var], down_[var]});
   }
   return true;
 }
@@ -620,14 +245,15 @@ bool Engine::Complete(PlanNodeId id, bool need_failure, std::size_t value_base,
         std::vector<Piece> pieces;
         Poly prefix = Constant(1.0), success;
         for (auto child = children; child != values_.end(); ++child) {
-          if (!Multiply(prefix, child->failure, products.emplace_back()) ||
+          if (!arithmetic_.Multiply(prefix, child->failure, products.emplace_back()) ||
               (child + 1 != values_.end() &&
-               (!Expand(*child, success) || !Multiply(prefix, success, prefix)))) {
+               (!Expand(*child, success) ||
+                !arithmetic_.Multiply(prefix, success, prefix)))) {
             return false;
           }
           pieces.push_back(Piece{&products.back(), {}, 1.0});
         }
-        if (!Sum(pieces, failure)) return false;
+        if (!arithmetic_.Sum(pieces, failure)) return false;
       }
       if (!CombineProduct(children, values_.end(), leaf_vars_.data() + leaf_base,
                           leaf_vars_.data() + leaf_vars_.size(), out)) {
@@ -645,20 +271,21 @@ bool Engine::Complete(PlanNodeId id, bool need_failure, std::size_t value_base,
       const Power holds{node.condition, 1, 0}, fails{node.condition, 0, 1};
       Poly then_part, else_part, success;
       if (!Expand(children[0], then_part) || !Expand(children[1], else_part) ||
-          !Sum({{&then_part, {holds}, 1.0}, {&else_part, {fails}, 1.0}}, success)) {
+          !arithmetic_.Sum({{&then_part, {holds}, 1.0}, {&else_part, {fails}, 1.0}},
+                           success)) {
         return false;
       }
       ToValue(std::move(success), out);
-      return !need_failure || Sum({{&children[0].failure, {holds}, 1.0},
-                                   {&children[1].failure, {fails}, 1.0}},
-                                  out.failure);
+      return !need_failure || arithmetic_.Sum({{&children[0].failure, {holds}, 1.0},
+                                               {&children[1].failure, {fails}, 1.0}},
+                                              out.failure);
     }
     case PlanNode::Kind::kRetry: {
       // S = S_b sum_{j<k} F_b^j, F = F_b^k.
       Poly body, success;
       if (!Expand(*children, body) ||
-          !Geometric(children->failure, node.count, body, success,
-                     need_failure ? &out.failure : nullptr)) {
+          !arithmetic_.Geometric(children->failure, node.count, body, success,
+                                 need_failure ? &out.failure : nullptr)) {
         return false;
       }
       Poly failure = std::move(out.failure);
@@ -678,106 +305,15 @@ bool Engine::Complete(PlanNodeId id, bool need_failure, std::size_t value_base,
                                 power.down * static_cast<Exponent>(n)});
       }
       for (const Poly& factor : body.factors) {
-        if (!PowerOf(factor, n, out.factors.emplace_back())) return false;
+        if (!arithmetic_.PowerOf(factor, n, out.factors.emplace_back())) return false;
       }
       Poly success;
-      return !need_failure || (Expand(body, success) &&
-                               Geometric(success, n, body.failure, out.failure, nullptr));
+      return !need_failure ||
+             (Expand(body, success) &&
+              arithmetic_.Geometric(success, n, body.failure, out.failure, nullptr));
     }
   }
   return GiveUp("an unknown node kind");
-}
-
-double Engine::LonePowerLog(int var, Exponent up, Exponent down) const {
-  if (var == pinned_) {  // a point mass; 0 * log(0) = 0
-    return (up == 0 ? 0.0 : up * std::log(pinned_p_)) +
-           (down == 0 ? 0.0 : down * std::log1p(-pinned_p_));
-  }
-  const BetaBernoulli& beta = plan_.variables[var].beta;
-  return LogBetaMoment(beta.alpha(), beta.beta(), up, down);
-}
-
-void Engine::MultiplyMoment(Scaled& x, int var, Exponent up, Exponent down) const {
-  if (var == pinned_ || up + down > kSmallMoment) {
-    x.MultiplyLog(LonePowerLog(var, up, down));
-    return;
-  }
-  const BetaBernoulli& beta = plan_.variables[var].beta;
-  const double a = beta.alpha(), b = beta.beta(), s = beta.strength();
-  for (Exponent l = 0; l < up; ++l) x.Multiply((a + l) / (s + l));
-  for (Exponent l = 0; l < down; ++l) x.Multiply((b + l) / (s + up + l));
-}
-
-// log E[poly] (-infinity for zero), summed in the scaled domain. A canonical
-// polynomial in one variable by M(i + 1, D - i - 1) = M(i, D - i) (a + i) / (b + D - i -
-// 1).
-double Engine::LogExpectation(const Poly& poly) {
-  scaled_.clear();
-  if (poly.vars.size() == 1 && poly.vars[0] != pinned_ && Canonical(poly)) {
-    const BetaBernoulli& beta = plan_.variables[poly.vars[0]].beta;
-    const Exponent degree = poly.exps[0] + poly.exps[1];
-    dense_.assign(degree + 1, 0.0);
-    for (std::size_t t = 0; t < poly.terms(); ++t)
-      dense_[poly.exps[2 * t]] = poly.coefs[t];
-    Scaled moment;
-    moment.MultiplyLog(LonePowerLog(poly.vars[0], 0, degree));
-    for (Exponent up = 0; up <= degree; ++up) {
-      if (dense_[up] != 0.0)
-        scaled_.push_back({moment.mantissa * dense_[up], moment.exponent});
-      if (up < degree)
-        moment.Multiply((beta.alpha() + up) / (beta.beta() + degree - up - 1));
-    }
-    return LogSum();
-  }
-  for (std::size_t t = 0; t < poly.terms(); ++t) {
-    Scaled term{poly.coefs[t], 0};
-    for (std::size_t k = 0; k < poly.width(); k += 2) {
-      const Exponent up = poly.row(t)[k], down = poly.row(t)[k + 1];
-      if (up != 0 || down != 0) MultiplyMoment(term, poly.vars[k / 2], up, down);
-    }
-    scaled_.push_back(term);
-  }
-  return LogSum();
-}
-
-// log E[poly^2]: small polynomials pair by pair, without forming the square.
-bool Engine::LogSquareExpectation(const Poly& poly, double& log_second) {
-  if (poly.terms() > 64 || (poly.vars.size() == 1 && Canonical(poly))) {
-    Poly square;
-    if (!Multiply(poly, poly, square)) return false;
-    log_second = LogExpectation(square);
-    return true;
-  }
-  if (!Spend(poly.terms() * (poly.terms() + 1) / 2)) return false;
-  scaled_.clear();
-  for (std::size_t i = 0; i < poly.terms(); ++i) {
-    for (std::size_t j = i; j < poly.terms(); ++j) {
-      Scaled term{poly.coefs[i] * poly.coefs[j] * (i == j ? 1.0 : 2.0), 0};
-      for (std::size_t k = 0; k < poly.width(); k += 2) {
-        const Exponent up = poly.row(i)[k] + poly.row(j)[k];
-        const Exponent down = poly.row(i)[k + 1] + poly.row(j)[k + 1];
-        if (up != 0 || down != 0) MultiplyMoment(term, poly.vars[k / 2], up, down);
-      }
-      scaled_.push_back(term);
-    }
-  }
-  log_second = LogSum();
-  return true;
-}
-
-double Engine::LogSum() const {
-  long largest = std::numeric_limits<long>::min();
-  for (const Scaled& term : scaled_) {
-    if (term.mantissa > 0.0) largest = std::max(largest, term.exponent);
-  }
-  if (largest == std::numeric_limits<long>::min())
-    return -std::numeric_limits<double>::infinity();
-  double sum = 0.0;
-  for (const Scaled& term : scaled_) {
-    sum += std::ldexp(term.mantissa,
-                      static_cast<int>(std::max(term.exponent - largest, -2000L)));
-  }
-  return std::log(sum) + static_cast<double>(largest) * kLn2;
 }
 
 // The node kinds' running children [first, last): both branches of an uncertain if,
@@ -834,16 +370,16 @@ bool Engine::Evaluate(ExactSuccess& result) {
   current_ = plan_.root;
   double log_mean = std::log(root.coefficient), log_second = 2.0 * log_mean;
   for (const Power& power : root.monomial) {
-    log_mean += LonePowerLog(power.var, power.up, power.down);
-    log_second += LonePowerLog(power.var, 2 * power.up, 2 * power.down);
+    log_mean += moments_.LonePowerLog(power.var, power.up, power.down);
+    log_second += moments_.LonePowerLog(power.var, 2 * power.up, 2 * power.down);
   }
   result.factors = root.monomial.size() + root.factors.size();
   result.terms = root.monomial.size();
   for (const Poly& factor : root.factors) {
     double log_square = 0.0;
-    if (!LogSquareExpectation(factor, log_square)) return false;
+    if (!moments_.LogSquareExpectation(factor, arithmetic_, log_square)) return false;
     result.terms += factor.terms();
-    log_mean += LogExpectation(factor);
+    log_mean += moments_.LogExpectation(factor);
     log_second += log_square;
   }
   result.mean = std::exp(log_mean);

@@ -11,253 +11,23 @@
 #include <system_error>
 #include <thread>
 
+#include "estimators/monte_carlo_summary.h"
+#include "estimators/plan_program.h"
 #include "estimators/random.h"
 
 namespace selfassess {
 namespace {
 
-constexpr std::size_t kMaxInstructions = std::size_t{1} << 20;
-constexpr int kMaxDepth = 10000;
+using internal::Instruction;
+using internal::Moments;
+using internal::Op;
+using internal::ProbabilityInstruction;
+using internal::ProbabilityOp;
+using internal::Proportion;
+using internal::Quantiles;
+using internal::ShiftedSums;
+
 constexpr std::size_t kMaxSamples = std::size_t{1} << 32;
-
-// The walk's instruction set. Jumps replace the recursion of the plan tree: a failing
-// leaf jumps to the failure handler of its innermost retry, or to kFail at the end.
-enum class Op : uint8_t {
-  kLeaf,            // run leaf `node` of `variable`: success: next; failure: goto target
-  kLeafInProgress,  // the same; its first run per sample is conditioned on elapsed_s
-  kBranch,          // with probability q of condition `variable`: next, else goto target
-  kJump,            // goto target
-  kSetCounter,      // counters[slot] = count; next
-  kRetryFailed,     // --counters[slot] > 0 ? goto target (the body) : goto fail_target
-  kLoop,            // --counters[slot] > 0 ? goto target (the body) : next
-  kSucceed,         // the sample ends in success
-  kFail,            // the sample ends in failure
-};
-
-struct Instruction {
-  Op op = Op::kSucceed;
-  int variable = -1;
-  int node = -1;
-  int slot = -1;         // a counter slot, or the in-progress slot of kLeafInProgress
-  int target = -1;       // a label while compiling, a pc afterwards
-  int fail_target = -1;  // kRetryFailed
-  int count = 0;         // kSetCounter
-  double elapsed_s = 0.0;
-  double log_elapsed = 0.0;
-};
-
-// The success probability given the sample's p and q, P(success | parameters), as a
-// stack program: given the parameters, all runs are independent, so a sequence
-// multiplies, retry k is 1 - (1 - x)^k, repeat k is x^k, an if mixes by q.
-enum class ProbabilityOp : uint8_t {
-  kPush,
-  kMultiplyBy,
-  kOne,
-  kMultiply,
-  kRetry,
-  kPower,
-  kMix
-};
-struct ProbabilityInstruction {
-  ProbabilityOp op;
-  int variable = -1;  // kPush, kMultiplyBy, kMix (the condition)
-  int count = 0;      // kRetry, kPower
-};
-
-class Compiler {
- public:
-  explicit Compiler(const Plan& plan) : plan_(plan) {}
-
-  Result<void> Compile() {
-    // Shared nodes expand at every use: bound the size first, without emitting.
-    std::vector<std::size_t> memo(plan_.nodes.size(), kUnknown);
-    if (Size(plan_.root, memo, 0) > kMaxInstructions) return TooLarge();
-    const int fail = NewLabel();
-    if (auto emitted = Emit(plan_.root, fail, 0); !emitted) return emitted;
-    code_.push_back({.op = Op::kSucceed});
-    Bind(fail);
-    code_.push_back({.op = Op::kFail});
-    if (code_.size() > kMaxInstructions) return TooLarge();
-    for (Instruction& instruction : code_) {
-      if (instruction.target >= 0) instruction.target = label_pc_[instruction.target];
-      if (instruction.fail_target >= 0) {
-        instruction.fail_target = label_pc_[instruction.fail_target];
-      }
-    }
-    int depth = 0;
-    for (const ProbabilityInstruction& instruction : probability_) {
-      const ProbabilityOp op = instruction.op;
-      depth += op == ProbabilityOp::kPush || op == ProbabilityOp::kOne       ? 1
-               : op == ProbabilityOp::kMultiply || op == ProbabilityOp::kMix ? -1
-                                                                             : 0;
-      stack_depth_ = std::max(stack_depth_, depth);
-    }
-    return Ok();
-  }
-
-  std::vector<Instruction> code_;
-  std::vector<ProbabilityInstruction> probability_;
-  int counter_slots_ = 0;
-  int in_progress_slots_ = 0;
-  int stack_depth_ = 0;
-
- private:
-  static std::unexpected<Error> TooLarge() {
-    return MakeError(ErrorCode::kLimitExceeded,
-                     fmt::format("the plan compiles to more than {} instructions (shared "
-                                 "nodes expand at every use)",
-                                 kMaxInstructions));
-  }
-  static constexpr std::size_t kUnknown = ~std::size_t{0};
-  // The instructions Emit writes for node `id` (saturating at kMaxInstructions + 1).
-  std::size_t Size(PlanNodeId id, std::vector<std::size_t>& memo, int depth) const {
-    if (memo[id] != kUnknown) return memo[id];
-    if (depth > kMaxDepth) return kMaxInstructions + 1;  // Emit reports the depth
-    const PlanNode& node = plan_.nodes[id];
-    const auto child = [&](std::size_t index) {
-      return Size(node.children[index], memo, depth + 1);
-    };
-    std::size_t size = 0;
-    switch (node.kind) {
-      case PlanNode::Kind::kLeaf:
-        size = 1;
-        break;
-      case PlanNode::Kind::kSequence:
-        for (std::size_t i = 0; i < node.children.size(); ++i) size += child(i);
-        break;
-      case PlanNode::Kind::kChoose:
-        size = child(static_cast<std::size_t>(node.chosen));
-        break;
-      case PlanNode::Kind::kIf:
-        size = node.decided ? child(*node.decided ? 0 : 1) : 2 + child(0) + child(1);
-        break;
-      case PlanNode::Kind::kRetry:
-        size = child(0) + (node.count == 1 ? 0 : 3);
-        break;
-      case PlanNode::Kind::kRepeat:
-        size = node.count == 0 ? 0 : child(0) + (node.count == 1 ? 0 : 2);
-        break;
-    }
-    return memo[id] = std::min(size, kMaxInstructions + 1);
-  }
-  int NewLabel() {
-    label_pc_.push_back(-1);
-    return static_cast<int>(label_pc_.size() - 1);
-  }
-  void Bind(int label) { label_pc_[label] = static_cast<int>(code_.size()); }
-  void Probability(ProbabilityOp op, int variable = -1, int count = 0) {
-    probability_.push_back({op, variable, count});
-  }
-
-  Result<void> Emit(PlanNodeId id, int fail, int depth) {
-    if (depth > kMaxDepth) {
-      return MakeError(ErrorCode::kLimitExceeded,
-                       fmt::format("the plan nests deeper than {} nodes", kMaxDepth));
-    }
-    if (code_.size() > kMaxInstructions) return TooLarge();
-    const PlanNode& node = plan_.nodes[id];
-    const auto invalid = [id](std::string what) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       fmt::format("plan node {}: {}", id, what));
-    };
-    const auto child = [&](std::size_t index, int child_fail) {
-      return Emit(node.children[index], child_fail, depth + 1);
-    };
-    switch (node.kind) {
-      case PlanNode::Kind::kLeaf: {
-        const PlanVariable& variable = plan_.variables[node.variable];
-        if (variable.kind != PlanVariable::Kind::kAction) {
-          return invalid(fmt::format("leaf of condition variable '{}'", variable.name));
-        }
-        if (!std::isfinite(node.elapsed_s) || node.elapsed_s < 0.0) {
-          return invalid(
-              fmt::format("elapsed_s {} must be finite and >= 0", node.elapsed_s));
-        }
-        Instruction leaf{
-            .op = Op::kLeaf, .variable = node.variable, .node = id, .target = fail};
-        if (node.elapsed_s > 0.0) {
-          leaf.op = Op::kLeafInProgress;
-          leaf.slot = in_progress_slots_++;
-          leaf.elapsed_s = node.elapsed_s;
-          leaf.log_elapsed = std::log(node.elapsed_s);
-        }
-        code_.push_back(leaf);
-        Probability(ProbabilityOp::kPush, node.variable);
-        return Ok();
-      }
-      case PlanNode::Kind::kSequence:
-        if (node.children.empty()) Probability(ProbabilityOp::kOne);
-        for (std::size_t i = 0; i < node.children.size(); ++i) {
-          const std::size_t before = probability_.size();
-          if (auto emitted = child(i, fail); !emitted) return emitted;
-          if (i == 0) continue;
-          if (probability_.size() == before + 1 &&
-              probability_.back().op == ProbabilityOp::kPush) {
-            probability_.back().op = ProbabilityOp::kMultiplyBy;  // fuse a leaf's push
-          } else {
-            Probability(ProbabilityOp::kMultiply);
-          }
-        }
-        return Ok();
-      case PlanNode::Kind::kChoose:
-        return child(static_cast<std::size_t>(node.chosen), fail);
-      case PlanNode::Kind::kIf: {
-        if (node.decided) return child(*node.decided ? 0 : 1, fail);
-        const PlanVariable& condition = plan_.variables[node.condition];
-        if (condition.kind != PlanVariable::Kind::kCondition) {
-          return invalid(fmt::format("if on action variable '{}'", condition.name));
-        }
-        const int otherwise = NewLabel();
-        const int end = NewLabel();
-        code_.push_back(
-            {.op = Op::kBranch, .variable = node.condition, .target = otherwise});
-        if (auto emitted = child(0, fail); !emitted) return emitted;
-        code_.push_back({.op = Op::kJump, .target = end});
-        Bind(otherwise);
-        if (auto emitted = child(1, fail); !emitted) return emitted;
-        Bind(end);
-        Probability(ProbabilityOp::kMix, node.condition);
-        return Ok();
-      }
-      case PlanNode::Kind::kRetry: {
-        if (node.count == 1) return child(0, fail);
-        const int slot = counter_slots_++;
-        const int body = NewLabel();
-        const int handler = NewLabel();
-        const int end = NewLabel();
-        code_.push_back({.op = Op::kSetCounter, .slot = slot, .count = node.count});
-        Bind(body);
-        if (auto emitted = child(0, handler); !emitted) return emitted;
-        code_.push_back({.op = Op::kJump, .target = end});
-        Bind(handler);
-        code_.push_back(
-            {.op = Op::kRetryFailed, .slot = slot, .target = body, .fail_target = fail});
-        Bind(end);
-        Probability(ProbabilityOp::kRetry, -1, node.count);
-        return Ok();
-      }
-      case PlanNode::Kind::kRepeat: {
-        if (node.count == 0) {
-          Probability(ProbabilityOp::kOne);
-          return Ok();
-        }
-        if (node.count == 1) return child(0, fail);
-        const int slot = counter_slots_++;
-        const int body = NewLabel();
-        code_.push_back({.op = Op::kSetCounter, .slot = slot, .count = node.count});
-        Bind(body);
-        if (auto emitted = child(0, fail); !emitted) return emitted;
-        code_.push_back({.op = Op::kLoop, .slot = slot, .target = body});
-        Probability(ProbabilityOp::kPower, -1, node.count);
-        return Ok();
-      }
-    }
-    return invalid("unknown node kind");
-  }
-
-  const Plan& plan_;
-  std::vector<int> label_pc_;
-};
 
 // Draws (mu, sigma) of log duration from a Normal-Inverse-Gamma.
 struct NigSampler {
@@ -327,20 +97,6 @@ struct WorkerState {
   PaddedBuffer<uint64_t> in_progress_epoch;
   PaddedBuffer<double> stack;
   PaddedBuffer<uint64_t> failures;  // per plan node
-};
-
-// Sums of x - shift and its powers 2..4 (shift: the block's first value, for accuracy).
-struct ShiftedSums {
-  double shift = 0.0;
-  double s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0;
-  SELFASSESS_HOT_INLINE void Add(double x) {
-    const double d = x - shift;
-    const double d2 = d * d;
-    s1 += d;
-    s2 += d2;
-    s3 += d2 * d;
-    s4 += d2 * d2;
-  }
 };
 
 struct BlockStats {
@@ -518,171 +274,6 @@ void RunBlock(const Program& program, const MonteCarloOptions& options, std::siz
   out = stats;
 }
 
-// Count, mean and central moments M2..M4 (sums of powers of deviations), combined
-// pairwise in block order (Chan, Golub & LeVeque 1979; Pebay 2008 for M3, M4).
-struct Moments {
-  double n = 0.0, mean = 0.0, m2 = 0.0, m3 = 0.0, m4 = 0.0;
-
-  void Add(double nb, const ShiftedSums& sums) {
-    if (nb == 0.0) return;
-    const double d = sums.s1 / nb;  // block mean - shift
-    const double b2 = std::max(0.0, sums.s2 - sums.s1 * d);
-    const double b3 = sums.s3 - 3.0 * d * sums.s2 + 2.0 * nb * d * d * d;
-    const double b4 =
-        sums.s4 - 4.0 * d * sums.s3 + 6.0 * d * d * sums.s2 - 3.0 * nb * d * d * d * d;
-    const double na = n;
-    const double total = na + nb;
-    const double delta = (sums.shift + d) - mean;
-    const double delta2 = delta * delta;
-    m4 += b4 +
-          delta2 * delta2 * na * nb * (na * na - na * nb + nb * nb) /
-              (total * total * total) +
-          6.0 * delta2 * (na * na * b2 + nb * nb * m2) / (total * total) +
-          4.0 * delta * (na * b3 - nb * m3) / total;
-    m3 += b3 + delta2 * delta * na * nb * (na - nb) / (total * total) +
-          3.0 * delta * (na * b2 - nb * m2) / total;
-    m2 += b2 + delta2 * na * nb / total;
-    mean += delta * nb / total;
-    n = total;
-  }
-  // The mean and s / sqrt(n).
-  MonteCarloFigure Mean() const {
-    if (n == 0.0) return {};
-    return {mean, n > 1.0 ? std::sqrt(m2 / (n - 1.0) / n) : 0.0};
-  }
-  // The sample variance and its SE sqrt((m4 - m2^2) / n) with the moments over n.
-  MonteCarloFigure Variance() const {
-    if (n < 2.0) return {};
-    const double spread = m2 / n;
-    return {m2 / (n - 1.0), std::sqrt(std::max(0.0, m4 / n - spread * spread) / n)};
-  }
-};
-
-MonteCarloFigure Proportion(uint64_t hits, std::size_t n) {
-  const double p = static_cast<double>(hits) / static_cast<double>(n);
-  return {p, std::sqrt(p * (1.0 - p) / static_cast<double>(n))};
-}
-
-// Puts the order statistics of the sorted `ranks` (offsets from `base`, all within
-// [first, last)) in place: nth_element at the middle rank, then each side.
-void SelectRanks(double* first, double* last, const std::size_t* rank_first,
-                 const std::size_t* rank_last, double* base) {
-  if (rank_first == rank_last) return;
-  const std::size_t* middle = rank_first + (rank_last - rank_first) / 2;
-  double* nth = base + *middle;
-  std::nth_element(first, nth, last);
-  SelectRanks(first, nth, rank_first, middle, base);
-  SelectRanks(nth + 1, last, middle + 1, rank_last, base);
-}
-
-// The order statistics x_(r) at the sorted, distinct `ranks` (x is reordered). A large
-// sample first brackets each rank between two order statistics of a stride subsample
-// of n / 64, +-4 sd of the subsample rank (Floyd & Rivest 1975), collects the elements
-// inside each bracket in one branch-free pass and selects among them; a bracket that
-// misses or overflows (a chance near 1e-4) falls back to selecting in the whole sample.
-std::vector<double> OrderStatistics(std::span<double> x,
-                                    const std::vector<std::size_t>& ranks) {
-  const std::size_t n = x.size();
-  const std::size_t m = std::min<std::size_t>(n / 64, 16384);
-  std::vector<double> values(ranks.size());
-  const auto select = [&](std::span<double> v, const std::vector<std::size_t>& local,
-                          std::size_t first_value) {
-    SelectRanks(v.data(), v.data() + v.size(), local.data(), local.data() + local.size(),
-                v.data());
-    for (std::size_t t = 0; t < local.size(); ++t) values[first_value + t] = v[local[t]];
-  };
-  struct Bracket {
-    double low, high;
-    double lo_rank, hi_rank;           // in the subsample
-    std::size_t first_rank, end_rank;  // indices into ranks
-    std::size_t below = 0, count = 0;
-    std::vector<double> inside = {};  // capacity + 1 slots (the last one is scratch)
-  };
-  std::vector<Bracket> brackets;
-  bool bracketed = n >= 64 * 1024;
-  if (bracketed) {
-    std::vector<double> sample(m);
-    for (std::size_t i = 0; i < m; ++i) sample[i] = x[i * (n / m)];
-    std::sort(sample.begin(), sample.end());
-    const double size = static_cast<double>(m);
-    for (std::size_t t = 0; t < ranks.size(); ++t) {
-      const double q = (static_cast<double>(ranks[t]) + 0.5) / static_cast<double>(n);
-      const double margin = 4.0 * std::sqrt(size * q * (1.0 - q)) + 4.0;
-      const double lo = std::max(-1.0, std::floor(q * size - margin));
-      const double hi = std::min(size, std::ceil(q * size + margin));
-      const double low = lo < 0 ? -HUGE_VAL : sample[static_cast<std::size_t>(lo)];
-      const double high = hi >= size ? HUGE_VAL : sample[static_cast<std::size_t>(hi)];
-      if (!brackets.empty() && low <= brackets.back().high) {
-        brackets.back().high = std::max(brackets.back().high, high);
-        brackets.back().hi_rank = hi;
-        brackets.back().end_rank = t + 1;
-      } else {
-        brackets.push_back(Bracket{low, high, lo, hi, t, t + 1});
-      }
-    }
-    for (Bracket& bracket : brackets) {  // the expected count and a generous margin
-      const double expected = (bracket.hi_rank - bracket.lo_rank + 1) / size * n;
-      bracket.inside.resize(static_cast<std::size_t>(1.25 * expected) + 4096 + 1);
-    }
-    for (std::size_t i = 0; i < n && bracketed; ++i) {
-      const double v = x[i];
-      for (Bracket& bracket : brackets) {
-        bracket.below += v < bracket.low;
-        bracket.inside[bracket.count] = v;
-        bracket.count += (v >= bracket.low) & (v <= bracket.high);
-        bracketed = bracketed && bracket.count + 1 < bracket.inside.size();
-      }
-    }
-  }
-  for (std::size_t b = 0; bracketed && b < brackets.size(); ++b) {
-    Bracket& bracket = brackets[b];
-    std::vector<std::size_t> local;
-    for (std::size_t t = bracket.first_rank; t < bracket.end_rank && bracketed; ++t) {
-      bracketed = ranks[t] >= bracket.below && ranks[t] - bracket.below < bracket.count;
-      local.push_back(ranks[t] - bracket.below);
-    }
-    if (bracketed)
-      select(std::span<double>(bracket.inside.data(), bracket.count), local,
-             bracket.first_rank);
-  }
-  if (!bracketed) select(x, ranks, 0);
-  return values;
-}
-
-// The quantile figures of `durations` (reordered by the selection).
-std::vector<std::pair<double, MonteCarloFigure>> Quantiles(
-    std::span<double> durations, const std::vector<double>& levels) {
-  const std::size_t n = durations.size();
-  std::vector<std::size_t> ranks;
-  const auto ranks_of = [n](double q) {
-    const double h = static_cast<double>(n - 1) * q;
-    const auto lower = static_cast<std::size_t>(std::floor(h));
-    const auto j = static_cast<std::size_t>(std::llround(h));
-    const auto k = static_cast<std::size_t>(
-        std::ceil(std::sqrt(static_cast<double>(n) * q * (1.0 - q))));
-    return std::array<std::size_t, 4>{lower, std::min(lower + 1, n - 1),
-                                      j > k ? j - k : 0, std::min(n - 1, j + k)};
-  };
-  for (double q : levels) {
-    for (std::size_t rank : ranks_of(q)) ranks.push_back(rank);
-  }
-  std::sort(ranks.begin(), ranks.end());
-  ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
-  const std::vector<double> values = OrderStatistics(durations, ranks);
-  const auto at = [&](std::size_t rank) {
-    return values[std::lower_bound(ranks.begin(), ranks.end(), rank) - ranks.begin()];
-  };
-  std::vector<std::pair<double, MonteCarloFigure>> figures;
-  for (double q : levels) {
-    const auto [lower, upper, interval_low, interval_high] = ranks_of(q);
-    const double fraction = static_cast<double>(n - 1) * q - static_cast<double>(lower);
-    figures.emplace_back(q,
-                         MonteCarloFigure{at(lower) + fraction * (at(upper) - at(lower)),
-                                          0.5 * (at(interval_high) - at(interval_low))});
-  }
-  return figures;
-}
-
 }  // namespace
 
 Result<void> MonteCarloOptions::Validate() const {
@@ -708,15 +299,14 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
                                       const MonteCarloOptions& options) {
   if (auto valid = options.Validate(); !valid) return std::unexpected(valid.error());
   if (auto valid = plan.Validate(); !valid) return std::unexpected(valid.error());
-  Compiler compiler(plan);
-  if (auto compiled = compiler.Compile(); !compiled)
-    return std::unexpected(compiled.error());
+  Result<internal::PlanProgram> compiled = internal::CompilePlan(plan);
+  if (!compiled) return std::unexpected(compiled.error());
 
-  Program program{.code = std::move(compiler.code_),
-                  .probability = std::move(compiler.probability_),
-                  .counter_slots = compiler.counter_slots_,
-                  .in_progress_slots = compiler.in_progress_slots_,
-                  .stack_depth = compiler.stack_depth_};
+  Program program{.code = std::move(compiled->code),
+                  .probability = std::move(compiled->probability),
+                  .counter_slots = compiled->counter_slots,
+                  .in_progress_slots = compiled->in_progress_slots,
+                  .stack_depth = compiled->stack_depth};
   std::vector<bool> used(plan.variables.size(), false);
   std::vector<bool> timed(plan.variables.size(), false);
   for (const Instruction& instruction : program.code) {

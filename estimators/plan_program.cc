@@ -1,0 +1,226 @@
+#include "estimators/plan_program.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace selfassess::internal {
+namespace {
+
+constexpr std::size_t kMaxInstructions = std::size_t{1} << 20;
+constexpr int kMaxDepth = 10000;
+
+class Compiler {
+ public:
+  explicit Compiler(const Plan& plan) : plan_(plan) {}
+
+  Result<void> Compile() {
+    // Shared nodes expand at every use: bound the size first, without emitting.
+    std::vector<std::size_t> memo(plan_.nodes.size(), kUnknown);
+    if (Size(plan_.root, memo, 0) > kMaxInstructions) return TooLarge();
+    const int fail = NewLabel();
+    if (auto emitted = Emit(plan_.root, fail, 0); !emitted) return emitted;
+    code_.push_back({.op = Op::kSucceed});
+    Bind(fail);
+    code_.push_back({.op = Op::kFail});
+    if (code_.size() > kMaxInstructions) return TooLarge();
+    for (Instruction& instruction : code_) {
+      if (instruction.target >= 0) instruction.target = label_pc_[instruction.target];
+      if (instruction.fail_target >= 0) {
+        instruction.fail_target = label_pc_[instruction.fail_target];
+      }
+    }
+    int depth = 0;
+    for (const ProbabilityInstruction& instruction : probability_) {
+      const ProbabilityOp op = instruction.op;
+      depth += op == ProbabilityOp::kPush || op == ProbabilityOp::kOne       ? 1
+               : op == ProbabilityOp::kMultiply || op == ProbabilityOp::kMix ? -1
+                                                                             : 0;
+      stack_depth_ = std::max(stack_depth_, depth);
+    }
+    return Ok();
+  }
+
+  std::vector<Instruction> code_;
+  std::vector<ProbabilityInstruction> probability_;
+  int counter_slots_ = 0;
+  int in_progress_slots_ = 0;
+  int stack_depth_ = 0;
+
+ private:
+  static std::unexpected<Error> TooLarge() {
+    return MakeError(ErrorCode::kLimitExceeded,
+                     fmt::format("the plan compiles to more than {} instructions (shared "
+                                 "nodes expand at every use)",
+                                 kMaxInstructions));
+  }
+  static constexpr std::size_t kUnknown = ~std::size_t{0};
+  // The instructions Emit writes for node `id` (saturating at kMaxInstructions + 1).
+  std::size_t Size(PlanNodeId id, std::vector<std::size_t>& memo, int depth) const {
+    if (memo[id] != kUnknown) return memo[id];
+    if (depth > kMaxDepth) return kMaxInstructions + 1;  // Emit reports the depth
+    const PlanNode& node = plan_.nodes[id];
+    const auto child = [&](std::size_t index) {
+      return Size(node.children[index], memo, depth + 1);
+    };
+    std::size_t size = 0;
+    switch (node.kind) {
+      case PlanNode::Kind::kLeaf:
+        size = 1;
+        break;
+      case PlanNode::Kind::kSequence:
+        for (std::size_t i = 0; i < node.children.size(); ++i) size += child(i);
+        break;
+      case PlanNode::Kind::kChoose:
+        size = child(static_cast<std::size_t>(node.chosen));
+        break;
+      case PlanNode::Kind::kIf:
+        size = node.decided ? child(*node.decided ? 0 : 1) : 2 + child(0) + child(1);
+        break;
+      case PlanNode::Kind::kRetry:
+        size = child(0) + (node.count == 1 ? 0 : 3);
+        break;
+      case PlanNode::Kind::kRepeat:
+        size = node.count == 0 ? 0 : child(0) + (node.count == 1 ? 0 : 2);
+        break;
+    }
+    return memo[id] = std::min(size, kMaxInstructions + 1);
+  }
+  int NewLabel() {
+    label_pc_.push_back(-1);
+    return static_cast<int>(label_pc_.size() - 1);
+  }
+  void Bind(int label) { label_pc_[label] = static_cast<int>(code_.size()); }
+  void Probability(ProbabilityOp op, int variable = -1, int count = 0) {
+    probability_.push_back({op, variable, count});
+  }
+
+  Result<void> Emit(PlanNodeId id, int fail, int depth) {
+    if (depth > kMaxDepth) {
+      return MakeError(ErrorCode::kLimitExceeded,
+                       fmt::format("the plan nests deeper than {} nodes", kMaxDepth));
+    }
+    if (code_.size() > kMaxInstructions) return TooLarge();
+    const PlanNode& node = plan_.nodes[id];
+    const auto invalid = [id](std::string what) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       fmt::format("plan node {}: {}", id, what));
+    };
+    const auto child = [&](std::size_t index, int child_fail) {
+      return Emit(node.children[index], child_fail, depth + 1);
+    };
+    switch (node.kind) {
+      case PlanNode::Kind::kLeaf: {
+        const PlanVariable& variable = plan_.variables[node.variable];
+        if (variable.kind != PlanVariable::Kind::kAction) {
+          return invalid(fmt::format("leaf of condition variable '{}'", variable.name));
+        }
+        if (!std::isfinite(node.elapsed_s) || node.elapsed_s < 0.0) {
+          return invalid(
+              fmt::format("elapsed_s {} must be finite and >= 0", node.elapsed_s));
+        }
+        Instruction leaf{
+            .op = Op::kLeaf, .variable = node.variable, .node = id, .target = fail};
+        if (node.elapsed_s > 0.0) {
+          leaf.op = Op::kLeafInProgress;
+          leaf.slot = in_progress_slots_++;
+          leaf.elapsed_s = node.elapsed_s;
+          leaf.log_elapsed = std::log(node.elapsed_s);
+        }
+        code_.push_back(leaf);
+        Probability(ProbabilityOp::kPush, node.variable);
+        return Ok();
+      }
+      case PlanNode::Kind::kSequence:
+        if (node.children.empty()) Probability(ProbabilityOp::kOne);
+        for (std::size_t i = 0; i < node.children.size(); ++i) {
+          const std::size_t before = probability_.size();
+          if (auto emitted = child(i, fail); !emitted) return emitted;
+          if (i == 0) continue;
+          if (probability_.size() == before + 1 &&
+              probability_.back().op == ProbabilityOp::kPush) {
+            probability_.back().op = ProbabilityOp::kMultiplyBy;  // fuse a leaf's push
+          } else {
+            Probability(ProbabilityOp::kMultiply);
+          }
+        }
+        return Ok();
+      case PlanNode::Kind::kChoose:
+        return child(static_cast<std::size_t>(node.chosen), fail);
+      case PlanNode::Kind::kIf: {
+        if (node.decided) return child(*node.decided ? 0 : 1, fail);
+        const PlanVariable& condition = plan_.variables[node.condition];
+        if (condition.kind != PlanVariable::Kind::kCondition) {
+          return invalid(fmt::format("if on action variable '{}'", condition.name));
+        }
+        const int otherwise = NewLabel();
+        const int end = NewLabel();
+        code_.push_back(
+            {.op = Op::kBranch, .variable = node.condition, .target = otherwise});
+        if (auto emitted = child(0, fail); !emitted) return emitted;
+        code_.push_back({.op = Op::kJump, .target = end});
+        Bind(otherwise);
+        if (auto emitted = child(1, fail); !emitted) return emitted;
+        Bind(end);
+        Probability(ProbabilityOp::kMix, node.condition);
+        return Ok();
+      }
+      case PlanNode::Kind::kRetry: {
+        if (node.count == 1) return child(0, fail);
+        const int slot = counter_slots_++;
+        const int body = NewLabel();
+        const int handler = NewLabel();
+        const int end = NewLabel();
+        code_.push_back({.op = Op::kSetCounter, .slot = slot, .count = node.count});
+        Bind(body);
+        if (auto emitted = child(0, handler); !emitted) return emitted;
+        code_.push_back({.op = Op::kJump, .target = end});
+        Bind(handler);
+        code_.push_back(
+            {.op = Op::kRetryFailed, .slot = slot, .target = body, .fail_target = fail});
+        Bind(end);
+        Probability(ProbabilityOp::kRetry, -1, node.count);
+        return Ok();
+      }
+      case PlanNode::Kind::kRepeat: {
+        if (node.count == 0) {
+          Probability(ProbabilityOp::kOne);
+          return Ok();
+        }
+        if (node.count == 1) return child(0, fail);
+        const int slot = counter_slots_++;
+        const int body = NewLabel();
+        code_.push_back({.op = Op::kSetCounter, .slot = slot, .count = node.count});
+        Bind(body);
+        if (auto emitted = child(0, fail); !emitted) return emitted;
+        code_.push_back({.op = Op::kLoop, .slot = slot, .target = body});
+        Probability(ProbabilityOp::kPower, -1, node.count);
+        return Ok();
+      }
+    }
+    return invalid("unknown node kind");
+  }
+
+  const Plan& plan_;
+  std::vector<int> label_pc_;
+};
+
+}  // namespace
+
+Result<PlanProgram> CompilePlan(const Plan& plan) {
+  Compiler compiler(plan);
+  if (auto compiled = compiler.Compile(); !compiled)
+    return std::unexpected(compiled.error());
+  return PlanProgram{.code = std::move(compiler.code_),
+                     .probability = std::move(compiler.probability_),
+                     .counter_slots = compiler.counter_slots_,
+                     .in_progress_slots = compiler.in_progress_slots_,
+                     .stack_depth = compiler.stack_depth_};
+}
+
+}  // namespace selfassess::internal
