@@ -1,6 +1,6 @@
 # estimators/: success and duration estimates by the back-off chain, composition over
 # plans, calibration metrics and fits (Ceres; kept out of public headers).
-set(estimators_sources
+add_library(selfassess_estimators
   censored_duration_fit.cc
   censored_duration_fit.h
   duration_estimate.cc
@@ -34,14 +34,6 @@ set(estimators_sources
   success_estimator.cc
   success_estimator.h
 )
-# Bootstrap: sources still being written are skipped until they exist.
-set(present_sources)
-foreach(source ${estimators_sources})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
-    list(APPEND present_sources ${source})
-  endif()
-endforeach()
-add_library(selfassess_estimators ${present_sources})
 add_library(selfassess::estimators ALIAS selfassess_estimators)
 target_link_libraries(selfassess_estimators
   PUBLIC selfassess::model

@@ -1,5 +1,5 @@
 # model/: terms, beliefs, action scripts, the action library, performance statistics.
-set(model_sources
+add_library(selfassess_model
   action_library.cc
   action_library.h
   action_library_loader.cc
@@ -33,14 +33,6 @@ set(model_sources
   yaml_flow_escape.cc
   yaml_flow_escape.h
 )
-# Bootstrap: sources still being written are skipped until they exist.
-set(present_sources)
-foreach(source ${model_sources})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${source})
-    list(APPEND present_sources ${source})
-  endif()
-endforeach()
-add_library(selfassess_model ${present_sources})
 add_library(selfassess::model ALIAS selfassess_model)
 target_link_libraries(selfassess_model
   PUBLIC fmt::fmt

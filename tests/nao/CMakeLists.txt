@@ -5,10 +5,13 @@ selfassess_test(nao_test
     joints_test.cc
     library_scripts_test.cc
     library_test.cc
+    manipulation_test.cc
+    manipulation_truth_test.cc
     motion_test.cc
     sim_nao_primitives_test.cc
     sim_nao_test.cc
     sim_random_test.cc
     whole_body_motion_test.cc
+    zz_golden_dump_test.cc
   LIBS selfassess::nao yaml-cpp
 )
