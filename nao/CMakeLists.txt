@@ -5,6 +5,8 @@ add_library(selfassess_nao
   ground_truth.h
   joints.cc
   joints.h
+  manipulation.cc
+  manipulation.h
   motion.cc
   motion.h
   sim_nao.cc

@@ -8,10 +8,22 @@
 #include <numbers>
 #include <string>
 
+#include "nao/manipulation.h"
+
 namespace selfassess {
 namespace {
 
-enum class Group { kArm, kHead, kLegs, kDetect, kLocomotion, kKick, kGesture, kSpeech };
+enum class Group {
+  kArm,
+  kHead,
+  kLegs,
+  kDetect,
+  kLocomotion,
+  kKick,
+  kGesture,
+  kSpeech,
+  kManipulation,
+};
 
 Group GroupOf(PrimitiveKind kind) {
   switch (kind) {
@@ -34,6 +46,9 @@ Group GroupOf(PrimitiveKind kind) {
       return Group::kGesture;
     case PrimitiveKind::kSpeak:
       return Group::kSpeech;
+    case PrimitiveKind::kGrasp:
+    case PrimitiveKind::kRelease:
+      return Group::kManipulation;
   }
   return Group::kArm;
 }
@@ -87,6 +102,23 @@ const FeatureVocabulary kCategorical[] = {
 };
 
 double StandardNormalCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
+
+// grasp: a base by object, times clutter (the object slips), light (it must see the
+// object) and battery; release: 0.99 times battery.
+double ManipulationProbability(const Primitive& primitive, const Context& context) {
+  double p = 0.99;
+  if (primitive.kind == PrimitiveKind::kGrasp) {
+    const std::string& object = primitive.argument;
+    p = object == "ball" ? 0.90 : object == "toy" ? 0.80 : 0.85;  // else the cup
+    const std::string clutter = CategoryOf(context, "clutter");
+    if (clutter == "medium") p *= 0.9;
+    if (clutter == "high") p *= 0.7;
+    const std::string light = CategoryOf(context, "light");
+    if (light == "dim") p *= 0.9;
+    if (light == "dark") p *= 0.6;
+  }
+  return p * (1.0 - 0.5 * BatteryDeficit(context));
+}
 
 }  // namespace
 
@@ -149,6 +181,9 @@ double GroundTruth::SuccessProbability(const Signature& primitive,
   const Group group = GroupOf(parsed.kind);
   if (group == Group::kDetect) return DetectionProbability(parsed.argument, context);
   if (group == Group::kSpeech) return 0.998;
+  if (group == Group::kManipulation) {
+    return std::clamp(ManipulationProbability(parsed, context), 0.0, 1.0);
+  }
 
   const std::string floor = CategoryOf(context, "floor");
   const std::string clutter = CategoryOf(context, "clutter");
@@ -250,6 +285,12 @@ JointState GroundTruth::CanonicalStart(const Signature& primitive) const {
   }
   if (parsed.kind == PrimitiveKind::kLook && parsed.argument == "forward") {
     set(Joint::kHeadYaw, targets.look_yaw_rad);
+  }
+  if (parsed.kind == PrimitiveKind::kRelease) {
+    // Holding the object: where a successful grasp of it ends.
+    if (auto grasp = PlanGrasp(parsed.argument, state, options_)) {
+      state = grasp->StateAt(state, 1.0);
+    }
   }
   return state;
 }

@@ -18,9 +18,9 @@
 
 namespace selfassess {
 
-// The model. Primitives fall in eight groups: arm (raise, lower), head (look), legs
-// (stand, sit), detect, locomotion (turn, walk), kick, gesture (wave) and speech
-// (speak). Context features it reads (any other feature is ignored):
+// The model. Primitives fall in nine groups: arm (raise, lower), head (look), legs
+// (stand, sit), detect, locomotion (turn, walk), kick, gesture (wave), speech (speak)
+// and manipulation (grasp, release). Context features it reads (any other feature is ignored):
 //   floor   = carpet | tile | grass      (absent: carpet-like)
 //   clutter = low | medium | high        (absent: low)
 //   light   = bright | dim | dark        (absent: bright)
@@ -32,7 +32,8 @@ namespace selfassess {
 //           detect(ball) 0.95 * world.ball_visible_probability,
 //           detect(person) 0.97 * range, range = 1 up to 4 m, then
 //           max(0.1, 1 - 0.25 * (distance_m - 4)),
-//           turn 0.97, walk 0.96, kick 0.92, wave 0.99, speak 0.998
+//           turn 0.97, walk 0.96, kick 0.92, wave 0.99, speak 0.998,
+//           grasp(cup) 0.85, grasp(ball) 0.90, grasp(toy) 0.80, release 0.99
 //   floor:  legs: tile 0.97, grass 0.85 (slipping, uneven ground);
 //           turn, walk: tile 0.93, grass 0.80 (the feet slip or catch);
 //           kick: tile 0.92 (the support foot slides), grass 0.70 (balancing on one
@@ -41,11 +42,14 @@ namespace selfassess {
 //   clutter: arm: medium 0.985, high 0.93 (collisions); legs: medium 0.99, high 0.97;
 //           walk: medium 0.97, high 0.88 (obstacles on the way); wave: medium 0.97,
 //           high 0.85 (a wide gesture hits things); detect: medium 0.93, high 0.8
-//           (occlusion, distractors); head, turn, kick, speak 1
+//           (occlusion, distractors); grasp: medium 0.9, high 0.7 (the object
+//           slips: other things in the way of the fingers); head, turn, kick,
+//           speak, release 1
 //   light:  detect: dim 0.8, dark 0.25; walk(closer): dim 0.95, dark 0.75 (it
 //           steers towards what it sees: the ball or person it walks up to);
-//           kick through q_ball below; other motions 1
-//   battery b < 0.3: motions (arm, head, legs, turn, walk, wave)
+//           kick through q_ball below; grasp: dim 0.9, dark 0.6 (it must see the
+//           object to reach for it); other motions 1
+//   battery b < 0.3: motions (arm, head, legs, turn, walk, wave, grasp, release)
 //           1 - 0.5 * (0.3 - b) / 0.3 (0.5 at an empty battery); kick
 //           1 - 0.8 * (0.3 - b) / 0.3 (one-leg balance needs full torque: 0.2 at an
 //           empty battery); detect and speak 1
@@ -59,7 +63,9 @@ namespace selfassess {
 //           depends on its context alone, like every other primitive's.
 // In the empty context (the demo) arm and head primitives succeed with probability
 // 0.995 and stand/sit with 0.98; turn 0.97, walk 0.96, kick 0.92 * 0.8985 = 0.827,
-// wave 0.99, speak 0.998.
+// wave 0.99, speak 0.998, grasp(cup) 0.85, grasp(ball) 0.9, grasp(toy) 0.8, release
+// 0.99. So grasp(cup) in clutter=high is 0.85 * 0.7 = 0.595, and in clutter=high,
+// light=dark 0.357. The floor does not matter to grasp or release.
 // A primitive whose target is outside a joint's limits (a misconfigured
 // PrimitiveTargets) always fails: p = 0.
 //
@@ -69,8 +75,9 @@ namespace selfassess {
 //     kinematic: MotionPlan::DurationS() of nao/motion.h from the start state: per
 //       segment, the largest joint distance / (speed_fraction * max speed) + settle_s
 //       (turn 3.08 s, walk 4.97 s, kick 2.39 s, wave 2.17 s from the canonical start
-//       at the defaults; nao/whole_body_motion.h); detect: detect_time_s; speak:
-//       speech_time_s
+//       at the defaults; nao/whole_body_motion.h; grasp(cup) 3.07 s, grasp(ball)
+//       3.03 s, grasp(toy) 3.13 s, release(cup) 1.53 s; nao/manipulation.h); detect:
+//       detect_time_s; speak: speech_time_s
 //     slowdown: battery b < 0.3: motions * (1 + 1.5 * (0.3 - b) / 0.3);
 //       grass: legs, turn, walk, kick * 1.3; tile: turn, walk * 1.1;
 //       light dim: detect * 1.2, dark: detect * 1.5; speak 1
@@ -80,7 +87,9 @@ namespace selfassess {
 // 0.9) of its drawn duration (the joints stay where they got to). A failed detect or
 // speak takes its full duration; so does a failed turn, walk or kick, whose failure is
 // in the world (the feet slipped and it fell short, the kick missed the ball): the
-// walk engine finishes the step pattern and the body ends standing.
+// walk engine finishes the step pattern and the body ends standing. So does a failed
+// grasp or release: the grasp's hand closes on nothing (the object slipped) and ends
+// fully closed, the released object falls over.
 //
 // Immutable after construction; thread-safe.
 class GroundTruth {
@@ -115,7 +124,8 @@ class GroundTruth {
   // The state a primitive is normally run from, standing: arms down for raise, the
   // part raised for lower, head forward for look (looking left for look(forward)),
   // sitting for stand, the rest posture standing for sit, detect, turn, walk, kick,
-  // wave and speak.
+  // wave, speak and grasp, holding the object (where a successful grasp of it from
+  // rest ends) for release.
   JointState CanonicalStart(const Signature& primitive) const;
 
   // The probability that Observe(condition) answers true for the world conditions:

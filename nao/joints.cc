@@ -13,7 +13,10 @@ namespace {
 // about 8.27 rad/s (head yaw, shoulder pitch, elbow yaw), 7.19 rad/s (head pitch,
 // shoulder roll, elbow roll), 24.6 rad/s (the light wrist yaw), 6.40 rad/s (the
 // strongly geared leg pitch joints) and 4.16 rad/s (hip yaw-pitch, hip and ankle
-// rolls).
+// rolls). The hands open from 0 (closed) to 1 (open) at up to 8.33 per second, the
+// limit ALMotion reports and the generated Nao V5 URDF lists (ros-naoqi/nao_robot,
+// nao_description/urdf/naoV50_generated_urdf/nao_arms.xacro: LHand and RHand, lower 0,
+// upper 1, velocity 8.33); at the default speed fraction 0.3 a full opening takes 0.4 s.
 constexpr std::array<JointSpec, kJointCount> kJoints = {{
     {Joint::kHeadYaw, "HeadYaw", -2.0857, 2.0857, 8.26797},
     {Joint::kHeadPitch, "HeadPitch", -0.6720, 0.5149, 7.19407},
@@ -38,6 +41,8 @@ constexpr std::array<JointSpec, kJointCount> kJoints = {{
     {Joint::kLAnkleRoll, "LAnkleRoll", -0.3979, 0.7690, 4.16174},
     {Joint::kRHipRoll, "RHipRoll", -0.7905, 0.3795, 4.16174},
     {Joint::kRAnkleRoll, "RAnkleRoll", -0.7690, 0.3979, 4.16174},
+    {Joint::kLHand, "LHand", 0.0, 1.0, 8.33},
+    {Joint::kRHand, "RHand", 0.0, 1.0, 8.33},
 }};
 
 constexpr bool TableIsInEnumOrder() {

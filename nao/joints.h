@@ -15,11 +15,13 @@
 
 namespace selfassess {
 
-// The joints this simulation moves (Aldebaran's names). The hands and RHipYawPitch
-// are not simulated: no primitive uses the hands, and on the real robot one motor
-// drives both hip yaw-pitch joints, so LHipYawPitch stands for the pair. The joints
-// after kRAnklePitch were added for the walking gait, the turn and the kick; they are
-// listed last so the order of the first eighteen stays as it was.
+// The joints this simulation moves (Aldebaran's names). RHipYawPitch is not
+// simulated: on the real robot one motor drives both hip yaw-pitch joints, so
+// LHipYawPitch stands for the pair. The joints after kRAnklePitch were added for the
+// walking gait, the turn and the kick, and the hands for grasp and release; they are
+// listed last so the order of the first eighteen stays as it was. The hands (LHand,
+// RHand) hold an opening, not an angle: 0 closed, 1 open (as ALMotion reads them); their
+// "rad" limits and speeds below are in those units.
 enum class Joint {
   kHeadYaw,
   kHeadPitch,
@@ -44,8 +46,10 @@ enum class Joint {
   kLAnkleRoll,
   kRHipRoll,
   kRAnkleRoll,
+  kLHand,
+  kRHand,
 };
-inline constexpr std::size_t kJointCount = 23;
+inline constexpr std::size_t kJointCount = 25;
 
 // A joint's fixed properties. Angles in radians, speeds in radians per second.
 struct JointSpec {
@@ -74,7 +78,7 @@ std::string_view ToString(Joint joint);
 class JointState {
  public:
   // Every joint at 0 rad, or at the nearest limit for joints whose range excludes 0
-  // (the elbow rolls at -/+0.0349). Use the postures in nao/motion.h for real starts.
+  // (the elbow rolls at -/+0.0349); the hands at 0, closed. Use the postures in nao/motion.h for real starts.
   JointState();
 
   double angle(Joint joint) const { return angles_[static_cast<std::size_t>(joint)]; }

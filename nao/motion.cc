@@ -6,6 +6,7 @@
 #include <cmath>
 #include <span>
 
+#include "nao/manipulation.h"
 #include "nao/whole_body_motion.h"
 
 namespace selfassess {
@@ -29,6 +30,8 @@ const PrimitiveName kPrimitives[] = {
     {"kick", PrimitiveKind::kKick, kKickables},
     {"wave", PrimitiveKind::kWave, kArms},
     {"speak", PrimitiveKind::kSpeak, kUtterances},
+    {"grasp", PrimitiveKind::kGrasp, kGraspables},
+    {"release", PrimitiveKind::kRelease, kGraspables},
 };
 
 std::string JoinVocabulary(std::span<const std::string_view> vocabulary) {
@@ -309,6 +312,10 @@ Result<MotionPlan> PlanMotion(const Primitive& primitive, const JointState& from
       return PlanKick(from, options);
     case PrimitiveKind::kWave:
       return PlanWave(primitive.argument, from, options);
+    case PrimitiveKind::kGrasp:
+      return PlanGrasp(primitive.argument, from, options);
+    case PrimitiveKind::kRelease:
+      return PlanRelease(primitive.argument, from, options);
   }
   return plan;
 }

@@ -19,7 +19,8 @@
 namespace selfassess {
 
 // The kinds of primitive the simulated body runs. The whole-body ones (turn, walk,
-// kick, wave) are planned in nao/whole_body_motion.h.
+// kick, wave) are planned in nao/whole_body_motion.h, grasp and release in
+// nao/manipulation.h.
 enum class PrimitiveKind {
   kRaise,
   kLower,
@@ -32,13 +33,16 @@ enum class PrimitiveKind {
   kKick,
   kWave,
   kSpeak,
+  kGrasp,
+  kRelease,
 };
 // "raise", "lower", "look", "stand", "sit", "detect", "turn", "walk", "kick", "wave",
-// "speak".
+// "speak", "grasp", "release".
 std::string_view ToString(PrimitiveKind kind);
 
 // The accepted arguments: raise/lower(bodypart), look(direction), detect(object),
-// turn(side), walk(heading), kick(kickable), wave(arm), speak(utterance).
+// turn(side), walk(heading), kick(kickable), wave(arm), speak(utterance),
+// grasp(graspable), release(graspable).
 inline constexpr std::array<std::string_view, 3> kBodyParts = {"arms", "leftarm",
                                                                "rightarm"};
 inline constexpr std::array<std::string_view, 5> kDirections = {"left", "right",
@@ -51,6 +55,8 @@ inline constexpr std::array<std::string_view, 1> kKickables = {"ball"};
 inline constexpr std::array<std::string_view, 2> kArms = {"leftarm", "rightarm"};
 // speak(greeting): "Hello!"; speak(name): the robot says its name.
 inline constexpr std::array<std::string_view, 2> kUtterances = {"greeting", "name"};
+// What the right hand picks up (grasp) and puts down (release), from a table in front.
+inline constexpr std::array<std::string_view, 3> kGraspables = {"cup", "ball", "toy"};
 
 // A primitive call whose name, arity and argument value are valid.
 struct Primitive {
@@ -65,7 +71,7 @@ bool MovesNoJoint(PrimitiveKind kind);
 bool NeedsStanding(PrimitiveKind kind);
 
 // Parses raise(arms), look(left), stand, detect(ball), turn(left), walk(closer),
-// kick(ball), wave(rightarm), speak(greeting), ... Errors: kNotFound for an unknown
+// kick(ball), wave(rightarm), speak(greeting), grasp(cup), release(cup), ... Errors: kNotFound for an unknown
 // action name, kInvalidArgument for a wrong arity or an argument outside the
 // vocabulary, naming the signature and the accepted values.
 [[nodiscard]] Result<Primitive> ParsePrimitive(const Signature& signature);
@@ -97,7 +103,8 @@ inline constexpr LegPosture kCrouchLegs = {-0.87, 2.05, -1.15};
 inline constexpr LegPosture kSittingLegs = {-1.45, 0.30, 0.50};
 
 // The whole body at rest: arms down along the body (shoulder pitch at
-// targets.lowered_shoulder_pitch_rad), head forward, legs standing or sitting.
+// targets.lowered_shoulder_pitch_rad), head forward, hands closed, legs standing or
+// sitting.
 // REQUIRES: targets.lowered_shoulder_pitch_rad within the shoulder pitch limits
 // (SimulatedNaoOptions::Validate checks it).
 JointState RestPosture(const PrimitiveTargets& targets, bool standing);

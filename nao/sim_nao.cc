@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model/action_script.h"
+#include "nao/manipulation.h"
 #include "nao/motion.h"
 
 namespace selfassess {
@@ -30,11 +31,14 @@ struct ExecutionDraws {
 
 // The primitives whose failure is in the world rather than a stalled joint.
 bool FailsInTheWorld(PrimitiveKind kind) {
-  return MovesNoJoint(kind) || NeedsStanding(kind);
+  return MovesNoJoint(kind) || NeedsStanding(kind) || kind == PrimitiveKind::kGrasp ||
+         kind == PrimitiveKind::kRelease;
 }
 
-// Why a detect, speak, turn, walk or kick failed, with the context when there is one:
-// "no ball detected (light=dark)", "kick(ball): missed the ball (floor=grass)".
+// Why a detect, speak, turn, walk, kick, grasp or release failed, with the context
+// when there is one: "no ball detected (light=dark)", "kick(ball): missed the ball
+// (floor=grass)", "grasp(cup): the hand closed on nothing: cup slipped
+// (clutter=high)".
 std::string WorldFailure(const Signature& signature, const Primitive& primitive,
                          const Context& context) {
   const std::string where =
@@ -52,6 +56,12 @@ std::string WorldFailure(const Signature& signature, const Primitive& primitive,
                          signature.key(), where);
     case PrimitiveKind::kKick:
       return fmt::format("{}: missed the ball{}", signature.key(), where);
+    case PrimitiveKind::kGrasp:
+      return fmt::format("{}: the hand closed on nothing: {} slipped{}", signature.key(),
+                         primitive.argument, where);
+    case PrimitiveKind::kRelease:
+      return fmt::format("{}: the {} fell over as the hand let go{}", signature.key(),
+                         primitive.argument, where);
     default:
       return fmt::format("{} failed{}", signature.key(), where);
   }
@@ -103,7 +113,8 @@ PrimitiveResult SimulatedNao::Execute(const Signature& primitive, std::stop_toke
   const double full_s =
       median_s *
       std::exp(ground_truth_.DurationLogSd(primitive, context) * draws.noise_z);
-  // A failed detect, speak, turn, walk or kick runs to its end; other motions stall.
+  // A failed detect, speak, turn, walk, kick, grasp or release runs to its end; other
+  // motions stall.
   const bool runs_to_end = FailsInTheWorld(parsed->kind);
   // The fraction of the motion that runs before it ends (success) or stalls.
   const double end_fraction = success || runs_to_end ? 1.0 : 0.2 + 0.7 * draws.stall_u;
@@ -114,7 +125,11 @@ PrimitiveResult SimulatedNao::Execute(const Signature& primitive, std::stop_toke
   const double reached_fraction =
       canceled ? (full_s > 0.0 ? std::clamp(slept_s / full_s, 0.0, 1.0) : 0.0)
                : end_fraction;
-  const JointState reached = plan->StateAt(from, reached_fraction);
+  JointState reached = plan->StateAt(from, reached_fraction);
+  // A failed grasp closed its hand on nothing.
+  if (!success && !canceled && parsed->kind == PrimitiveKind::kGrasp) {
+    reached = ClosedOnNothing(std::move(reached));
+  }
   {
     std::lock_guard lock(mutex_);
     joints_ = reached;

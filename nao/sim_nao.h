@@ -42,8 +42,16 @@ namespace selfassess {
 //     the wave, the forearm waves (elbow roll), the arm returns where it started
 //     (about 2.2 s)
 //   speak(greeting|name): text-to-speech, no joint moves (speech_time_s, 1.5 s)
+//   grasp(cup|ball|toy): the head looks down at the object, the camera locates it,
+//     the right arm reaches (RShoulderPitch 0.3 rad, the elbow extending) while RHand
+//     opens to 1, the hand closes on the object (RHand stops at its width: cup 0.35,
+//     ball 0.45, toy 0.2), the arm lifts it (RShoulderPitch 0.1 rad) and the head
+//     returns (about 3.1 s)
+//   release(cup|ball|toy): the arm lowers the object to the table, RHand opens, the
+//     hand withdraws and the arm returns to rest, hand closed (about 1.5 s)
 // turn, walk and kick need the standing posture (they are rejected otherwise); their
-// plans, durations and targets are in nao/whole_body_motion.h.
+// plans, durations and targets are in nao/whole_body_motion.h, those of grasp and
+// release in nao/manipulation.h.
 //
 // One Execute() draws, in this fixed order and whatever the outcome: a normal variate
 // for the duration noise, a uniform for success, a uniform for the stall point, a
@@ -64,7 +72,8 @@ class SimulatedNao final : public Robot {
   SimulatedNao(Clock& clock, Options options = {}, Context context = {});
 
   // True for the primitives above with a valid argument; false for raise(tail),
-  // look(sideways), stand(now), fly, turn(up), kick(person), wave(arms), ... (true
+  // look(sideways), stand(now), fly, turn(up), kick(person), wave(arms),
+  // grasp(table), ... (true
   // whatever the posture: a walk while sitting is rejected by Execute).
   bool CanExecute(const Signature& primitive) const override;
 
@@ -73,13 +82,16 @@ class SimulatedNao final : public Robot {
   //   success:  the joints reach the targets; duration = the drawn duration.
   //   failure:  an arm, head, legs or wave motion stalls after a fraction
   //             U ~ Uniform(0.2, 0.9) of it, the joints stay where they got to:
-  //             "LShoulderPitch stalled at 0.53 rad". A detect, speak, turn, walk or
-  //             kick takes its full time and ends as on success (standing, for the
-  //             motions); the failure is in the world: "no ball detected
-  //             (light=dark)", "speak(name): text-to-speech failed", "turn(left): the
-  //             feet slipped and the turn fell short (floor=grass)", "walk(closer):
-  //             the feet slipped and the walk fell short", "kick(ball): missed the
-  //             ball (floor=grass)".
+  //             "LShoulderPitch stalled at 0.53 rad". A detect, speak, turn, walk,
+  //             kick, grasp or release takes its full time and ends as on success
+  //             (standing, for the motions), except that a failed grasp's hand ends
+  //             fully closed (RHand 0); the failure is in the world: "no ball
+  //             detected (light=dark)", "speak(name): text-to-speech failed",
+  //             "turn(left): the feet slipped and the turn fell short (floor=grass)",
+  //             "walk(closer): the feet slipped and the walk fell short", "kick(ball):
+  //             missed the ball (floor=grass)", "grasp(cup): the hand closed on
+  //             nothing: cup slipped (clutter=high)", "release(cup): the cup fell over
+  //             as the hand let go".
   //   canceled: `stop` requested before the end: the motion ends at once, the joints
   //             stay proportionally where they got to; duration = time slept.
   //   rejected: a target outside a joint's limits, a turn, walk or kick when not
@@ -101,7 +113,8 @@ class SimulatedNao final : public Robot {
   // World conditions by a seeded draw with GroundTruth::ObservationProbability (which
   // reads the current context: light=dark lowers detected(...) and blurs near/far):
   //   detected(ball), detected(person), near(person), far(person).
-  // nullopt for anything else.
+  // nullopt for anything else, holding(cup) included: the hand's opening does not
+  // tell an object from none, so the beliefs (grasp's post) track what it holds.
   std::optional<bool> Observe(const Term& condition) override;
 
   // A copy of the current joint angles.

@@ -11,8 +11,11 @@
 #   kick:        weight shift, balance, chamber, kick, foot down, centre        = 2.39 s
 #   wave:        shoulder pitch 1.45 -> -0.3 rad and back, two forearm strokes  = 2.17 s
 #   speak:       text-to-speech of a short sentence                             = 1.50 s
-# (nao/whole_body_motion.h has the segments.) The scripts after the primitives use
-# every control step: retry (find_ball, kick_ball), if with p: and without it
+#   grasp:       look down, locate, reach, approach, close, lift (cup)          = 3.07 s
+#                (ball 3.03 s, toy 3.13 s: the grip closes to the object's width)
+#   release:     lower, open, withdraw, arm back at rest (cup)                  = 1.53 s
+# (nao/whole_body_motion.h and nao/manipulation.h have the segments.) The scripts after the primitives use
+# every control step: retry (find_ball, kick_ball, pick_up_cup), if with p: and without it
 # (greet_person, exercise), choose by success (greet_person) and by duration
 # (look_around), repeat (exercise, look_around); kick_ball nests find_ball.
 robot:
@@ -27,6 +30,7 @@ types:
   kickable: [ball]
   arm: [leftarm, rightarm]
   utterance: [greeting, name]
+  graspable: [cup, ball, toy]
 
 # The world at the start: Table 1's pre-conditions (arms down, head straight) and its
 # operating condition (standing).
@@ -125,6 +129,29 @@ actions:
     post: [said(?utterance)]
     say: say my ?utterance
     duration_prior: {median_s: 1.5, spread: 0.3}
+
+  - name: grasp
+    args: [?object:graspable]
+    primitive: true
+    post: [holding(?object)]
+    say: pick up the ?object
+    duration_prior: {median_s: 3.07, spread: 0.3}
+
+  - name: release
+    args: [?object:graspable]
+    primitive: true
+    post: [not(holding(?object))]
+    say: put down the ?object
+    duration_prior: {median_s: 1.53, spread: 0.3}
+
+  # A grasp that closes on nothing is tried once more.
+  - name: pick_up_cup
+    args: []
+    steps:
+      - retry: grasp(cup)
+        attempts: 2
+    post: [holding(cup)]
+    say: pick up the cup
 
   # Turn and look until the ball is in view: at most four quarter turns.
   - name: find_ball
