@@ -269,8 +269,9 @@ Result<DurationEstimate> DurationEstimator::Compose(const ScriptMatch& match,
       NormalInverseGamma{m, kPointWeight, kPointWeight, std::max(s_squared, 1e-12) * (kPointWeight - 1.0)};
   estimate.source = EstimateSource::kComposed;
   estimate.prior = "none of its own: the sum of its steps' durations";
-  estimate.note = fmt::format("the sum of {} steps, matched to a log-normal (Fenton–Wilkinson)",
-                              match.script->steps.size());
+  const std::size_t steps = match.script->steps.size();
+  estimate.note = fmt::format("the sum of {} step{}, matched to a log-normal (Fenton–Wilkinson)",
+                              steps, steps == 1 ? "" : "s");
   return estimate;
 }
 

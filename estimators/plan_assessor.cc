@@ -113,9 +113,11 @@ Result<PlanAssessment> PlanAssessor::AssessPlan(const Plan& plan, const Term& ac
     mean = exact->mean;
     variance = exact->variance();
     assessment.method = "exact composition";
-    success.note = fmt::format("exact mean and variance over {} steps and {} unknowns; interval "
-                               "from the moment-matched Beta",
-                               plan.LeafCount(), unknowns);
+    const std::size_t leaves = plan.LeafCount();
+    success.note = fmt::format("exact mean and variance over {} step{} and {} unknown{}; "
+                               "interval from the moment-matched Beta",
+                               leaves, leaves == 1 ? "" : "s", unknowns,
+                               unknowns == 1 ? "" : "s");
   } else {
     mean = simulated->success.value;
     variance = simulated->success_variance.value;
