@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -129,6 +130,73 @@ TEST_F(CliTest, AMalformedLibraryIsRejectedWholeWithItsPlace) {
   EXPECT_THAT(query.err, HasSubstr("bad.yaml:6:"));
   EXPECT_THAT(query.err, HasSubstr("actions[0].prior.mean"));
   EXPECT_FALSE(std::filesystem::exists(db_)) << "nothing was opened or written";
+}
+
+// Each malformed control step is rejected with file:line and the field, before any
+// database is opened.
+TEST_F(CliTest, AMalformedControlStepIsRejectedWithItsPlace) {
+  struct Case {
+    const char* step;
+    const char* field;
+  };
+  const Case cases[] = {
+      {"      - retry: [look(left)]\n        attempts: 0\n", "attempts"},
+      {"      - repeat: [look(left)]\n        times: -1\n", "times"},
+      {"      - if: [far(person)]\n        p: 1.5\n        then: [look(left)]\n", "p"},
+      {"      - choose: []\n", "choose"},
+  };
+  for (const Case& c : cases) {
+    std::string library = dir_ / "control.yaml";
+    WriteFile(library, std::string("robot:\n  name: R\nactions:\n  - name: look\n"
+                                   "    args: [?dir]\n    primitive: true\n"
+                                   "  - name: plan\n    steps:\n") +
+                           c.step);
+    CommandResult query = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(db_) +
+                                     " --library " + ShellQuote(library) + " query plan");
+    EXPECT_EQ(query.exit_code, 2) << c.step;
+    ExpectOneLineError(query);
+    EXPECT_THAT(query.err, HasSubstr("control.yaml:")) << c.step;
+    EXPECT_THAT(query.err, HasSubstr(c.field)) << c.step;
+  }
+  EXPECT_FALSE(std::filesystem::exists(db_)) << "nothing was opened or written";
+}
+
+// A script that includes itself is an error naming the cycle, not a stack overflow.
+TEST_F(CliTest, AScriptThatIncludesItselfIsBadInput) {
+  std::string library = dir_ / "cycle.yaml";
+  WriteFile(library,
+            "robot:\n  name: R\nactions:\n  - name: look\n    args: [?dir]\n"
+            "    primitive: true\n  - name: loop\n    steps: [look(left), loop]\n");
+  CommandResult query = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(db_) +
+                                   " --library " + ShellQuote(library) + " query loop");
+  EXPECT_EQ(query.exit_code, 2);
+  ExpectOneLineError(query);
+  EXPECT_THAT(query.err, HasSubstr("loop"));
+}
+
+// The example of the context-aware models: a record with two context features, then a
+// query of one of them at another level.
+TEST_F(CliTest, RecordAndQueryInAContext) {
+  CommandResult record = Run("record 'grasp(cup)' --outcome success --duration 3.1 "
+                             "--context clutter=high --context light=dim");
+  ASSERT_EQ(record.exit_code, 0) << record.err;
+  CommandResult query = Run("query 'grasp(cup)' --context clutter=high --level 0.95 --json");
+  ASSERT_EQ(query.exit_code, 0) << query.err;
+  auto json = nlohmann::json::parse(query.out);
+  EXPECT_EQ(json["context"]["clutter"], "high");
+  EXPECT_DOUBLE_EQ(json["level"].get<double>(), 0.95);
+  EXPECT_DOUBLE_EQ(json["n"].get<double>(), 1.0);
+  // Beta(1, 1) updated by one success: Beta(2, 1), mean 2/3, 95% equal-tailed interval
+  // [sqrt(0.025), sqrt(0.975)] (the CDF is p^2).
+  EXPECT_DOUBLE_EQ(json["alpha"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(json["beta"].get<double>(), 1.0);
+  EXPECT_NEAR(json["lower"].get<double>(), std::sqrt(0.025), 1e-9);
+  EXPECT_NEAR(json["upper"].get<double>(), std::sqrt(0.975), 1e-9);
+  EXPECT_NEAR(json["hdi"]["lower"].get<double>(), std::sqrt(0.05), 1e-6);
+  EXPECT_EQ(json["duration"]["quantiles"].size(), 3u);
+  EXPECT_GT(json["duration"]["median_s"].get<double>(), 3.07)
+      << "one 3.1 s run pulls the prior median of 3.07 s up";
+  EXPECT_LT(json["duration"]["median_s"].get<double>(), 3.1);
 }
 
 TEST_F(CliTest, AnUnknownTermIsBadInput) {
