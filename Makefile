@@ -26,8 +26,8 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	rm -rf $(DEMO_DIR) && mkdir -p $(DEMO_DIR)
-	$(BUILD)/cli/selfassess --db $(DEMO_DIR)/experience.db demo --report-dir $(DEMO_DIR)
+	rm -rf $(DEMO_DIR)
+	$(BUILD)/cli/selfassess demo --out $(DEMO_DIR)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

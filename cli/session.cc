@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "cli/snapshots.h"
-#include "estimators/success_estimator.h"
+#include "estimators/plan_assessor.h"
 #include "nao/ground_truth.h"
 #include "notebooks-free-reports/mission_report.h"
 
@@ -39,11 +39,21 @@ Result<std::unique_ptr<Session>> Session::Open(const SessionOptions& options) {
   auto mission_id = session->store_->BeginMission(mission);
   if (!mission_id) return std::unexpected(mission_id.error());
   session->mission_id_ = *mission_id;
-  SuccessEstimator estimator(session->library_, session->model_);
-  auto before = SnapshotRows(estimator, KnownSignatures(session->library_, session->model_),
-                             session->mission_id_, "before");
-  if (auto saved = session->store_->SaveModelSnapshot(before); !saved) {
-    return std::unexpected(saved.error());
+  {
+    // A priori, under the initial beliefs (which the goal manager takes over below).
+    AssessorOptions assessment;
+    assessment.durations = false;
+    const PlanAssessor assessor(session->library_, session->model_, &*beliefs, assessment);
+    auto before = SnapshotRows(
+        [&](const Term& action) -> Result<SuccessEstimate> {
+          auto assessed = assessor.Assess(action, Context());
+          if (!assessed) return std::unexpected(assessed.error());
+          return assessed->success;
+        },
+        KnownSignatures(session->library_, session->model_), session->mission_id_, "before");
+    if (auto saved = session->store_->SaveModelSnapshot(before); !saved) {
+      return std::unexpected(saved.error());
+    }
   }
 
   if (options.real_time) {
@@ -81,8 +91,10 @@ Result<std::string> Session::Finish(const std::string& report_dir) {
   if (!executions) return std::unexpected(executions.error());
   std::set<Signature> executed;
   for (const ExecutionRecord& record : *executions) executed.insert(record.observation.signature);
-  SuccessEstimator estimator(library_, model_);
-  auto after = SnapshotRows(estimator, {executed.begin(), executed.end()}, mission_id_, "after");
+  // Nothing runs any more: the manager's answers are a priori, for a new attempt.
+  auto after = SnapshotRows(
+      [&](const Term& action) { return manager_->Assess(action, Context()); },
+      {executed.begin(), executed.end()}, mission_id_, "after");
   if (auto saved = store_->SaveModelSnapshot(after); !saved) return std::unexpected(saved.error());
   if (auto ended = store_->EndMission(mission_id_); !ended) return std::unexpected(ended.error());
 

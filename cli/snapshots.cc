@@ -39,12 +39,12 @@ std::vector<Signature> KnownSignatures(const ActionLibrary& library,
   return {signatures.begin(), signatures.end()};
 }
 
-std::vector<ModelSnapshotRow> SnapshotRows(const SuccessEstimator& estimator,
+std::vector<ModelSnapshotRow> SnapshotRows(const SnapshotEstimate& estimate_of,
                                            const std::vector<Signature>& signatures,
                                            int64_t mission_id, const std::string& phase) {
   std::vector<ModelSnapshotRow> rows;
   for (const Signature& signature : signatures) {
-    auto estimate = estimator.Estimate(signature.term());
+    auto estimate = estimate_of(signature.term());
     if (!estimate) continue;  // e.g. an action the library no longer knows
     ModelSnapshotRow row;
     row.mission_id = mission_id;

@@ -422,7 +422,7 @@ Result<Comparison> PlanAssessor::Compare(const Term& first, const Term& second, 
   auto value = [&](const PlanAssessment& assessment) {
     switch (by) {
       case CompareBy::kSuccess: return assessment.success.mean;
-      case CompareBy::kDuration: return assessment.duration.mean_s;
+      case CompareBy::kDuration: return assessment.duration.median_s;
       case CompareBy::kDeadline:
         return assessment.success_within_deadline ? assessment.success_within_deadline->value : 0.0;
     }
@@ -441,7 +441,7 @@ Result<Comparison> PlanAssessor::Compare(const Term& first, const Term& second, 
                                       Num(comparison.second_value));
       break;
     case CompareBy::kDuration:
-      comparison.reason = fmt::format("expected duration {} s vs {} s",
+      comparison.reason = fmt::format("median duration {} s vs {} s",
                                       Num(comparison.first_value), Num(comparison.second_value));
       break;
     case CompareBy::kDeadline:
@@ -452,11 +452,12 @@ Result<Comparison> PlanAssessor::Compare(const Term& first, const Term& second, 
   return comparison;
 }
 
-Result<int> PlanAssessor::ChooseAlternative(const Step& choose, const Bindings& bindings,
-                                            const Context& context) const {
+Result<AlternativeRanking> PlanAssessor::RankAlternatives(const Step& choose,
+                                                          const Bindings& bindings,
+                                                          const Context& context) const {
   PlanBuilder builder(library_, model_, beliefs_, success_, success_durations_,
                       failure_durations_, options_.build);
-  return builder.ChooseAlternative(choose, bindings, context);
+  return builder.RankAlternatives(choose, bindings, context);
 }
 
 }  // namespace selfassess

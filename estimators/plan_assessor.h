@@ -99,7 +99,7 @@ struct Comparison {
   int better = 0;       // 0: first, 1: second
   double first_value = 0.0;   // the compared figure of each
   double second_value = 0.0;
-  std::string reason;   // "0.9 vs 0.5", "7.3 s vs 12 s expected"
+  std::string reason;   // "P(success) 0.9 vs 0.5", "median duration 7.3 s vs 12 s"
 };
 
 class PlanAssessor {
@@ -128,15 +128,18 @@ class PlanAssessor {
   // plan's success most.
   [[nodiscard]] Result<PlanExplanation> Explain(const Term& action, const Context& context) const;
 
-  // Which of two actions or plans is better by success, by expected duration, or by
-  // P(success within a deadline).
+  // Which of two actions or plans is better by success, by duration, or by P(success
+  // within a deadline). By duration compares the medians: the typical time, since
+  // with an unknown log-duration variance the predictive time has no finite mean.
   [[nodiscard]] Result<Comparison> Compare(const Term& first, const Term& second, CompareBy by,
                                            std::optional<double> deadline_s,
                                            const Context& context) const;
 
-  // The alternative of a `choose` step the assessment prefers (for the executor).
-  [[nodiscard]] Result<int> ChooseAlternative(const Step& choose, const Bindings& bindings,
-                                              const Context& context) const;
+  // The alternatives of a `choose` step as the assessment ranks them now, under the
+  // beliefs (for the executor: it takes ranking.chosen).
+  [[nodiscard]] Result<AlternativeRanking> RankAlternatives(const Step& choose,
+                                                            const Bindings& bindings,
+                                                            const Context& context) const;
 
   const AssessorOptions& options() const { return options_; }
 

@@ -81,10 +81,12 @@ class PlanBuilder::Expansion {
   Expansion(const PlanBuilder& builder, const Context& context, const Hypotheses& hypotheses)
       : builder_(builder), context_(context), hypotheses_(hypotheses) {}
 
-  Result<int> RunChoose(const Step& choose, const Bindings& bindings) {
+  Result<AlternativeRanking> RunChoose(const Step& choose, const Bindings& bindings) {
     auto node = ExpandStep(choose, bindings, 0, -1);
     if (!node) return std::unexpected(node.error());
-    return plan_.nodes[*node].chosen;
+    // The alternatives (and any choose inside them) are expanded before the step itself
+    // is ranked, so the last ranking is this step's.
+    return last_ranking_;
   }
 
   Result<Plan> Run(const Term& action) {
@@ -153,13 +155,19 @@ class PlanBuilder::Expansion {
       return MakeError(ErrorCode::kNotFound,
                        fmt::format("unknown action '{}' in the plan", action.ToString()));
     }
-    auto own = builder_.success_.EstimateOwn(action, context_);
-    if (!own) return std::unexpected(own.error());
-    const bool has_own = own->has_value() && OwnSource((*own)->source);
-    const bool expand = !match->script->primitive &&
-                        (!has_own || (is_root && builder_.options_.expand_root));
+    // A root expanded whatever its model is not asked for one (the success estimator
+    // builds such plans for the prior of a script with control steps).
+    const bool force_expand =
+        is_root && builder_.options_.expand_root && !match->script->primitive;
+    std::optional<SuccessEstimate> own;
+    if (!force_expand) {
+      auto estimated = builder_.success_.EstimateOwn(action, context_);
+      if (!estimated) return std::unexpected(estimated.error());
+      if (estimated->has_value() && OwnSource((*estimated)->source)) own = std::move(*estimated);
+    }
+    const bool expand = !match->script->primitive && (force_expand || !own);
     if (!expand) {
-      auto variable = VariableFor(action, *own);
+      auto variable = VariableFor(action, own);
       if (!variable) return std::unexpected(variable.error());
       PlanNode leaf;
       leaf.kind = PlanNode::Kind::kLeaf;
@@ -331,51 +339,55 @@ class PlanBuilder::Expansion {
           if (!alternative) return alternative;
           node.children.push_back(*alternative);
         }
-        auto chosen = Choose(node);
-        if (!chosen) return std::unexpected(chosen.error());
-        node.chosen = *chosen;
+        auto ranking = Rank(node);
+        if (!ranking) return std::unexpected(ranking.error());
+        node.chosen = ranking->chosen;
+        last_ranking_ = std::move(*ranking);
         return Add(std::move(node));
       }
     }
     return MakeError(ErrorCode::kInternal, "unknown step kind");
   }
 
-  // The alternative the assessment prefers: highest exact success, or lowest expected
+  // The alternative the assessment prefers: highest exact success, or lowest median
   // duration (a seeded Monte Carlo estimate); the first on ties.
-  Result<int> Choose(const PlanNode& node) {
-    int best = 0;
-    double best_value = 0.0;
+  Result<AlternativeRanking> Rank(const PlanNode& node) {
+    AlternativeRanking ranking;
+    ranking.by = node.by;
+    MonteCarloOptions sampling;
+    sampling.samples = 4000;
+    sampling.threads = 1;
+    sampling.quantiles = {0.5};
     for (std::size_t i = 0; i < node.children.size(); ++i) {
       Plan sub = plan_;
       sub.root = node.children[i];
-      double value = 0.0;
+      double figure = 0.0;
       if (node.by == ChooseBy::kSuccess) {
         auto exact = ComputeExactSuccess(sub);
         if (!exact) return std::unexpected(exact.error());
         if (exact->exact) {
-          value = exact->mean;
+          figure = exact->mean;
         } else {
-          MonteCarloOptions options;
-          options.samples = 4000;
-          options.threads = 1;
-          auto simulated = SimulatePlan(sub, options);
+          auto simulated = SimulatePlan(sub, sampling);
           if (!simulated) return std::unexpected(simulated.error());
-          value = simulated->success.value;
+          figure = simulated->success.value;
         }
       } else {
-        MonteCarloOptions options;
-        options.samples = 4000;
-        options.threads = 1;
-        auto simulated = SimulatePlan(sub, options);
+        // The median, not the mean: with an unknown log-duration variance the
+        // predictive time has no finite mean, and the sample mean of a weakly known
+        // step is dominated by its tail.
+        auto simulated = SimulatePlan(sub, sampling);
         if (!simulated) return std::unexpected(simulated.error());
-        value = -simulated->duration_mean_s.value;
+        figure = simulated->duration_quantiles_s.front().second.value;
       }
-      if (i == 0 || value > best_value) {
-        best = static_cast<int>(i);
-        best_value = value;
+      if (i > 0) {
+        const double best = ranking.figures[ranking.chosen];
+        const bool better = node.by == ChooseBy::kSuccess ? figure > best : figure < best;
+        if (better) ranking.chosen = static_cast<int>(i);  // strict: ties go to the first
       }
+      ranking.figures.push_back(figure);
     }
-    return best;
+    return ranking;
   }
 
   const PlanBuilder& builder_;
@@ -386,10 +398,12 @@ class PlanBuilder::Expansion {
   std::vector<Term> stack_;
   std::vector<Term> removed_seen_;
   int completed_seen_ = 0;
+  AlternativeRanking last_ranking_;  // of the choose step expanded last
 };
 
-Result<int> PlanBuilder::ChooseAlternative(const Step& choose, const Bindings& bindings,
-                                           const Context& context) const {
+Result<AlternativeRanking> PlanBuilder::RankAlternatives(const Step& choose,
+                                                         const Bindings& bindings,
+                                                         const Context& context) const {
   if (choose.kind != Step::Kind::kChoose) {
     return MakeError(ErrorCode::kInvalidArgument,
                      fmt::format("{}: not a choose step", choose.location.ToString()));

@@ -4,7 +4,7 @@
 // through its steps and control steps. An `if` without `p:` is decided by the beliefs
 // now (as the executor will decide it); one with `p:` gets a condition variable: its
 // learned probability in that context, with `p:` as the prior mean. A `choose` picks
-// its alternative now, by success (exact) or by expected duration (Monte Carlo).
+// its alternative now, by success (exact) or by median duration (Monte Carlo).
 #ifndef SELFASSESS_ESTIMATORS_PLAN_BUILDER_H_
 #define SELFASSESS_ESTIMATORS_PLAN_BUILDER_H_
 
@@ -40,6 +40,15 @@ struct Hypotheses {
   }
 };
 
+// How a `choose` step's alternatives compare now: the figure that decides, per
+// alternative (by success: P(success), exact or sampled; by duration: the median
+// seconds, sampled), and the one taken (the best; the first on ties).
+struct AlternativeRanking {
+  ChooseBy by = ChooseBy::kSuccess;
+  std::vector<double> figures;
+  int chosen = 0;
+};
+
 struct PlanBuildOptions {
   // Default 32. Deepest nesting of scripts; deeper is kLimitExceeded.
   int max_depth = 32;
@@ -71,11 +80,12 @@ class PlanBuilder {
   [[nodiscard]] Result<Plan> Build(const Term& action, const Context& context,
                                    const Hypotheses& hypotheses = {}) const;
 
-  // The alternative a `choose` step would take now (by success or duration), as Build
-  // decides it inside a plan. Errors as Build, kInvalidArgument for a step that is
-  // not a choose.
-  [[nodiscard]] Result<int> ChooseAlternative(const Step& choose, const Bindings& bindings,
-                                              const Context& context) const;
+  // The alternative a `choose` step would take now (by success or duration) with the
+  // figures behind it, as Build decides it inside a plan. Errors as Build,
+  // kInvalidArgument for a step that is not a choose.
+  [[nodiscard]] Result<AlternativeRanking> RankAlternatives(const Step& choose,
+                                                            const Bindings& bindings,
+                                                            const Context& context) const;
 
   // The condition variable's Beta for a conjunction in a context: Beta(p s, (1-p) s)
   // with s = condition_prior_strength, updated by the recorded observations of the

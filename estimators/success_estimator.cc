@@ -8,6 +8,10 @@
 
 #include <fmt/format.h>
 
+#include "estimators/duration_estimator.h"
+#include "estimators/plan_builder.h"
+#include "estimators/plan_exact.h"
+
 namespace selfassess {
 namespace {
 
@@ -132,13 +136,17 @@ Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int
   if (!script.primitive) {
     auto moments = ComposeSteps(*match, Context(), depth, stack);
     if (!moments && moments.error().code == ErrorCode::kUnsupported) {
-      // Control steps: the plan estimator composes those; this level's prior for the
-      // script is then uniform.
-      base = SignaturePrior{BetaBernoulli(), EstimateSource::kDefault,
-                            "uniform prior Beta(1, 1): its steps include control steps, "
-                            "which the plan estimator composes",
-                            0.0, ""};
-      return base;
+      // Control steps: composed through the script's plan when it has an exact answer
+      // without beliefs; else this level's prior for the script is uniform.
+      moments = ComposePlan(*match);
+      if (!moments) {
+        base = SignaturePrior{BetaBernoulli(), EstimateSource::kDefault,
+                              fmt::format("uniform prior Beta(1, 1): its plan has no exact "
+                                          "composition without beliefs ({})",
+                                          moments.error().message),
+                              0.0, ""};
+        return base;
+      }
     }
     if (!moments) return std::unexpected(moments.error());
     double mean = std::clamp(moments->mean, 1e-12, 1.0 - 1e-12);
@@ -306,6 +314,24 @@ Result<std::optional<SuccessEstimator::Level>> SuccessEstimator::OwnLevel(
   if (!level || !*level) return level;
   if (context.empty()) return level;
   return std::optional<Level>(ContextLevel(signature, context, std::move(**level)));
+}
+
+Result<SuccessEstimator::Moments> SuccessEstimator::ComposePlan(const ScriptMatch& match) const {
+  const DurationEstimator durations(library_, model_);  // for the builder; unused here
+  PlanBuildOptions build;
+  build.expand_root = true;  // its own model is what this prior is for
+  PlanBuilder builder(library_, model_, /*beliefs=*/nullptr, *this, durations, durations,
+                      build);
+  auto plan = builder.Build(Substitute(match.script->Head(), match.bindings), Context());
+  if (!plan) return std::unexpected(plan.error());
+  auto exact = ComputeExactSuccess(*plan);
+  if (!exact) return std::unexpected(exact.error());
+  if (!exact->exact) return MakeError(ErrorCode::kUnsupported, exact->reason);
+  Moments moments;
+  moments.mean = exact->mean;
+  moments.second = exact->second_moment;
+  for (const PlanVariable& variable : plan->variables) moments.n += variable.observations;
+  return moments;
 }
 
 Result<SuccessEstimator::Moments> SuccessEstimator::ComposeSteps(const ScriptMatch& match,

@@ -7,7 +7,10 @@
 //   2. signature its own experience over all contexts, on its prior;
 //   3. action    pooled over the arguments: a signature's prior is centred on its action
 //                (raise(?part)), with a concentration fitted over the sibling signatures;
-//   4. composed  a script's steps composed (product; a repeated signature shares one p);
+//   4. composed  a script's steps composed (product; a repeated signature shares one p;
+//                control steps through the plan builder, as a prior only: Estimate of
+//                a control-step script without a model of its own is the plan
+//                assessor's, estimators/plan_assessor.h);
 //   5. default   a primitive with nothing known: Beta(1, 1).
 // An explicit `prior:` of the library is the signature's prior, honoured exactly. A fit
 // that does not converge falls back to the parent level and says so in `note`.
@@ -131,6 +134,10 @@ class SuccessEstimator {
   // Mean and second moment of a script's success composed over its steps.
   Result<Moments> ComposeSteps(const ScriptMatch& match, const Context& context, int depth,
                                Stack& stack) const;
+  // The same for a script with control steps, through its plan (estimators/plan_builder.h)
+  // without beliefs, computed exactly. Errors: the builder's (an `if` without p: that
+  // needs beliefs); kUnsupported when the plan has no exact answer.
+  Result<Moments> ComposePlan(const ScriptMatch& match) const;
   // Fills the summary fields of `estimate` from a level.
   void Fill(const Level& level, SuccessEstimate& estimate) const;
   void FillBeta(const BetaBernoulli& beta, SuccessEstimate& estimate) const;

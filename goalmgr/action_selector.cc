@@ -4,7 +4,7 @@
 
 namespace selfassess {
 
-Result<Selection> ActionSelector::Select(const Term& target, const SuccessEstimator& estimator,
+Result<Selection> ActionSelector::Select(const Term& target, const SuccessFunction& success,
                                          const Context& context) const {
   if (!target.is_atomic_or_compound() || target.name() == "not") {
     return MakeError(ErrorCode::kInvalidArgument,
@@ -24,7 +24,7 @@ Result<Selection> ActionSelector::Select(const Term& target, const SuccessEstima
   for (ScriptMatch& candidate : library_.FindByPostCondition(target)) {
     Term action = Substitute(candidate.script->Head(), candidate.bindings);
     if (!action.IsGround()) continue;  // the state does not determine every argument
-    auto estimate = estimator.Estimate(action, context);
+    auto estimate = success(action, context);
     double mean = estimate ? estimate->mean : 0.0;
     if (mean > best_mean) {
       best_mean = mean;

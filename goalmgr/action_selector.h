@@ -4,6 +4,8 @@
 #ifndef SELFASSESS_GOALMGR_ACTION_SELECTOR_H_
 #define SELFASSESS_GOALMGR_ACTION_SELECTOR_H_
 
+#include <functional>
+
 #include "estimators/success_estimator.h"
 #include "goalmgr/goal.h"
 #include "model/action_library.h"
@@ -20,6 +22,11 @@ struct Selection {
   Term action;
 };
 
+// The success estimate of a ground action in a context (for a GoalManager: the plan
+// assessment's, which composes control steps too).
+using SuccessFunction =
+    std::function<Result<SuccessEstimate>(const Term& action, const Context& context)>;
+
 class ActionSelector {
  public:
   // `library` must outlive the selector.
@@ -27,11 +34,12 @@ class ActionSelector {
 
   // Selects the script for `target`: a script whose head unifies with it (an action
   // goal), else the scripts whose success post-conditions achieve it (a state goal),
-  // ranked by `estimator`'s mean success in `context` (library order on ties).
+  // ranked by the mean of `success` in `context` (library order on ties; a candidate
+  // `success` cannot estimate ranks last).
   // Errors: kNotFound ("no action achieves fly") when nothing matches;
   // kInvalidArgument when the target is not a name or name(args), or the chosen
   // script's arguments stay unbound.
-  [[nodiscard]] Result<Selection> Select(const Term& target, const SuccessEstimator& estimator,
+  [[nodiscard]] Result<Selection> Select(const Term& target, const SuccessFunction& success,
                                          const Context& context) const;
 
  private:

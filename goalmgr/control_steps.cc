@@ -1,17 +1,17 @@
 // The control steps of the GoalExecutor (DESIGN.md section 4) as frames of its machine:
 // `if` decided by the beliefs or by an observation, `retry`, `repeat` and `choose` as
-// loops over groups of steps; and the stand-in choice of a choose step's alternative.
+// loops over groups of steps; and the choice of a choose step's alternative by the plan
+// assessment.
 // The tree shape of each control step is described in goalmgr/executor.h.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cstddef>
-#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "estimators/duration_estimator.h"
+#include "estimators/plan_assessor.h"
 #include "goalmgr/executor.h"
 
 namespace selfassess {
@@ -54,129 +54,27 @@ std::string GroupLabel(const Step& step, int run, int alternative) {
   }
 }
 
-// Deepest nesting (scripts and control steps) the stand-in choice looks into.
-constexpr int kMaxChoiceDepth = 32;
-
-// Scores alternatives for ChooseByStepEstimates (see executor.h for the rules).
-class StepScorer {
- public:
-  StepScorer(const ActionLibrary& library, const PerformanceModel& model,
-             const EstimatorOptions& options)
-      : library_(library), success_(library, model, options), duration_(library, model) {}
-
-  double Success(const std::vector<Step>& steps, const Bindings& bindings,
-                 const Context& context, int depth) const {
-    double product = 1.0;
-    for (const Step& step : steps) product *= SuccessOf(step, bindings, context, depth);
-    return product;
-  }
-
-  double Duration(const std::vector<Step>& steps, const Bindings& bindings,
-                  const Context& context, int depth) const {
-    double sum = 0.0;
-    for (const Step& step : steps) sum += DurationOf(step, bindings, context, depth);
-    return sum;
-  }
-
- private:
-  static constexpr double kUnknownSuccess = 0.5;
-
-  // The script of an action the estimators could not answer for, when it has steps.
-  std::optional<ScriptMatch> ComposableScript(const Term& action, int depth) const {
-    if (depth >= kMaxChoiceDepth) return std::nullopt;
-    auto match = library_.Find(action);
-    if (!match || match->script == nullptr || match->script->primitive)
-      return std::nullopt;
-    return match;
-  }
-
-  double SuccessOf(const Step& step, const Bindings& bindings, const Context& context,
-                   int depth) const {
-    if (step.kind != Step::Kind::kAction) return kUnknownSuccess;
-    Term action = Substitute(step.action, bindings);
-    if (auto estimate = success_.Estimate(action, context)) return estimate->mean;
-    if (auto match = ComposableScript(action, depth)) {
-      return Success(match->script->steps, match->bindings, context, depth + 1);
-    }
-    return kUnknownSuccess;
-  }
-
-  double DurationOf(const Step& step, const Bindings& bindings, const Context& context,
-                    int depth) const {
-    constexpr double kUnknown = std::numeric_limits<double>::infinity();
-    if (depth >= kMaxChoiceDepth) return kUnknown;
-    switch (step.kind) {
-      case Step::Kind::kAction: {
-        Term action = Substitute(step.action, bindings);
-        if (auto estimate = duration_.Estimate(action, context))
-          return estimate->median_s;
-        if (auto match = ComposableScript(action, depth)) {
-          return Duration(match->script->steps, match->bindings, context, depth + 1);
-        }
-        return kUnknown;
-      }
-      case Step::Kind::kIf:
-        return std::max(Duration(step.then_steps, bindings, context, depth + 1),
-                        Duration(step.else_steps, bindings, context, depth + 1));
-      case Step::Kind::kRetry:
-        return Duration(step.body, bindings, context, depth + 1);
-      case Step::Kind::kRepeat:
-        if (step.times <= 0) return 0.0;
-        return step.times * Duration(step.body, bindings, context, depth + 1);
-      case Step::Kind::kChoose: {
-        double shortest = kUnknown;
-        for (const std::vector<Step>& alternative : step.alternatives) {
-          shortest =
-              std::min(shortest, Duration(alternative, bindings, context, depth + 1));
-        }
-        return shortest;
-      }
-    }
-    return kUnknown;
-  }
-
-  const ActionLibrary& library_;
-  SuccessEstimator success_;
-  DurationEstimator duration_;
-};
-
 }  // namespace
 
-AlternativeChoice ChooseByStepEstimates(const Step& choose_step, const Bindings& bindings,
-                                        const Context& context,
-                                        const ActionLibrary& library,
-                                        const PerformanceModel& model,
-                                        const EstimatorOptions& estimator_options) {
+Result<AlternativeChoice> ChooseByAssessment(const Step& choose_step, const Bindings& bindings,
+                                             const Context& context,
+                                             const ActionLibrary& library,
+                                             const PerformanceModel& model,
+                                             const BeliefStore* beliefs,
+                                             const AssessorOptions& options) {
   SELFASSESS_CHECK(choose_step.kind == Step::Kind::kChoose);
-  StepScorer scorer(library, model, estimator_options);
-  const bool by_success = choose_step.by == ChooseBy::kSuccess;
-  AlternativeChoice choice;
-  std::vector<std::string> scores;
-  double best = 0.0;
-  for (std::size_t i = 0; i < choose_step.alternatives.size(); ++i) {
-    const std::vector<Step>& alternative = choose_step.alternatives[i];
-    double score = by_success ? scorer.Success(alternative, bindings, context, 0)
-                              : scorer.Duration(alternative, bindings, context, 0);
-    if (by_success) {
-      scores.push_back(fmt::format("{:.2f}", score));
-    } else {
-      scores.push_back(score == std::numeric_limits<double>::infinity()
-                           ? std::string("unknown")
-                           : fmt::format("{:.1f} s", score));
-    }
-    const bool better = by_success ? score > best : score < best;
-    if (i == 0 || better) {  // strict: ties go to the first
-      best = score;
-      choice.index = static_cast<int>(i);
-    }
+  auto ranking =
+      PlanAssessor(library, model, beliefs, options).RankAlternatives(choose_step, bindings, context);
+  if (!ranking) return std::unexpected(ranking.error());
+  const bool by_success = ranking->by == ChooseBy::kSuccess;
+  std::string figures;
+  for (std::size_t i = 0; i < ranking->figures.size(); ++i) {
+    if (i > 0) figures += " vs ";
+    const double figure = ranking->figures[i];
+    figures += by_success ? fmt::format("{:.2f}", figure) : fmt::format("{:.1f} s", figure);
   }
-  std::string joined;
-  for (std::size_t i = 0; i < scores.size(); ++i) {
-    if (i > 0) joined += " vs ";
-    joined += scores[i];
-  }
-  choice.reason = fmt::format("by {}: {}", ToString(choose_step.by), joined);
-  return choice;
+  return AlternativeChoice{ranking->chosen,
+                           fmt::format("by {}: {}", ToString(ranking->by), figures)};
 }
 
 void GoalExecutor::StartControl(NodeId id) {
@@ -339,8 +237,16 @@ void GoalExecutor::StartLoop(NodeId id) {
         choice.index = env_.choose_alternative(step, node.arguments, node.context);
         choice.reason = "chosen by the choose_alternative callback";
       } else {
-        choice = ChooseByStepEstimates(step, node.arguments, node.context, *env_.library,
-                                       *env_.model, env_.estimator_options);
+        auto assessed = ChooseByAssessment(step, node.arguments, node.context, *env_.library,
+                                           *env_.model, env_.beliefs, env_.assessment_options);
+        if (!assessed) {
+          Finish(id, ActionStatus::kFailed,
+                 Because(Justification::Reason::kUnsupported,
+                         fmt::format("its alternatives cannot be assessed: {}",
+                                     assessed.error().message)));
+          return;
+        }
+        choice = std::move(*assessed);
       }
       const int count = static_cast<int>(step.alternatives.size());
       if (choice.index < 0 || choice.index >= count) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/plan_assessor.h"
 #include "estimators/success_estimator.h"
 #include "goalmgr/action_selector.h"
 #include "goalmgr/clock.h"
@@ -45,12 +46,14 @@ struct ExecutorEnvironment {
   Robot* robot = nullptr;
   Clock* clock = nullptr;
   EstimatorOptions estimator_options;
+  // How a `choose` step ranks its alternatives when choose_alternative is unset
+  // (ChooseByAssessment below); its `success` options should be estimator_options.
+  AssessorOptions assessment_options;
   std::vector<ExecutionObserver*> observers;
-  // Default unset: ChooseByStepEstimates below, a stand-in until the compositional
-  // plan estimator (estimators/plan.h) is wired in here.
+  // Default unset: ChooseByAssessment below.
   ChooseAlternativeFunction choose_alternative;
   // The prediction made before a node runs; when unset, the SuccessEstimator's.
-  std::function<Result<SuccessEstimate>(const Term& action, const Context& context)> predict;
+  SuccessFunction predict;
 };
 
 // The alternative a `choose` step takes and why.
@@ -59,22 +62,19 @@ struct AlternativeChoice {
   std::string reason;  // "by success: 0.81 vs 0.64", "by duration: 2.0 s vs 3.5 s"
 };
 
-// The executor's default choice for a `choose` step. A STAND-IN for the plan estimator:
-//  - by success: the product over the alternative's steps of each action step's
-//    SuccessEstimator mean in `context` (highest wins). A nested control step counts
-//    0.5; so does an action the estimator cannot answer for, except a script, which is
-//    composed here over its own steps by the same rule.
-//  - by duration: the sum over the alternative's steps of each action step's
-//    DurationEstimator median (lowest wins). A nested control step counts one pass: an
-//    `if` its longer branch, a `retry` its body once, a `repeat` its body `times` times,
-//    a `choose` its shortest alternative; a script the estimator cannot answer for is
-//    summed over its own steps; an action still unknown counts as infinitely long.
-// Ties go to the first alternative. Nothing is modified; thread-safe for a model not
-// being written meanwhile. REQUIRES: choose_step.kind == Step::Kind::kChoose.
-AlternativeChoice ChooseByStepEstimates(const Step& choose_step, const Bindings& bindings,
-                                        const Context& context, const ActionLibrary& library,
-                                        const PerformanceModel& model,
-                                        const EstimatorOptions& estimator_options);
+// The executor's default choice for a `choose` step: the alternative the plan
+// assessment (estimators/plan_assessor.h) prefers now, under the current beliefs and in
+// `context`: by success the highest P(success) of the alternative's plan (exact where
+// the plan allows, else sampled; shared signatures counted once), by duration the
+// lowest median duration (sampled, seeded); ties go to the first alternative. The
+// reason lists the figures: "by success: 0.15 vs 0.45", "by duration: 2.0 s vs 3.5 s".
+// Errors: those of the assessment (an alternative naming an unknown action, a plan
+// beyond the build limits). Nothing is modified; thread-safe for a model and beliefs
+// not being written meanwhile. REQUIRES: choose_step.kind == Step::Kind::kChoose.
+[[nodiscard]] Result<AlternativeChoice> ChooseByAssessment(
+    const Step& choose_step, const Bindings& bindings, const Context& context,
+    const ActionLibrary& library, const PerformanceModel& model, const BeliefStore* beliefs,
+    const AssessorOptions& options);
 
 // The tree a script grows. A script node's step children are one node per step of the
 // script, in order (a top-level control step is one top-level step). Control steps:

@@ -43,13 +43,8 @@ GoalManager::GoalManager(const ActionLibrary& library, BeliefStore beliefs,
     if (!assessment) return std::unexpected(assessment.error());
     return assessment->success;
   };
-  if (!options_.choose_alternative) {
-    environment_.choose_alternative = [this](const selfassess::Step& step, const Bindings& bindings,
-                                             const Context& context) {
-      auto chosen = MakeAssessor(/*durations=*/false).ChooseAlternative(step, bindings, context);
-      return chosen ? *chosen : 0;
-    };
-  }
+  // Unset, choose steps are decided by the plan assessment (ChooseByAssessment).
+  environment_.assessment_options = options_.assessment;
   environment_.choose_alternative = options_.choose_alternative;
 }
 
@@ -73,9 +68,8 @@ void GoalManager::NotifyGoal(const Goal& goal) {
 Result<GoalId> GoalManager::Submit(const Term& target, int priority,
                                    std::optional<double> deadline_s) {
   std::lock_guard lock(mutex_);
-  SuccessEstimator estimator(library_, model_, options_.estimator);
-  auto selection =
-      ActionSelector(library_).Select(target, estimator, environment_.robot->CurrentContext());
+  auto selection = ActionSelector(library_).Select(target, environment_.predict,
+                                                   environment_.robot->CurrentContext());
   if (!selection) return std::unexpected(selection.error());
   auto goal = std::make_unique<Goal>();
   goal->id = next_id_++;

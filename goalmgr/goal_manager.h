@@ -44,9 +44,10 @@ struct GoalManagerOptions {
   // Plan assessment for answers (a priori, in situ, explanations, comparisons); its
   // `success` options are replaced by `estimator`.
   AssessorOptions assessment;
-  // Default unset: ChooseByStepEstimates (goalmgr/executor.h), a stand-in. How a
-  // `choose` step picks its alternative when execution reaches it; called with the
-  // manager's lock held, so it must not call back into the manager.
+  // Default unset: ChooseByAssessment (goalmgr/executor.h), the plan assessment's
+  // ranking under the manager's beliefs. How a `choose` step picks its alternative when
+  // execution reaches it; called with the manager's lock held, so it must not call back
+  // into the manager.
   ChooseAlternativeFunction choose_alternative;
 
   [[nodiscard]] Result<void> Validate() const;
@@ -145,7 +146,7 @@ class GoalManager {
   // The step of `action`'s plan most likely to fail, and the one whose improvement
   // would raise its success most (a priori).
   [[nodiscard]] Result<PlanExplanation> Explain(const Term& action) const;
-  // Which of two actions is better, by success, by expected duration, or by P(success
+  // Which of two actions is better, by success, by median duration, or by P(success
   // within `deadline_s`).
   [[nodiscard]] Result<Comparison> Compare(const Term& first, const Term& second, CompareBy by,
                                            std::optional<double> deadline_s = std::nullopt) const;

@@ -236,6 +236,39 @@ TEST_F(SuccessEstimatorTest, CompositionDeeperThanTheLimitIsAnError) {
   EXPECT_THAT(estimate.error().message, testing::HasSubstr("deeper than 1"));
 }
 
+// A script with control steps and experience of its own: its prior is its plan's
+// composition (exact, moment-matched, capped), not a uniform Beta(1, 1).
+TEST(SuccessEstimatorControlSteps, AControlStepScriptsPriorIsItsComposedPlan) {
+  auto library = ActionLibrary::LoadString(
+      "robot: {name: R}\nactions:\n  - name: kick\n    primitive: true\n"
+      "  - name: score\n    steps:\n      - retry: kick\n        attempts: 2\n"
+      "  - name: sit\n    primitive: true\n"
+      "  - name: settle\n    steps:\n      - if: [tired(self)]\n        then: [sit]\n",
+      "control.yaml");
+  ASSERT_TRUE(library) << library.error().message;
+  PerformanceModel model;
+  ASSERT_TRUE(model.Record({*Signature::Parse("score"), {}, Outcome::kSuccess, 1.0}));
+  ASSERT_TRUE(model.Record({*Signature::Parse("settle"), {}, Outcome::kSuccess, 1.0}));
+  SuccessEstimator estimator(*library, model);
+  // score = 1 - (1 - p)^2 with p ~ Beta(1, 1): E = 1 - 1/3 = 2/3; E[S^2] = E[(2p - p^2)^2]
+  // = 4/3 - 4/4 + 1/5 = 8/15, so Var = 8/15 - 4/9 = 4/45 and the moment-matched strength
+  // is m(1 - m)/Var - 1 = (2/9)/(4/45) - 1 = 1.5: Beta(1, 0.5), updated to Beta(2, 0.5).
+  auto prior = estimator.PriorOf(*Signature::Parse("score"));
+  ASSERT_TRUE(prior) << prior.error().message;
+  EXPECT_EQ(prior->source, EstimateSource::kComposed);
+  EXPECT_NEAR(prior->beta.alpha(), 1.0, 1e-12);
+  EXPECT_NEAR(prior->beta.beta(), 0.5, 1e-12);
+  auto estimate = estimator.Estimate(T("score"));
+  ASSERT_TRUE(estimate) << estimate.error().message;
+  EXPECT_EQ(estimate->source, EstimateSource::kSignature);
+  EXPECT_NEAR(estimate->mean, 2.0 / 2.5, 1e-12);
+  // An `if` decided by beliefs has no composition without them: uniform, saying why.
+  auto settle = estimator.PriorOf(*Signature::Parse("settle"));
+  ASSERT_TRUE(settle) << settle.error().message;
+  EXPECT_EQ(settle->source, EstimateSource::kDefault);
+  EXPECT_THAT(settle->description, testing::HasSubstr("tired(self)"));
+}
+
 TEST(SuccessEstimatorLibrary, AScriptThatIncludesItselfIsRejectedWhenLoaded) {
   auto library = ActionLibrary::LoadString("robot: {name: R}\nactions:\n  - name: a\n"
                                            "    steps: [b]\n  - name: b\n    steps: [a]\n",

@@ -116,7 +116,16 @@ actions:
       - choose:
           - [push(door), walk]
           - [open(door), walk]
+    post: [through(door)]
     say: pass the door
+  - name: pass_door_persistently
+    steps:
+      - choose:
+          - [open(door)]
+          - retry: push(door)
+            attempts: 3
+    post: [through(door)]
+    say: pass the door one way or another
   - name: pass_door_fast
     steps:
       - choose:
@@ -532,6 +541,34 @@ TEST_F(ControlStepsTest, ChooseBySuccessTakesTheAlternativeWithBetterExperience)
   // walk has no data: 0.5 in both products. push(door) Beta(3, 7) 0.3; open(door) 0.9.
   EXPECT_THAT(tree.node(choose).justification.text,
               HasSubstr("alternative 2 of 2 (by success: 0.15 vs 0.45)"));
+}
+
+// The choice is the plan assessment's: a retry inside an alternative counts with its
+// attempts, 1 - (1 - p)^3, not as an unknown step.
+TEST_F(ControlStepsTest, ChooseBySuccessAssessesControlStepsInsideAnAlternative) {
+  RecordRuns("open(door)", Outcome::kSuccess, 7, 1.0);  // Beta(8, 2): 0.8
+  RecordRuns("open(door)", Outcome::kFailure, 1, 1.0);
+  RecordRuns("push(door)", Outcome::kSuccess, 3, 1.0);  // Beta(4, 4): 0.5
+  RecordRuns("push(door)", Outcome::kFailure, 3, 1.0);
+  Manager();
+  GoalId id = SubmitOrDie("pass_door_persistently");
+  manager_->RunUntilIdle();
+  ExecutionTree tree = TreeOf(id);
+  NodeId choose = StepChild(tree, tree.root(), 0);
+  EXPECT_THAT(StepTexts(tree, choose), ElementsAre("alternative 2"));
+  // E[1 - (1 - p)^3] for p ~ Beta(4, 4): 1 - E[(1 - p)^3] = 1 - (4 * 5 * 6) / (8 * 9 * 10)
+  // = 1 - 1/6 = 0.8333.
+  EXPECT_THAT(tree.node(choose).justification.text,
+              HasSubstr("alternative 2 of 2 (by success: 0.80 vs 0.83)"));
+}
+
+// A state goal goes to the achiever the plan assessment rates highest, control steps
+// included: with no experience, pass_door is max(0.5 * 0.5, 0.5 * 0.5) = 0.25 and
+// pass_door_persistently max(0.5, 1 - E[(1 - p)^3]) = max(0.5, 1 - 1/4) = 0.75.
+TEST_F(ControlStepsTest, AStateGoalGoesToTheAchieverWithTheBestAssessedPlan) {
+  Manager();
+  GoalId id = SubmitOrDie("through(door)");
+  EXPECT_EQ(manager_->GetGoal(id)->action, T("pass_door_persistently"));
 }
 
 TEST_F(ControlStepsTest, ChooseByDurationTakesTheFasterAlternative) {
