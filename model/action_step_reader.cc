@@ -185,7 +185,7 @@ Result<Step> StepReader::ReadRetry(const Field& field, const ActionScript& scrip
   if (attempts == nullptr) {
     return reader_.Fail(field, "missing required field 'attempts'");
   }
-  auto value = reader_.ReadInteger(*attempts, 1);
+  auto value = reader_.ReadInteger(*attempts, 1, kMaxRetryAttempts);
   if (!value) return std::unexpected(value.error());
   step.attempts = *value;
   return step;
@@ -236,7 +236,7 @@ Result<Step> StepReader::ReadRepeat(const Field& field, const ActionScript& scri
   step.body = std::move(*body);
   const Field* times = mapping->Find("times");
   if (times == nullptr) return reader_.Fail(field, "missing required field 'times'");
-  auto value = reader_.ReadInteger(*times, 0);
+  auto value = reader_.ReadInteger(*times, 0, kMaxRepeatTimes);
   if (!value) return std::unexpected(value.error());
   step.times = *value;
   return step;

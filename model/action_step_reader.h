@@ -13,11 +13,18 @@
 
 namespace selfassess::internal {
 
+// The most attempts of a `retry` and times of a `repeat` a library may ask for: every
+// plan assessment simulates each attempt, so a count in the millions would make one
+// answer take minutes (the Monte Carlo engine bounds the work per sample as well, see
+// MonteCarloOptions::max_leaf_runs).
+inline constexpr int kMaxRetryAttempts = 10000;
+inline constexpr int kMaxRepeatTimes = 10000;
+
 // The steps in `field` (a list; an empty node is no steps) of `script`, whose name and
 // args are already read. Each action step must use only the script's variables; it is
 // appended to `references` with `caller` (the script's index) so that the whole-library
-// checks can resolve it later. Error: kParse for a malformed step or nesting deeper
-// than 64, kInvalidArgument for an undeclared variable. On error, `references` may hold
+// checks can resolve it later. Error: kParse for a malformed step, nesting deeper
+// than 64, or attempts / times above kMaxRetryAttempts / kMaxRepeatTimes, kInvalidArgument for an undeclared variable. On error, `references` may hold
 // some of the script's steps.
 // REQUIRES: references != nullptr.
 [[nodiscard]] Result<std::vector<Step>> ReadSteps(const FieldReader& reader,

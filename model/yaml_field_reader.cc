@@ -158,8 +158,10 @@ Result<double> FieldReader::ReadNumber(const Field& field) const {
   return value;
 }
 
-Result<int> FieldReader::ReadInteger(const Field& field, int minimum) const {
-  std::string expected = fmt::format("expected an integer >= {}", minimum);
+Result<int> FieldReader::ReadInteger(const Field& field, int minimum, int maximum) const {
+  std::string expected = maximum == INT_MAX
+                             ? fmt::format("expected an integer >= {}", minimum)
+                             : fmt::format("expected an integer from {} to {}", minimum, maximum);
   if (!field.node.IsScalar()) {
     return Fail(field, fmt::format("{}, got {}", expected, Describe(field.node)));
   }
@@ -175,7 +177,9 @@ Result<int> FieldReader::ReadInteger(const Field& field, int minimum) const {
       value > INT_MAX) {
     return Fail(field, fmt::format("{}, got '{}'", expected, text));
   }
-  if (value < minimum) return Fail(field, fmt::format("{}, got {}", expected, value));
+  if (value < minimum || value > maximum) {
+    return Fail(field, fmt::format("{}, got {}", expected, value));
+  }
   return static_cast<int>(value);
 }
 

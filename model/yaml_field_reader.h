@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <climits>
 #include <cstddef>
 #include <expected>
 #include <functional>
@@ -77,8 +78,8 @@ class FieldReader {
   Result<std::string> ReadName(const Field& field) const;
   // A finite number; a quoted scalar ("1.5") is a string, not a number.
   Result<double> ReadNumber(const Field& field) const;
-  // An integer of int range, at least `minimum`.
-  Result<int> ReadInteger(const Field& field, int minimum) const;
+  // An integer in [minimum, maximum] (maximum defaults to the int range).
+  Result<int> ReadInteger(const Field& field, int minimum, int maximum = INT_MAX) const;
   Result<bool> ReadBool(const Field& field) const;
   Result<Term> ReadTerm(const Field& field) const;
   // A constant or compound term (no variable, number or string).

@@ -441,7 +441,26 @@ TEST(ActionLibrary, RejectsAttemptsZero) {
                         "        attempts: 0\n"));
   EXPECT_EQ(error.code, ErrorCode::kParse);
   EXPECT_THAT(error.message, HasSubstr("lib.yaml:7:19: actions[0].steps[0].attempts:"));
-  EXPECT_THAT(error.message, HasSubstr("expected an integer >= 1, got 0"));
+  EXPECT_THAT(error.message, HasSubstr("expected an integer from 1 to 10000, got 0"));
+}
+
+TEST(ActionLibrary, RejectsAttemptsAndTimesAboveTheCap) {
+  // Every assessment simulates each attempt: a count in the billions would hang it.
+  Error times =
+      LoadError(Library("  - name: a\n    steps:\n      - repeat: [look(x)]\n"
+                        "        times: 2000000000\n"));
+  EXPECT_EQ(times.code, ErrorCode::kParse);
+  EXPECT_THAT(times.message, HasSubstr("lib.yaml:7:16: actions[0].steps[0].times:"));
+  EXPECT_THAT(times.message, HasSubstr("expected an integer from 0 to 10000, got 2000000000"));
+  Error attempts =
+      LoadError(Library("  - name: a\n    steps:\n      - retry: look(x)\n"
+                        "        attempts: 10001\n"));
+  EXPECT_THAT(attempts.message, HasSubstr("lib.yaml:7:19: actions[0].steps[0].attempts:"));
+  EXPECT_THAT(attempts.message, HasSubstr("got 10001"));
+  EXPECT_TRUE(ActionLibrary::LoadString(Library("  - name: a\n    steps:\n      - retry: look(x)\n"
+                                                "        attempts: 10000\n"),
+                                        "lib.yaml"))
+      << "the cap itself is allowed";
 }
 
 TEST(ActionLibrary, RejectsNegativeTimes) {
