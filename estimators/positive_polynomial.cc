@@ -256,6 +256,9 @@ bool PolyArithmetic::Geometric(const Poly& x, int n, const Poly& y, Poly& out,
     for (int j = 0; j < n && (j == 0 || x.terms() == 1);
          ++j, scale *= x.terms() == 1 ? x.coefs[0] : 0.0) {
       Piece& piece = pieces.emplace_back(Piece{&y, {}, scale});
+      // A zero x (no terms) may still list variables but has no exponents to read:
+      // only its j = 0 piece, y itself, is taken.
+      if (x.terms() == 0) continue;
       for (std::size_t l = 0; l < x.vars.size(); ++l) {
         const Exponent times = static_cast<Exponent>(j);
         piece.shift.push_back(

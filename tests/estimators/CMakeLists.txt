@@ -7,6 +7,7 @@ selfassess_test(estimators_test
     plan_builder_test.cc
     plan_exact_test.cc
     plan_monte_carlo_test.cc
+    positive_polynomial_test.cc
     random_test.cc
     success_estimator_test.cc
   LIBS selfassess::estimators
