@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -23,6 +24,65 @@ double ScaleByPlan(double own_mean, double composed_now, double composed_full, d
 }
 
 }  // namespace
+
+MonteCarloOptions WithMedian(MonteCarloOptions options) {
+  if (std::none_of(options.quantiles.begin(), options.quantiles.end(),
+                   [](double q) { return q == 0.5; })) {
+    options.quantiles.push_back(0.5);
+  }
+  return options;
+}
+
+DurationEstimate DurationGivenSuccess(const MonteCarloResult& simulated,
+                                      const MonteCarloOptions& asked) {
+  DurationEstimate duration;
+  const auto requested = [&](double q) {
+    return std::find(asked.quantiles.begin(), asked.quantiles.end(), q) !=
+           asked.quantiles.end();
+  };
+  duration.mean_s = simulated.success_duration_mean_s.value;
+  for (const auto& [q, figure] : simulated.success_duration_quantiles_s) {
+    if (q == 0.5) duration.median_s = figure.value;
+    if (requested(q)) duration.quantiles.emplace_back(q, figure.value);
+  }
+  const double successes = simulated.success.value * static_cast<double>(simulated.samples);
+  if (simulated.within_deadline) {
+    duration.within_s = asked.deadline_s;
+    // P(done within T | success), as for an action's own model.
+    duration.probability_within =
+        successes > 0.0 && simulated.success_within_deadline
+            ? std::min(simulated.success_within_deadline->value / simulated.success.value, 1.0)
+            : 0.0;
+  }
+  duration.n = 0.0;
+  duration.source = EstimateSource::kComposed;
+  duration.prior = "none of its own: the simulated plan";
+  std::string all_runs;
+  for (const auto& [q, figure] : simulated.duration_quantiles_s) {
+    if (q == 0.5) all_runs = fmt::format("median {} s", Num(figure.value));
+  }
+  if (simulated.within_deadline) {
+    all_runs += fmt::format("{}P(done within {} s) {}", all_runs.empty() ? "" : ", ",
+                            Num(*asked.deadline_s), Num(simulated.within_deadline->value));
+  }
+  if (simulated.success_within_deadline) {
+    all_runs += fmt::format(", P(succeeded and done within {} s) {}", Num(*asked.deadline_s),
+                            Num(simulated.success_within_deadline->value));
+  }
+  if (successes > 0.0) {
+    duration.note = fmt::format(
+        "Monte Carlo over the plan: the time given success ({} of {} samples succeeded; "
+        "the mean's standard error {} s); all runs, a failure ending the plan early: {}",
+        Num(successes), simulated.samples,
+        Num(simulated.success_duration_mean_s.standard_error), all_runs);
+  } else {
+    duration.note = fmt::format(
+        "Monte Carlo over the plan: no sample succeeded, so no time given success; all "
+        "runs, a failure ending the plan early: {}",
+        all_runs);
+  }
+  return duration;
+}
 
 std::string_view ToString(CompareBy by) {
   switch (by) {
@@ -73,6 +133,26 @@ Result<double> PlanAssessor::ComposedSuccess(const Plan& plan) const {
   return simulated->success.value;
 }
 
+bool PlanAssessor::OnlyCompleted(const Hypotheses& hypotheses) {
+  return hypotheses.completed > 0 && hypotheses.assume_true.empty() &&
+         hypotheses.assume_false.empty() && hypotheses.removed.empty() &&
+         hypotheses.current_elapsed_s == 0.0;
+}
+
+Result<double> PlanAssessor::PrefixSuccess(const Plan& plan, int steps) const {
+  if (steps <= 0) return 1.0;
+  const PlanNode& root = plan.nodes[plan.root];
+  if (root.kind != PlanNode::Kind::kSequence) return ComposedSuccess(plan);
+  Plan prefix = plan;
+  PlanNode head = root;
+  head.children.assign(root.children.begin(),
+                       root.children.begin() +
+                           std::min<std::size_t>(static_cast<std::size_t>(steps),
+                                                 root.children.size()));
+  prefix.root = prefix.Add(std::move(head));
+  return ComposedSuccess(prefix);
+}
+
 Result<PlanAssessment> PlanAssessor::AssessPlan(const Plan& plan, const Term& action,
                                                 const Context& context) const {
   PlanAssessment assessment;
@@ -96,7 +176,7 @@ Result<PlanAssessment> PlanAssessor::AssessPlan(const Plan& plan, const Term& ac
     assessment.method = "exact composition";
     return assessment;
   }
-  auto simulated = SimulatePlan(plan, options_.monte_carlo);
+  auto simulated = SimulatePlan(plan, WithMedian(options_.monte_carlo));
   if (!simulated) return std::unexpected(simulated.error());
 
   SuccessEstimate& success = assessment.success;
@@ -141,35 +221,100 @@ Result<PlanAssessment> PlanAssessor::AssessPlan(const Plan& plan, const Term& ac
   if (success.threshold) success.probability_above = beta.ProbabilityAbove(*success.threshold);
   success.prior = "none of its own: the composition of its plan";
 
-  DurationEstimate& duration = assessment.duration;
-  duration.action = action.ToString();
-  duration.context = context;
-  duration.mean_s = simulated->duration_mean_s.value;
-  for (const auto& [q, figure] : simulated->duration_quantiles_s) {
-    duration.quantiles.emplace_back(q, figure.value);
-    if (std::fabs(q - 0.5) < 1e-12) duration.median_s = figure.value;
-  }
-  if (duration.median_s == 0.0 && !duration.quantiles.empty()) {
-    duration.median_s = duration.quantiles[duration.quantiles.size() / 2].second;
-  }
-  if (simulated->within_deadline) {
-    duration.within_s = options_.monte_carlo.deadline_s;
-    duration.probability_within = simulated->within_deadline->value;
-  }
+  assessment.duration = DurationGivenSuccess(*simulated, options_.monte_carlo);
+  assessment.duration.action = action.ToString();
+  assessment.duration.context = context;
   assessment.success_within_deadline = simulated->success_within_deadline;
-  duration.source = EstimateSource::kComposed;
-  duration.prior = "none of its own: the simulated plan";
-  duration.note = fmt::format("Monte Carlo over the plan: {} samples; the mean's standard "
-                              "error {} s; a failure ends the plan",
-                              simulated->samples, Num(simulated->duration_mean_s.standard_error));
   assessment.monte_carlo = true;
   assessment.simulation = std::move(*simulated);
   return assessment;
 }
 
+Result<RootConditions> PlanAssessor::CheckRootConditions(const Term& action,
+                                                         const Hypotheses& hypotheses) const {
+  RootConditions result;
+  auto match = library_.Find(action);
+  if (!match) return result;  // the estimators name the unknown action
+  for (const std::vector<Term>* list : {&match->script->pre, &match->script->operating}) {
+    for (const Term& condition : *list) {
+      result.conditions.push_back(Substitute(condition, match->bindings));
+    }
+  }
+  if (result.conditions.empty()) return result;
+  std::optional<BeliefStore> beliefs;
+  if (beliefs_ != nullptr) {
+    beliefs = *beliefs_;
+    for (const Term& fact : hypotheses.assume_true) (void)beliefs->Assert(fact);
+    for (const Term& fact : hypotheses.assume_false) beliefs->Retract(fact);
+  }
+  for (const Term& condition : result.conditions) {
+    std::optional<bool> holds;
+    if (std::find(hypotheses.assume_false.begin(), hypotheses.assume_false.end(), condition) !=
+        hypotheses.assume_false.end()) {
+      holds = false;
+    } else if (std::find(hypotheses.assume_true.begin(), hypotheses.assume_true.end(),
+                         condition) != hypotheses.assume_true.end()) {
+      holds = true;
+    } else if (beliefs) {
+      auto decided = beliefs->HoldsAll({condition});
+      if (!decided) return std::unexpected(decided.error());
+      holds = *decided;
+    }
+    if (!holds) {
+      result.undecided.push_back(condition);
+    } else if (!*holds) {
+      result.failed = condition;
+      return result;
+    }
+  }
+  return result;
+}
+
 Result<PlanAssessment> PlanAssessor::Assess(const Term& action, const Context& context,
                                             const Hypotheses& hypotheses) const {
   if (auto valid = options_.Validate(); !valid) return std::unexpected(valid.error());
+  auto conditions = CheckRootConditions(action, hypotheses);
+  if (!conditions) return std::unexpected(conditions.error());
+  if (conditions->failed) {
+    // The executor would not start it (a pre-condition) or would stop it at once (an
+    // operating condition): success is certainly 0, a point mass.
+    PlanAssessment assessment;
+    SuccessEstimate& success = assessment.success;
+    success.action = action.ToString();
+    success.context = context;
+    Summarize(BetaBernoulli(), options_.success.level, options_.success.threshold, success);
+    success.alpha = 1e-9;
+    success.beta = 1.0;
+    success.mean = 0.0;
+    success.sd = 0.0;
+    success.interval = {0.0, 0.0};
+    success.hdi = {0.0, 0.0};
+    if (success.threshold) success.probability_above = 0.0;
+    success.exact = true;
+    success.source = EstimateSource::kComposed;
+    success.prior = "none: a condition does not hold";
+    success.note = fmt::format(
+        "cannot succeed now: its condition {} does not hold (beliefs and assumptions); "
+        "alpha, beta stand for a point mass at 0",
+        conditions->failed->ToString());
+    assessment.duration.action = action.ToString();
+    assessment.duration.context = context;
+    assessment.duration.note = "no duration: it cannot succeed now";
+    assessment.method = "condition not met";
+    return assessment;
+  }
+  auto assessed = AssessIgnoringConditions(action, context, hypotheses);
+  if (assessed && !conditions->undecided.empty()) {
+    std::string& note = assessed->success.note;
+    note += fmt::format("{}not checked (no beliefs): the condition{} {}", note.empty() ? "" : "; ",
+                        conditions->undecided.size() == 1 ? "" : "s",
+                        JoinTerms(conditions->undecided, " and "));
+  }
+  return assessed;
+}
+
+Result<PlanAssessment> PlanAssessor::AssessIgnoringConditions(
+    const Term& action, const Context& context, const Hypotheses& hypotheses) const {
   auto own = success_.EstimateOwn(action, context);
   if (!own) return std::unexpected(own.error());
   const bool primitive = library_.Find(action)->script->primitive;
@@ -188,7 +333,30 @@ Result<PlanAssessment> PlanAssessor::Assess(const Term& action, const Context& c
       assessment.method = "default";
       return assessment;
     }
-    return AssessPlan(*plan, action, context);
+    auto assessed = AssessPlan(*plan, action, context);
+    if (!assessed || !OnlyCompleted(hypotheses)) return assessed;
+    // As in situ: P(rest | the first k done) = C_n / C_k of the whole plan, which
+    // conditions the unknowns the steps done share with the rest.
+    auto full = BuildPlan(action, context, {}, /*expand_root=*/false);
+    if (!full) return std::unexpected(full.error());
+    auto composed_full = ComposedSuccess(*full);
+    if (!composed_full) return std::unexpected(composed_full.error());
+    auto prefix = PrefixSuccess(*full, hypotheses.completed);
+    if (!prefix) return std::unexpected(prefix.error());
+    const double mean = *prefix > 0.0 ? std::min(*composed_full / *prefix, 1.0) : 0.0;
+    SuccessEstimate& success = assessed->success;
+    const double strength = success.alpha + success.beta;
+    BetaBernoulli beta =
+        *BetaBernoulli::FromMeanStrength(std::clamp(mean, 1e-9, 1.0 - 1e-9), strength);
+    Summarize(beta, options_.success.level, options_.success.threshold, success);
+    if (!options_.success.highest_density) success.hdi = success.interval;
+    success.mean = mean;
+    success.exact = false;
+    success.note = fmt::format(
+        "what-if {} steps done: the plan's composed success {} over that of those steps {} "
+        "(as in situ); spread of the remaining steps' composition",
+        hypotheses.completed, Num(*composed_full), Num(*prefix));
+    return assessed;
   }
   PlanAssessment assessment;
   assessment.success = **own;
@@ -243,7 +411,21 @@ Result<PlanAssessment> PlanAssessor::Assess(const Term& action, const Context& c
   if (!composed_full) return std::unexpected(composed_full.error());
   auto composed_changed = ComposedSuccess(*changed);
   if (!composed_changed) return std::unexpected(composed_changed.error());
-  const double mean = ScaleByPlan(assessment.success.mean, *composed_changed, *composed_full, 1.0);
+  double share_if_riskless = 1.0;
+  if (OnlyCompleted(hypotheses)) {
+    // As in situ after that many steps: the rest is C_n / C_k of the whole plan (the
+    // steps done share unknowns with the rest, so their success says something of it).
+    auto prefix = PrefixSuccess(*full, hypotheses.completed);
+    if (!prefix) return std::unexpected(prefix.error());
+    *composed_changed = *prefix > 0.0 ? std::min(*composed_full / *prefix, 1.0) : 0.0;
+    const PlanNode& root = full->nodes[full->root];
+    const int steps = root.kind == PlanNode::Kind::kSequence
+                          ? static_cast<int>(root.children.size())
+                          : 1;
+    share_if_riskless = static_cast<double>(std::max(steps - hypotheses.completed, 0)) / steps;
+  }
+  const double mean = ScaleByPlan(assessment.success.mean, *composed_changed, *composed_full,
+                                  share_if_riskless);
   const double strength = assessment.success.alpha + assessment.success.beta;
   BetaBernoulli beta = *BetaBernoulli::FromMeanStrength(std::clamp(mean, 1e-9, 1.0 - 1e-9), strength);
   Summarize(beta, options_.success.level, options_.success.threshold, assessment.success);
@@ -282,11 +464,7 @@ Result<InSituBaseline> PlanAssessor::Baseline(const Term& action, const Context&
     return baseline;
   }
   for (std::size_t k = 1; k <= root.children.size(); ++k) {
-    Plan prefix = *plan;
-    PlanNode head = root;
-    head.children.assign(root.children.begin(), root.children.begin() + k);
-    prefix.root = prefix.Add(std::move(head));
-    auto composed = ComposedSuccess(prefix);
+    auto composed = PrefixSuccess(*plan, static_cast<int>(k));
     if (!composed) return std::unexpected(composed.error());
     // Prefixes can only lose success; sampling noise must not make the answer fall.
     baseline.prefix_success.push_back(std::min(*composed, baseline.prefix_success.back()));
@@ -304,14 +482,57 @@ Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action, const Cont
   const int done = std::clamp(progress.completed, 0, steps);
   const double composed_full = baseline.prefix_success.back();
   const double composed_done = baseline.prefix_success[done];
+  // The remaining plan: the steps still to run, the current one past its elapsed time.
+  Hypotheses remaining;
+  remaining.completed = done;
+  remaining.current_elapsed_s = progress.elapsed_s;
+  std::optional<PlanAssessment> simulated;
+  // P(the current step succeeds | it has run elapsed_s) / P(it succeeds): the factor by
+  // which the time already spent changes the remaining composed success (Monte Carlo:
+  // the sampler conditions the in-progress step's outcome on its survival).
+  double running_factor = 1.0;
+  std::string running_note;
+  if (done < steps) {
+    auto plan = BuildPlan(action, context, remaining, /*expand_root=*/true);
+    if (!plan) return std::unexpected(plan.error());
+    if (plan->nodes[plan->root].kind == PlanNode::Kind::kLeaf) {
+      plan->nodes[plan->root].elapsed_s = progress.elapsed_s;
+    }
+    auto assessed = AssessPlan(*plan, action, context);
+    if (!assessed) return std::unexpected(assessed.error());
+    simulated = std::move(*assessed);
+    if (progress.elapsed_s > 0.0) {
+      if (!simulated->simulation) {  // success only: the conditioning still needs it
+        auto sampled = SimulatePlan(*plan, options_.monte_carlo);
+        if (!sampled) return std::unexpected(sampled.error());
+        simulated->simulation = std::move(*sampled);
+      }
+      Hypotheses fresh = remaining;
+      fresh.current_elapsed_s = 0.0;
+      auto unconditioned = BuildPlan(action, context, fresh, /*expand_root=*/true);
+      if (!unconditioned) return std::unexpected(unconditioned.error());
+      auto before = ComposedSuccess(*unconditioned);
+      if (!before) return std::unexpected(before.error());
+      if (*before > 0.0) {
+        running_factor = simulated->simulation->success.value / *before;
+        running_note = fmt::format(
+            "; the current step has run {} s: the rest succeeds {} times as often (Monte "
+            "Carlo, standard error {})",
+            Num(progress.elapsed_s), Num(running_factor),
+            Num(simulated->simulation->success.standard_error / *before));
+      }
+    }
+  }
+  // The composed success of the steps still to run: C0 / C_done, times the factor.
+  double rest = composed_done > 0.0 ? composed_full / composed_done : 0.0;
+  rest = std::clamp(rest * running_factor, 0.0, 1.0);
   double mean = 0.0;
   if (baseline.own_model) {
-    // Remaining composed risk C0 / C_done against the whole plan's C0.
-    const double remaining = composed_done > 0.0 ? composed_full / composed_done : 0.0;
+    // Remaining composed risk against the whole plan's C0.
     const double share = steps > 0 ? static_cast<double>(steps - done) / steps : 0.0;
-    mean = ScaleByPlan(baseline.a_priori_mean, std::min(remaining, 1.0), composed_full, share);
+    mean = ScaleByPlan(baseline.a_priori_mean, rest, composed_full, share);
   } else {
-    mean = composed_done > 0.0 ? std::min(composed_full / composed_done, 1.0) : 0.0;
+    mean = rest;
   }
   PlanAssessment assessment;
   SuccessEstimate& success = assessment.success;
@@ -325,21 +546,11 @@ Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action, const Cont
   success.exact = false;
   success.source = baseline.own_model ? EstimateSource::kPrior : EstimateSource::kComposed;
   success.prior = fmt::format("a priori {} when the goal started", Num(baseline.a_priori_mean));
-  success.note = fmt::format("in situ after {} of {} steps succeeded", done, steps);
+  success.note =
+      fmt::format("in situ after {} of {} steps succeeded{}", done, steps, running_note);
   assessment.method = baseline.own_model ? "in situ: own model spread over its steps"
                                          : "in situ: conditioned on the steps done";
-  // The remaining time: the steps still to run, the current one past its elapsed time.
-  Hypotheses remaining;
-  remaining.completed = done;
-  remaining.current_elapsed_s = progress.elapsed_s;
-  if (done < steps) {
-    auto plan = BuildPlan(action, context, remaining, /*expand_root=*/true);
-    if (!plan) return std::unexpected(plan.error());
-    if (plan->nodes[plan->root].kind == PlanNode::Kind::kLeaf) {
-      plan->nodes[plan->root].elapsed_s = progress.elapsed_s;
-    }
-    auto simulated = AssessPlan(*plan, action, context);
-    if (!simulated) return std::unexpected(simulated.error());
+  if (simulated) {
     assessment.duration = simulated->duration;
     assessment.duration.note = "the remaining time: " + assessment.duration.note;
     assessment.simulation = simulated->simulation;
@@ -386,7 +597,10 @@ Result<PlanExplanation> PlanAssessor::Explain(const Term& action, const Context&
   std::sort(explanation.steps.begin(), explanation.steps.end(),
             [](const StepRisk& a, const StepRisk& b) { return a.failure_share > b.failure_share; });
   if (!explanation.steps.empty()) explanation.most_likely_to_fail = explanation.steps.front();
+  // Improvements are exact figures; without the exact engine there are none (every
+  // success_if_perfect would be 0 and the first step would win by default).
   for (const StepRisk& risk : explanation.steps) {
+    if (!exact->exact) break;
     if (!explanation.best_improvement ||
         risk.success_if_perfect > explanation.best_improvement->success_if_perfect) {
       explanation.best_improvement = risk;
@@ -422,7 +636,11 @@ Result<Comparison> PlanAssessor::Compare(const Term& first, const Term& second, 
   auto value = [&](const PlanAssessment& assessment) {
     switch (by) {
       case CompareBy::kSuccess: return assessment.success.mean;
-      case CompareBy::kDuration: return assessment.duration.median_s;
+      case CompareBy::kDuration:
+        // The median given success; a plan that cannot succeed has none and loses.
+        return assessment.duration.quantiles.empty() && assessment.duration.median_s <= 0.0
+                   ? std::numeric_limits<double>::infinity()
+                   : assessment.duration.median_s;
       case CompareBy::kDeadline:
         return assessment.success_within_deadline ? assessment.success_within_deadline->value : 0.0;
     }
@@ -441,7 +659,7 @@ Result<Comparison> PlanAssessor::Compare(const Term& first, const Term& second, 
                                       Num(comparison.second_value));
       break;
     case CompareBy::kDuration:
-      comparison.reason = fmt::format("median duration {} s vs {} s",
+      comparison.reason = fmt::format("median duration given success {} s vs {} s",
                                       Num(comparison.first_value), Num(comparison.second_value));
       break;
     case CompareBy::kDeadline:

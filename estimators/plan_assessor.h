@@ -47,6 +47,10 @@ struct AssessorOptions {
 
 struct PlanAssessment {
   SuccessEstimate success;
+  // "How long will it take": for a plan, the time of the runs that succeed (as an
+  // action's own model counts its successful runs), its probability_within P(done
+  // within T | success); the figures over all runs, failures included, are in
+  // `simulation` and named in duration.note.
   DurationEstimate duration;
   // P(succeeded and done within the deadline), when a deadline was set (Monte Carlo).
   std::optional<MonteCarloFigure> success_within_deadline;
@@ -84,6 +88,7 @@ struct PlanExplanation {
   double success = 0.0;                   // the plan's composed success
   std::vector<StepRisk> steps;            // every action variable, riskiest first
   std::optional<StepRisk> most_likely_to_fail;
+  // Unset when the plan's success has no exact answer (improvements are exact only).
   std::optional<StepRisk> best_improvement;
   std::string note;
 };
@@ -102,6 +107,25 @@ struct Comparison {
   std::string reason;   // "P(success) 0.9 vs 0.5", "median duration 7.3 s vs 12 s"
 };
 
+// `options` with the quantile 0.5 added when it is not among options.quantiles (the
+// median of a plan's duration must be the median, whatever quantiles are asked).
+MonteCarloOptions WithMedian(MonteCarloOptions options);
+
+// The duration of a simulated plan as callers see it: mean, median and the quantiles
+// of `asked` over the samples that succeeded, P(done within the deadline | success),
+// source kComposed, and a note that gives the all-runs figures (the median over all
+// runs, P(done within T), P(succeeded and done within T)). No quantiles and median 0
+// when no sample succeeded. REQUIRES: `simulated` ran with WithMedian(asked).
+DurationEstimate DurationGivenSuccess(const MonteCarloResult& simulated,
+                                      const MonteCarloOptions& asked);
+
+// The root action's pre- and operating conditions, decided now.
+struct RootConditions {
+  std::vector<Term> conditions;  // pre then operating, bound
+  std::optional<Term> failed;    // the first one that does not hold
+  std::vector<Term> undecided;   // those no belief store or hypothesis decides
+};
+
 class PlanAssessor {
  public:
   // Everything must outlive the assessor. `beliefs` decides `if`s without p: (may be
@@ -110,7 +134,16 @@ class PlanAssessor {
                const BeliefStore* beliefs, AssessorOptions options = {});
 
   // A priori (or under `hypotheses`) success and duration of a ground action or plan.
-  // Errors: those of the estimators and the plan builder (bad input is
+  // The action's own pre- and operating conditions are decided first against the
+  // beliefs with the hypotheses applied (assume_true asserted, assume_false
+  // retracted): one that does not hold means it cannot succeed now (method "condition
+  // not met", mean, sd and interval 0, alpha = 1e-9 and beta = 1 standing for the point
+  // mass so that distribution() stays valid, no duration, a note naming it); all
+  // holding add nothing; without beliefs they are undecided, assessed as if they held,
+  // and the note says so. The conditions of the steps inside are not decided: they
+  // depend on the effects of earlier steps, which the plan does not simulate, and the
+  // executor checks them when it gets there. Post-conditions are effects, certain
+  // given success. Errors: those of the estimators and the plan builder (bad input is
   // kInvalidArgument / kNotFound / kLimitExceeded, nothing changes).
   [[nodiscard]] Result<PlanAssessment> Assess(const Term& action, const Context& context,
                                               const Hypotheses& hypotheses = {}) const;
@@ -118,8 +151,17 @@ class PlanAssessor {
   // The baseline to freeze when a goal for `action` starts.
   [[nodiscard]] Result<InSituBaseline> Baseline(const Term& action, const Context& context) const;
   // In situ: the probability that the running goal succeeds given `progress` (from the
-  // frozen baseline) and the distribution of its remaining time (Monte Carlo over the
-  // steps still to run, the current one conditioned on its elapsed time).
+  // frozen baseline) and the distribution of its remaining time given success (Monte
+  // Carlo over the steps still to run, the current one conditioned on its elapsed
+  // time). With elapsed_s > 0 the remaining composed success C_n / C_k is multiplied by
+  // S_e / S_0, S_e the simulated success of the rest with the current step's outcome
+  // conditioned on its survival (plan_monte_carlo.h) and S_0 its success without; the
+  // factor carries Monte Carlo error, given in the note. Approximation: when the
+  // current top-level step is composite (a retry of several steps, a sub-script), all
+  // its elapsed time is charged to its first leaf (every first leaf of an uncertain
+  // if), as if that leaf had been running all along; the executor's progress does not
+  // say which leaf runs now.  Pre- and operating conditions are not re-checked here
+  // (the steps' effects change the beliefs while the goal runs).
   [[nodiscard]] Result<PlanAssessment> AssessInSitu(const Term& action, const Context& context,
                                                     const InSituBaseline& baseline,
                                                     const Progress& progress) const;
@@ -129,8 +171,10 @@ class PlanAssessor {
   [[nodiscard]] Result<PlanExplanation> Explain(const Term& action, const Context& context) const;
 
   // Which of two actions or plans is better by success, by duration, or by P(success
-  // within a deadline). By duration compares the medians: the typical time, since
-  // with an unknown log-duration variance the predictive time has no finite mean.
+  // within a deadline). By duration compares the medians given success: the typical
+  // time of a run that does the job (a run that fails early is short and must not
+  // win), and the median since with an unknown log-duration variance the predictive
+  // time has no finite mean; a plan that never succeeds in the simulation loses.
   [[nodiscard]] Result<Comparison> Compare(const Term& first, const Term& second, CompareBy by,
                                            std::optional<double> deadline_s,
                                            const Context& context) const;
@@ -144,12 +188,20 @@ class PlanAssessor {
   const AssessorOptions& options() const { return options_; }
 
  private:
+  Result<RootConditions> CheckRootConditions(const Term& action,
+                                             const Hypotheses& hypotheses) const;
+  Result<PlanAssessment> AssessIgnoringConditions(const Term& action, const Context& context,
+                                                  const Hypotheses& hypotheses) const;
   Result<Plan> BuildPlan(const Term& action, const Context& context, const Hypotheses& hypotheses,
                          bool expand_root) const;
   // Success (exact or sampled) and durations (sampled) of a built plan.
   Result<PlanAssessment> AssessPlan(const Plan& plan, const Term& action,
                                     const Context& context) const;
   Result<double> ComposedSuccess(const Plan& plan) const;
+  // C_k: the composed success of the first `steps` top-level steps of `plan`.
+  Result<double> PrefixSuccess(const Plan& plan, int steps) const;
+  // Hypotheses that only assume the first steps done: answered by C_n / C_k, as in situ.
+  static bool OnlyCompleted(const Hypotheses& hypotheses);
 
   const ActionLibrary& library_;
   const PerformanceModel& model_;

@@ -1,6 +1,8 @@
 #include "estimators/plan_builder.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -134,14 +136,65 @@ class PlanBuilder::Expansion {
       variable.source = std::string(ToString(EstimateSource::kDefault));
     }
     auto success_duration = builder_.success_durations_.Estimate(action, context_);
-    if (!success_duration) return std::unexpected(success_duration.error());
-    variable.success_duration = success_duration->parameters;
-    auto failure_duration = builder_.failure_durations_.Estimate(action, context_);
-    variable.failure_duration =
-        failure_duration ? failure_duration->parameters : success_duration->parameters;
+    if (!success_duration && success_duration.error().code == ErrorCode::kUnsupported) {
+      // A script with control steps and a success model of its own, but neither runs
+      // nor a duration_prior: its durations come from simulating its own plan.
+      auto simulated = SimulatedDurations(action);
+      if (!simulated) return std::unexpected(simulated.error());
+      variable.success_duration = simulated->first;
+      variable.failure_duration = simulated->second;
+    } else {
+      if (!success_duration) return std::unexpected(success_duration.error());
+      variable.success_duration = success_duration->parameters;
+      auto failure_duration = builder_.failure_durations_.Estimate(action, context_);
+      variable.failure_duration =
+          failure_duration ? failure_duration->parameters : success_duration->parameters;
+    }
     int index = plan_.AddVariable(std::move(variable));
     variables_[key] = index;
     return index;
+  }
+
+  // The log-normal fitted to simulated quantiles 0.1, 0.5, 0.9 as a near-point NIG
+  // (as the duration estimator gives a composed estimate): mu = log median,
+  // sigma = log(q90 / q10) / (2 z_0.9).
+  static NormalInverseGamma NearPoint(
+      const std::vector<std::pair<double, MonteCarloFigure>>& quantiles) {
+    constexpr double kZ90 = 1.2815515655446004;
+    constexpr double kHuge = 1e6;
+    const double low = std::max(quantiles[0].second.value, 1e-6);
+    const double median = std::max(quantiles[1].second.value, 1e-6);
+    const double high = std::max(quantiles[2].second.value, low);
+    const double sigma = std::max(std::log(high / low) / (2.0 * kZ90), 1e-3);
+    return {.mean = std::log(median),
+            .kappa = kHuge,
+            .shape = kHuge,
+            .scale = sigma * sigma * (kHuge - 1.0)};
+  }
+
+  // Success and failure duration parameters of a script whose duration estimator has
+  // no answer (kUnsupported: control steps, no runs, no duration_prior): its own plan
+  // (expanded whatever its success model) simulated, fitted given success and given
+  // failure (all runs for an outcome no sample had).
+  Result<std::pair<NormalInverseGamma, NormalInverseGamma>> SimulatedDurations(
+      const Term& action) {
+    PlanBuildOptions options = builder_.options_;
+    options.expand_root = true;
+    options.max_depth = std::max(builder_.options_.max_depth - static_cast<int>(stack_.size()), 1);
+    PlanBuilder sub(builder_.library_, builder_.model_, builder_.beliefs_, builder_.success_,
+                    builder_.success_durations_, builder_.failure_durations_, options);
+    auto plan = sub.Build(action, context_);
+    if (!plan) return std::unexpected(plan.error());
+    MonteCarloOptions sampling;
+    sampling.samples = 4000;
+    sampling.threads = 1;
+    sampling.quantiles = {0.1, 0.5, 0.9};
+    auto simulated = SimulatePlan(*plan, sampling);
+    if (!simulated) return std::unexpected(simulated.error());
+    const auto& all = simulated->duration_quantiles_s;
+    const auto& success = simulated->success_duration_quantiles_s;
+    // Failure quantiles are not kept apart; all runs stand in for them.
+    return std::pair{NearPoint(success.empty() ? all : success), NearPoint(all)};
   }
 
   Result<PlanNodeId> ExpandAction(const Term& action, int depth, int top_step, bool is_root) {
@@ -373,12 +426,16 @@ class PlanBuilder::Expansion {
           figure = simulated->success.value;
         }
       } else {
-        // The median, not the mean: with an unknown log-duration variance the
-        // predictive time has no finite mean, and the sample mean of a weakly known
-        // step is dominated by its tail.
+        // The median given success, not over all runs (a failing alternative ends
+        // early and would look fast), and the median, not the mean: with an unknown
+        // log-duration variance the predictive time has no finite mean, and the sample
+        // mean of a weakly known step is dominated by its tail. An alternative that
+        // never succeeds in the simulation ranks last.
         auto simulated = SimulatePlan(sub, sampling);
         if (!simulated) return std::unexpected(simulated.error());
-        figure = simulated->duration_quantiles_s.front().second.value;
+        figure = simulated->success_duration_quantiles_s.empty()
+                     ? std::numeric_limits<double>::infinity()
+                     : simulated->success_duration_quantiles_s.front().second.value;
       }
       if (i > 0) {
         const double best = ranking.figures[ranking.chosen];

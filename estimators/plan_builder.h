@@ -42,7 +42,8 @@ struct Hypotheses {
 
 // How a `choose` step's alternatives compare now: the figure that decides, per
 // alternative (by success: P(success), exact or sampled; by duration: the median
-// seconds, sampled), and the one taken (the best; the first on ties).
+// seconds given success, sampled; +infinity for an alternative that never succeeded
+// in the simulation), and the one taken (the best; the first on ties).
 struct AlternativeRanking {
   ChooseBy by = ChooseBy::kSuccess;
   std::vector<double> figures;

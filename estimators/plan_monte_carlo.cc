@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <new>
+#include <numbers>
 #include <span>
 #include <system_error>
 #include <thread>
@@ -95,6 +96,7 @@ struct WorkerState {
   PaddedBuffer<VariableState> variables;
   PaddedBuffer<int> counters;
   PaddedBuffer<uint64_t> in_progress_epoch;
+  PaddedBuffer<double> in_progress_success;  // per slot: P(success | elapsed, params)
   PaddedBuffer<double> stack;
   PaddedBuffer<uint64_t> failures;  // per plan node
 };
@@ -103,6 +105,30 @@ struct BlockStats {
   uint64_t count = 0, successes = 0, within = 0, success_within = 0;
   ShiftedSums time, success_time, probability;
 };
+
+// log Q(z), Q the standard normal upper tail, accurate far into the tail: erfc while
+// it is representable, else the asymptotic series
+// Q(z) = phi(z) / z (1 - 1/z^2 + 3/z^4 - ...) (Abramowitz & Stegun 26.2.12).
+double LogUpperTail(double z) {
+  if (z < 30.0) return std::log(0.5 * std::erfc(z / std::sqrt(2.0)));
+  const double inverse_square = 1.0 / (z * z);
+  return -0.5 * z * z - std::log(z * std::sqrt(2.0 * std::numbers::pi)) +
+         std::log1p(-inverse_square + 3.0 * inverse_square * inverse_square);
+}
+
+// P(success | the attempt has already run e seconds and the parameters):
+// p Q_s / (p Q_s + (1 - p) Q_f), Q_o = Q((log e - mu_o) / sigma_o) the survival of the
+// success and the failure durations at e (Bayes: the attempt is still running).
+double InProgressSuccess(double p, double log_elapsed, double success_mu,
+                         double success_sigma, double failure_mu, double failure_sigma) {
+  if (p <= 0.0 || p >= 1.0) return p;
+  const double log_success =
+      std::log(p) + LogUpperTail((log_elapsed - success_mu) / success_sigma);
+  const double log_failure =
+      std::log1p(-p) + LogUpperTail((log_elapsed - failure_mu) / failure_sigma);
+  if (!std::isfinite(log_success) && !std::isfinite(log_failure)) return p;
+  return 1.0 / (1.0 + std::exp(log_failure - log_success));
+}
 
 SELFASSESS_HOT_INLINE double IntegerPower(double x, int k) {
   double result = 1.0;
@@ -116,6 +142,35 @@ SELFASSESS_HOT_INLINE double IntegerPower(double x, int k) {
 struct Sampler {
   const Program& program;
   WorkerState& worker;
+
+  // Draws the sample's success and failure duration parameters of `variable` when it
+  // has not yet.
+  void DrawBoth(Xoshiro256PlusPlus& rng, uint64_t epoch, int variable) {
+    VariableState& state = worker.variables[variable];
+    const VariableSampler& sampler = program.samplers[variable];
+    if (state.success_epoch != epoch) {
+      sampler.success.Draw(rng, state.success_mu, state.success_sigma);
+      state.success_epoch = epoch;
+    }
+    if (state.failure_epoch != epoch) {
+      sampler.failure.Draw(rng, state.failure_mu, state.failure_sigma);
+      state.failure_epoch = epoch;
+    }
+  }
+  // P(success | elapsed, the sample's parameters) of in-progress slot `slot`, computed
+  // once per sample.
+  double InProgress(Xoshiro256PlusPlus& rng, uint64_t epoch, int slot, int variable,
+                    double log_elapsed) {
+    if (worker.in_progress_epoch[slot] != epoch) {
+      worker.in_progress_epoch[slot] = epoch;
+      DrawBoth(rng, epoch, variable);
+      const VariableState& state = worker.variables[variable];
+      worker.in_progress_success[slot] =
+          InProgressSuccess(state.p, log_elapsed, state.success_mu, state.success_sigma,
+                            state.failure_mu, state.failure_sigma);
+    }
+    return worker.in_progress_success[slot];
+  }
 
   SELFASSESS_HOT_INLINE bool Walk(Xoshiro256PlusPlus& rng, uint64_t epoch, double& time_s,
                                   int& last_failure) {
@@ -137,8 +192,35 @@ struct Sampler {
     for (int pc = 0;;) {
       const Instruction& instruction = code[pc];
       switch (instruction.op) {
-        case Op::kLeaf:
-        case Op::kLeafInProgress: {
+        case Op::kLeafInProgress:
+          if (worker.in_progress_epoch[instruction.slot] != epoch) {
+            // The first run of the sample has been running elapsed_s: its outcome is
+            // drawn with P(success | still running), then its duration given the
+            // outcome and D > elapsed_s; only the remaining time counts.
+            const double p = InProgress(rng, epoch, instruction.slot, instruction.variable,
+                                        instruction.log_elapsed);
+            const VariableState& state = variables[instruction.variable];
+            double mu;
+            double sigma;
+            if (rng.Uniform() < p) {
+              mu = state.success_mu;
+              sigma = state.success_sigma;
+              ++pc;
+            } else {
+              mu = state.failure_mu;
+              sigma = state.failure_sigma;
+              last_failure = instruction.node;
+              pc = instruction.target;
+            }
+            const double z0 = (instruction.log_elapsed - mu) / sigma;
+            const double z = internal::OnCopy(rng, [z0](Xoshiro256PlusPlus& copy) {
+              return TruncatedStandardNormalAbove(copy, z0);
+            });
+            time_s += std::max(0.0, std::exp(mu + sigma * z) - instruction.elapsed_s);
+            break;
+          }
+          [[fallthrough]];  // a later run (a retry) is a fresh attempt
+        case Op::kLeaf: {
           VariableState& state = variables[instruction.variable];
           const VariableSampler& sampler = samplers[instruction.variable];
           double mu;
@@ -161,18 +243,8 @@ struct Sampler {
             last_failure = instruction.node;
             pc = instruction.target;
           }
-          if (instruction.op == Op::kLeafInProgress &&
-              worker.in_progress_epoch[instruction.slot] != epoch) {
-            worker.in_progress_epoch[instruction.slot] = epoch;
-            const double z0 = (instruction.log_elapsed - mu) / sigma;
-            const double z = internal::OnCopy(rng, [z0](Xoshiro256PlusPlus& copy) {
-              return TruncatedStandardNormalAbove(copy, z0);
-            });
-            time_s += std::max(0.0, std::exp(mu + sigma * z) - instruction.elapsed_s);
-          } else {
-            pending[pending_count++] = mu + sigma * StandardNormal(rng);
-            if (pending_count == kBatch) flush();
-          }
+          pending[pending_count++] = mu + sigma * StandardNormal(rng);
+          if (pending_count == kBatch) flush();
           break;
         }
         case Op::kBranch:
@@ -201,13 +273,17 @@ struct Sampler {
     }
   }
 
-  SELFASSESS_HOT_INLINE double SuccessProbability() {
+  SELFASSESS_HOT_INLINE double SuccessProbability(Xoshiro256PlusPlus& rng, uint64_t epoch) {
     const VariableState* variables = worker.variables.data();
     double* top = worker.stack.data() - 1;
     for (const ProbabilityInstruction& instruction : program.probability) {
       switch (instruction.op) {
         case ProbabilityOp::kPush:
           *++top = variables[instruction.variable].p;
+          break;
+        case ProbabilityOp::kPushInProgress:
+          *++top = InProgress(rng, epoch, instruction.slot, instruction.variable,
+                              instruction.log_elapsed);
           break;
         case ProbabilityOp::kMultiplyBy:
           *top *= variables[instruction.variable].p;
@@ -238,7 +314,8 @@ struct Sampler {
 };
 
 void RunBlock(const Program& program, const MonteCarloOptions& options, std::size_t block,
-              WorkerState& worker, BlockStats& out, double* durations) {
+              WorkerState& worker, BlockStats& out, double* durations,
+              uint8_t* outcomes) {
   const std::size_t begin = block * options.block_size;
   const std::size_t count = std::min(options.block_size, options.samples - begin);
   Xoshiro256PlusPlus rng = StreamFor(options.seed, block);
@@ -253,7 +330,7 @@ void RunBlock(const Program& program, const MonteCarloOptions& options, std::siz
     double time_s = 0.0;
     int last_failure = -1;
     const bool succeeded = sampler.Walk(rng, i + 1, time_s, last_failure);
-    const double probability = sampler.SuccessProbability();
+    const double probability = sampler.SuccessProbability(rng, i + 1);
     if (i == 0) {
       stats.time.shift = stats.success_time.shift = time_s;
       stats.probability.shift = probability;
@@ -269,7 +346,10 @@ void RunBlock(const Program& program, const MonteCarloOptions& options, std::siz
     } else {
       ++worker.failures[last_failure];
     }
-    if (durations != nullptr) durations[begin + i] = time_s;
+    if (durations != nullptr) {
+      durations[begin + i] = time_s;
+      outcomes[begin + i] = succeeded ? 1 : 0;
+    }
   }
   out = stats;
 }
@@ -283,6 +363,7 @@ Result<void> MonteCarloOptions::Validate() const {
   if (samples < 1 || samples > kMaxSamples) {
     return invalid(fmt::format("samples {} must be in [1, 2^32]", samples));
   }
+  if (max_leaf_runs < 1) return invalid("max_leaf_runs 0 must be >= 1");
   if (threads < 0) return invalid(fmt::format("threads {} must be >= 0", threads));
   if (block_size < 1) return invalid("block_size 0 must be >= 1");
   for (double q : quantiles) {
@@ -301,6 +382,12 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
   if (auto valid = plan.Validate(); !valid) return std::unexpected(valid.error());
   Result<internal::PlanProgram> compiled = internal::CompilePlan(plan);
   if (!compiled) return std::unexpected(compiled.error());
+  if (compiled->max_leaf_runs > options.max_leaf_runs) {
+    return MakeError(ErrorCode::kLimitExceeded,
+                     fmt::format("one simulated execution of the plan may run {} steps, more "
+                                 "than max_leaf_runs {} (retries and repeats multiply)",
+                                 compiled->max_leaf_runs, options.max_leaf_runs));
+  }
 
   Program program{.code = std::move(compiled->code),
                   .probability = std::move(compiled->probability),
@@ -344,10 +431,14 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
                             : static_cast<std::size_t>(options.threads);
   threads = std::min(threads, blocks);
   std::unique_ptr<double[]> durations;  // uninitialised: every sample writes its own
+  std::unique_ptr<uint8_t[]> outcomes;  // 1: the sample succeeded
   std::vector<BlockStats> block_stats;
   std::vector<WorkerState> workers;
   try {
-    if (!options.quantiles.empty()) durations.reset(new double[options.samples]);
+    if (!options.quantiles.empty()) {
+      durations.reset(new double[options.samples]);
+      outcomes.reset(new uint8_t[options.samples]);
+    }
     block_stats.resize(blocks);
     workers.resize(threads);
     for (WorkerState& worker : workers) {
@@ -355,6 +446,8 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
       worker.counters.Assign(static_cast<std::size_t>(program.counter_slots), 0);
       worker.in_progress_epoch.Assign(static_cast<std::size_t>(program.in_progress_slots),
                                       0);
+      worker.in_progress_success.Assign(
+          static_cast<std::size_t>(program.in_progress_slots), 0.0);
       worker.stack.Assign(static_cast<std::size_t>(program.stack_depth) + 1, 0.0);
       worker.failures.Assign(plan.nodes.size(), 0);
     }
@@ -368,7 +461,8 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
   const auto work = [&](WorkerState& worker) {
     for (std::size_t block;
          (block = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-      RunBlock(program, options, block, worker, block_stats[block], durations.get());
+      RunBlock(program, options, block, worker, block_stats[block], durations.get(),
+               outcomes.get());
     }
   };
   {
@@ -404,6 +498,20 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
     result.success_within_deadline = Proportion(success_within, options.samples);
   }
   if (durations) {
+    std::vector<double> successful;
+    try {
+      successful.reserve(successes);
+    } catch (const std::bad_alloc&) {
+      return MakeError(ErrorCode::kLimitExceeded,
+                       fmt::format("cannot allocate the durations of {} successful samples",
+                                   successes));
+    }
+    for (std::size_t i = 0; i < options.samples; ++i) {
+      if (outcomes[i] != 0) successful.push_back(durations[i]);
+    }
+    if (!successful.empty()) {
+      result.success_duration_quantiles_s = Quantiles(successful, options.quantiles);
+    }
     result.duration_quantiles_s =
         Quantiles(std::span<double>(durations.get(), options.samples), options.quantiles);
   }

@@ -28,13 +28,22 @@ struct MonteCarloOptions {
   // are combined in block order, so the result is bit-identical for any thread count.
   // Smaller blocks balance threads better; larger ones amortise the per-block set-up.
   std::size_t block_size = 4096;
-  // Quantile levels of the total duration, each in (0, 1). Quantiles keep every
-  // sample's duration (8 bytes a sample); an empty list saves that memory.
+  // Quantile levels of the total duration, each in (0, 1), reported both over all runs
+  // and over the runs that succeeded. Quantiles keep every sample's duration and
+  // outcome (9 bytes a sample); an empty list saves that memory.
   std::vector<double> quantiles = {0.1, 0.5, 0.9};
   // When set (finite, >= 0 seconds): P(done within) and P(succeeded and done within).
   std::optional<double> deadline_s = std::nullopt;
+  // Default 100000 (>= 1). The most leaf runs one sample may take in the worst case
+  // (every retry using all its attempts, every repeat all its times, the longer branch
+  // of every uncertain if); a plan beyond it is kLimitExceeded before anything is
+  // simulated. The work of a run is up to samples x this many leaf runs (about 1e8
+  // a second per core): the default keeps a library's `repeat times: 10000` of ten
+  // steps possible and a `repeat` of two billion from hanging the assessment.
+  uint64_t max_leaf_runs = 100000;
 
-  // Errors (kInvalidArgument) for samples 0 or above 2^32, negative threads,
+  // Errors (kInvalidArgument) for samples 0 or above 2^32, max_leaf_runs 0, negative
+  // threads,
   // block_size 0, a quantile outside (0, 1) or NaN, a negative or non-finite deadline.
   [[nodiscard]] Result<void> Validate() const;
 };
@@ -54,15 +63,21 @@ struct MonteCarloResult {
   // success probability itself (what a SuccessEstimate's sd and interval need), not the
   // Monte Carlo error of its mean (that is success.standard_error).
   MonteCarloFigure success_variance;
-  // E[total time, whether the plan ends in success or in failure] (see the caveat at
-  // SimulatePlan).
+  // All runs: E[total time, whether the plan ends in success or in failure] (see the
+  // caveat at SimulatePlan). A run that fails early is short, so these figures reward
+  // plans that fail fast; "how long will it take" is the time given success below.
   MonteCarloFigure duration_mean_s;
-  // q -> seconds, in the order of MonteCarloOptions::quantiles (order-statistic SE).
+  // All runs: q -> seconds, in the order of MonteCarloOptions::quantiles
+  // (order-statistic SE).
   std::vector<std::pair<double, MonteCarloFigure>> duration_quantiles_s;
-  // E[time | success] (value 0, se 0 when no sample succeeded).
+  // Runs that succeeded: E[time | success] (value 0, se 0 when no sample succeeded).
   MonteCarloFigure success_duration_mean_s;
-  // With MonteCarloOptions::deadline_s = T: P(done within T), P(succeeded and done
-  // within T).
+  // Runs that succeeded: q -> seconds given success, in the order of
+  // MonteCarloOptions::quantiles, with the order-statistic SE over the successful
+  // samples. Empty when no sample succeeded or no quantile was asked for.
+  std::vector<std::pair<double, MonteCarloFigure>> success_duration_quantiles_s;
+  // With MonteCarloOptions::deadline_s = T: P(done within T) over all runs,
+  // P(succeeded and done within T).
   std::optional<MonteCarloFigure> within_deadline;
   std::optional<MonteCarloFigure> success_within_deadline;
   // Per plan node: the fraction of samples whose failure happened at that leaf (the
@@ -82,18 +97,24 @@ struct MonteCarloResult {
 //   - each leaf occurrence succeeds with probability p and takes exp(N(mu, sigma^2))
 //     seconds, with the success or the failure parameters by its outcome; a failure
 //     ends the innermost retry attempt, or else the plan (its time still counts);
-//   - a leaf with elapsed_s > 0 is in progress: on its first run in the sample its
-//     total duration (with the parameters of its outcome) is drawn conditional on
-//     exceeding elapsed_s, by the inverse normal CDF on the upper tail beyond
-//     z0 = (log elapsed_s - mu) / sigma, and only the remaining time counts; a later
-//     run of the same leaf (a retry) is a fresh attempt;
+//   - a leaf with elapsed_s = e > 0 is in progress: on its first run in the sample both
+//     its success and failure duration parameters are drawn, it succeeds with
+//     P(success | still running after e) = p Q_s / (p Q_s + (1 - p) Q_f), Q_o =
+//     Q((log e - mu_o) / sigma_o) the survival at e of the outcome's duration (an
+//     attempt that has run far beyond its usual failure time is probably succeeding),
+//     and its total duration (with the parameters of its outcome) is drawn conditional
+//     on exceeding e, by the inverse normal CDF on the upper tail beyond
+//     z0 = (log e - mu) / sigma; only the remaining time counts. A later run of the
+//     same leaf (a retry) is a fresh attempt;
 //   - an uncertain if takes `then` with probability q at each evaluation; decided ifs
 //     and chooses are resolved when the plan is compiled;
 //   - P(success | the sample's parameters) is computed exactly (given the parameters
 //     all runs are independent: a sequence multiplies, retry k gives 1 - (1 - x)^k,
-//     repeat k gives x^k, an uncertain if q t + (1 - q) e), and success_variance is the
-//     sample variance of these values (so every variable the plan uses is drawn,
-//     reached or not).
+//     repeat k gives x^k, an uncertain if q t + (1 - q) e; an in-progress leaf counts
+//     with its conditioned probability, also for the fresh attempts of a retry around
+//     it, a small bias of success_variance alone), and success_variance is the sample
+//     variance of these values (so every variable the plan uses is drawn, reached or
+//     not).
 // The plan is compiled once into a flat instruction array (jumps instead of recursion)
 // so that a sample allocates nothing.
 //
@@ -110,6 +131,8 @@ struct MonteCarloResult {
 //   - success_variance: sqrt((m4 - m2^2) / n), m2 and m4 the central moments of the
 //     values P(success | parameters) (the large-sample SE of a sample variance);
 //   - means: s / sqrt(n), s the sample sd (for E[time | success], n = successes);
+//   - quantiles given success: as below over the successful samples only (n =
+//     successes);
 //   - the q-quantile (linear interpolation at rank h = (n - 1) q, as numpy's default):
 //     the order-statistic interval (x_(j+k) - x_(j-k)) / 2 with j = round(h) and
 //     k = ceil(sqrt(n q (1 - q))), the sd of the rank of the q-quantile; clamped to the
@@ -123,8 +146,9 @@ struct MonteCarloResult {
 // variable is a condition or an undecided if whose variable is an action, for invalid
 // duration parameters of a variable a leaf uses, for a negative or non-finite
 // elapsed_s; kLimitExceeded when the compiled plan would exceed 2^20 instructions (a
-// plan DAG whose shared nodes expand too far) or nest deeper than 10000, or when the
-// duration buffer cannot be allocated. Thread-safe: `plan` is only read.
+// plan DAG whose shared nodes expand too far) or nest deeper than 10000, when one
+// sample could take more than options.max_leaf_runs leaf runs, or when the duration
+// buffer cannot be allocated. Thread-safe: `plan` is only read.
 [[nodiscard]] Result<MonteCarloResult> SimulatePlan(
     const Plan& plan, const MonteCarloOptions& options = {});
 

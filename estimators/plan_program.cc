@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,8 @@ class Compiler {
     Bind(fail);
     code_.push_back({.op = Op::kFail});
     if (code_.size() > kMaxInstructions) return TooLarge();
+    std::vector<uint64_t> runs_memo(plan_.nodes.size(), kUnknownRuns);
+    max_leaf_runs_ = LeafRuns(plan_.root, runs_memo);
     for (Instruction& instruction : code_) {
       if (instruction.target >= 0) instruction.target = label_pc_[instruction.target];
       if (instruction.fail_target >= 0) {
@@ -38,7 +41,9 @@ class Compiler {
     int depth = 0;
     for (const ProbabilityInstruction& instruction : probability_) {
       const ProbabilityOp op = instruction.op;
-      depth += op == ProbabilityOp::kPush || op == ProbabilityOp::kOne       ? 1
+      depth += op == ProbabilityOp::kPush || op == ProbabilityOp::kOne ||
+                       op == ProbabilityOp::kPushInProgress
+                   ? 1
                : op == ProbabilityOp::kMultiply || op == ProbabilityOp::kMix ? -1
                                                                              : 0;
       stack_depth_ = std::max(stack_depth_, depth);
@@ -51,8 +56,44 @@ class Compiler {
   int counter_slots_ = 0;
   int in_progress_slots_ = 0;
   int stack_depth_ = 0;
+  uint64_t max_leaf_runs_ = 0;
 
  private:
+  static constexpr uint64_t kMaxRuns = uint64_t{1} << 62;
+  static constexpr uint64_t kUnknownRuns = ~uint64_t{0};
+  static uint64_t SaturatingAdd(uint64_t a, uint64_t b) { return std::min(a + b, kMaxRuns); }
+  static uint64_t SaturatingMultiply(uint64_t a, uint64_t b) {
+    if (a == 0 || b == 0) return 0;
+    return a > kMaxRuns / b ? kMaxRuns : std::min(a * b, kMaxRuns);
+  }
+  // The most leaf runs one execution of node `id` can take. Called after Emit, which
+  // bounds the depth (each memoised value is at most kMaxRuns, so sums cannot wrap).
+  uint64_t LeafRuns(PlanNodeId id, std::vector<uint64_t>& memo) const {
+    if (memo[id] != kUnknownRuns) return memo[id];
+    const PlanNode& node = plan_.nodes[id];
+    const auto child = [&](std::size_t index) { return LeafRuns(node.children[index], memo); };
+    uint64_t runs = 0;
+    switch (node.kind) {
+      case PlanNode::Kind::kLeaf:
+        runs = 1;
+        break;
+      case PlanNode::Kind::kSequence:
+        for (std::size_t i = 0; i < node.children.size(); ++i) runs = SaturatingAdd(runs, child(i));
+        break;
+      case PlanNode::Kind::kChoose:
+        runs = child(static_cast<std::size_t>(node.chosen));
+        break;
+      case PlanNode::Kind::kIf:
+        runs = node.decided ? child(*node.decided ? 0 : 1) : std::max(child(0), child(1));
+        break;
+      case PlanNode::Kind::kRetry:
+      case PlanNode::Kind::kRepeat:
+        runs = SaturatingMultiply(static_cast<uint64_t>(std::max(node.count, 0)), child(0));
+        break;
+    }
+    return memo[id] = runs;
+  }
+
   static std::unexpected<Error> TooLarge() {
     return MakeError(ErrorCode::kLimitExceeded,
                      fmt::format("the plan compiles to more than {} instructions (shared "
@@ -131,6 +172,12 @@ class Compiler {
           leaf.slot = in_progress_slots_++;
           leaf.elapsed_s = node.elapsed_s;
           leaf.log_elapsed = std::log(node.elapsed_s);
+          code_.push_back(leaf);
+          probability_.push_back({.op = ProbabilityOp::kPushInProgress,
+                                  .variable = node.variable,
+                                  .slot = leaf.slot,
+                                  .log_elapsed = leaf.log_elapsed});
+          return Ok();
         }
         code_.push_back(leaf);
         Probability(ProbabilityOp::kPush, node.variable);
@@ -220,7 +267,8 @@ Result<PlanProgram> CompilePlan(const Plan& plan) {
                      .probability = std::move(compiler.probability_),
                      .counter_slots = compiler.counter_slots_,
                      .in_progress_slots = compiler.in_progress_slots_,
-                     .stack_depth = compiler.stack_depth_};
+                     .stack_depth = compiler.stack_depth_,
+                     .max_leaf_runs = compiler.max_leaf_runs_};
 }
 
 }  // namespace selfassess::internal

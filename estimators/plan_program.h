@@ -43,6 +43,7 @@ struct Instruction {
 // multiplies, retry k is 1 - (1 - x)^k, repeat k is x^k, an if mixes by q.
 enum class ProbabilityOp : uint8_t {
   kPush,
+  kPushInProgress,  // an in-progress leaf: its p conditioned on having run log_elapsed
   kMultiplyBy,
   kOne,
   kMultiply,
@@ -52,8 +53,10 @@ enum class ProbabilityOp : uint8_t {
 };
 struct ProbabilityInstruction {
   ProbabilityOp op;
-  int variable = -1;  // kPush, kMultiplyBy, kMix (the condition)
+  int variable = -1;  // kPush, kPushInProgress, kMultiplyBy, kMix (the condition)
   int count = 0;      // kRetry, kPower
+  int slot = -1;      // kPushInProgress: the in-progress slot of its kLeafInProgress
+  double log_elapsed = 0.0;  // kPushInProgress
 };
 
 // A compiled plan. Jump targets are instruction indices (pcs) into `code`, which ends
@@ -65,6 +68,9 @@ struct PlanProgram {
   int counter_slots = 0;      // slots of kSetCounter, kRetryFailed and kLoop
   int in_progress_slots = 0;  // slots of kLeafInProgress
   int stack_depth = 0;        // deepest stack `probability` needs
+  // The most leaf runs one sample can take: every retry using all its attempts, every
+  // uncertain if its longer branch (saturating at 2^62).
+  uint64_t max_leaf_runs = 0;
 };
 
 // Compiles `plan` (decided ifs and chooses resolved, shared nodes expanded at every
@@ -72,6 +78,7 @@ struct PlanProgram {
 // if whose variable is an action, or a negative or non-finite elapsed_s (the message
 // names the plan node); kLimitExceeded when the program would exceed 2^20 instructions
 // or the plan nests deeper than 10000 nodes. REQUIRES: plan.Validate() succeeds.
+// (The bound on leaf runs per sample is SimulatePlan's to check, with its options.)
 [[nodiscard]] Result<PlanProgram> CompilePlan(const Plan& plan);
 
 }  // namespace selfassess::internal

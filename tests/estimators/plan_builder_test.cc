@@ -66,6 +66,38 @@ actions:
   - name: glance
     steps: [look(left), look(right), look(left)]
     prior: {mean: 0.9, strength: 5}
+  - name: slow
+    primitive: true
+    duration_prior: {median_s: 3.0, spread: 0.2}
+  - name: flaky
+    primitive: true
+    duration_prior: {median_s: 4.0, spread: 0.2}
+  - name: flaky_then_slow
+    steps: [flaky, slow]
+  - name: grip
+    primitive: true
+    duration_prior: {median_s: 3.0, spread: 0.3}
+  - name: grip_and_look
+    steps: [grip, look(left)]
+  - name: search
+    steps:
+      - retry: look(left)
+        attempts: 2
+    prior: {mean: 0.8, strength: 4}
+  - name: search_and_grasp
+    steps: [search, grasp]
+  - name: enter_twice
+    steps: [look(left), look(right), look(left)]
+  - name: stretch
+    pre: [down(arms)]
+    operating: [standing(?actor)]
+    steps: [grasp]
+  - name: pick_fast_success
+    steps:
+      - choose:
+          - [flaky]
+          - [slow]
+        by: duration
 )";
 
 class PlanTest : public testing::Test {
@@ -125,10 +157,150 @@ TEST_F(PlanTest, RetryRepeatAndChooseCompose) {
 }
 
 TEST_F(PlanTest, ChooseByDurationTakesTheFasterAlternative) {
-  // open's median 1 s beats push's 2 s whatever their success.
-  RecordN("push", 10, 0);
+  // open's median given success 1 s (its prior: it has never succeeded) beats push's
+  // 2 s whatever their success.
+  RecordN("push", 10, 0, 2.0);
   RecordN("open", 0, 10);
   EXPECT_NEAR(AssessOrDie("pick_fast").success.mean, 1.0 / 12.0, 1e-12);
+}
+
+// flaky fails nine times in ten after 0.2 s; its one success took 4 s.
+void RecordFlaky(PerformanceModel& model) {
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_TRUE(model.Record(Observation{*Signature::Parse("flaky"), Context(),
+                                         i == 0 ? Outcome::kSuccess : Outcome::kFailure,
+                                         i == 0 ? 4.0 : 0.2}));
+  }
+}
+
+TEST_F(PlanTest, APlanTakesTheTimeOfItsSuccessfulRuns) {
+  // flaky_then_slow: most runs end after flaky's 0.2 s failure, but a run that
+  // succeeds takes flaky's 4 s and slow's 3 s. "How long" is the time given success,
+  // as for an action's own model; the all-runs figures stay in the simulation.
+  RecordFlaky(model_);
+  PlanAssessment plan = AssessOrDie("flaky_then_slow");
+  EXPECT_GT(plan.duration.median_s, 6.0);
+  EXPECT_LT(plan.duration.median_s, 8.0);
+  ASSERT_EQ(plan.duration.quantiles.size(), 3u);
+  EXPECT_GT(plan.duration.quantiles.front().second, 5.0) << "10% of successes take > 5 s";
+  EXPECT_GT(plan.duration.mean_s, 6.0);
+  ASSERT_TRUE(plan.simulation);
+  EXPECT_LT(plan.simulation->duration_quantiles_s[1].second.value, 1.0)
+      << "over all runs the median is a quick failure";
+  EXPECT_THAT(plan.duration.note, testing::HasSubstr("given success"));
+}
+
+TEST_F(PlanTest, ChooseAndCompareByDurationDoNotRewardFailingFast) {
+  // flaky fails fast (0.2 s) but takes 4 s when it succeeds; slow takes 3 s.
+  RecordFlaky(model_);
+  PlanAssessment chosen = AssessOrDie("pick_fast_success");
+  EXPECT_NEAR(chosen.success.mean, 0.5, 1e-12) << "choose takes slow (Beta(1, 1))";
+  AssessorOptions options;
+  options.monte_carlo.samples = 20000;
+  PlanAssessor assessor(library_, model_, &beliefs_, options);
+  auto compared = assessor.Compare(T("flaky_then_slow"), T("slow"), CompareBy::kDuration,
+                                   std::nullopt, Context());
+  ASSERT_TRUE(compared) << compared.error().message;
+  EXPECT_EQ(compared->better, 1) << compared->reason;
+  EXPECT_GT(compared->first_value, 6.0);
+}
+
+TEST_F(PlanTest, APreOrOperatingConditionThatDoesNotHoldMeansNoSuccess) {
+  // The beliefs hold blocked(door) only: stretch's pre-condition down(arms) fails.
+  PlanAssessment refused = AssessOrDie("stretch");
+  EXPECT_EQ(refused.method, "condition not met");
+  EXPECT_EQ(refused.success.mean, 0.0);
+  EXPECT_EQ(refused.success.sd, 0.0);
+  EXPECT_EQ(refused.success.interval.upper, 0.0);
+  EXPECT_TRUE(std::isfinite(refused.success.alpha) && refused.success.alpha > 0.0);
+  EXPECT_LT(refused.success.distribution().Mean(), 1e-8) << "a valid Beta near the point mass";
+  EXPECT_THAT(refused.success.note, testing::HasSubstr("down(arms)"));
+  EXPECT_TRUE(refused.duration.quantiles.empty());
+  // Assumed to hold: the pre-condition passes; the operating standing(self) does not.
+  Hypotheses arms_down;
+  arms_down.assume_true = {T("down(arms)")};
+  PlanAssessment sitting = AssessOrDie("stretch", arms_down);
+  EXPECT_EQ(sitting.success.mean, 0.0);
+  EXPECT_THAT(sitting.success.note, testing::HasSubstr("standing(self)"));
+  Hypotheses ready = arms_down;
+  ready.assume_true.push_back(T("standing(self)"));
+  EXPECT_NEAR(AssessOrDie("stretch", ready).success.mean, 0.5, 1e-12) << "grasp's Beta(1, 1)";
+  // Without beliefs the conditions are undecided: assessed as if they held, and said.
+  PlanAssessor blind(library_, model_, nullptr, AssessorOptions{});
+  auto undecided = blind.Assess(T("stretch"), Context());
+  ASSERT_TRUE(undecided) << undecided.error().message;
+  EXPECT_NEAR(undecided->success.mean, 0.5, 1e-12);
+  EXPECT_THAT(undecided->success.note, testing::HasSubstr("not checked (no beliefs)"));
+}
+
+TEST(PlanConditions, ExerciseWithArmsUpCannotSucceed) {
+  auto library = ActionLibrary::LoadFile(std::string(SELFASSESS_SOURCE_DIR) +
+                                         "/nao/library/nao.yaml");
+  ASSERT_TRUE(library) << library.error().message;
+  BeliefStore beliefs = *library->MakeInitialBeliefs();
+  PerformanceModel model;
+  AssessorOptions options;
+  options.monte_carlo.samples = 5000;
+  PlanAssessor assessor(*library, model, &beliefs, options);
+  auto arms_down = assessor.Assess(T("exercise"), Context());
+  ASSERT_TRUE(arms_down) << arms_down.error().message;
+  EXPECT_GT(arms_down->success.mean, 0.0);
+  beliefs.Retract(T("down(arms)"));
+  auto arms_up = assessor.Assess(T("exercise"), Context());
+  ASSERT_TRUE(arms_up) << arms_up.error().message;
+  EXPECT_EQ(arms_up->success.mean, 0.0);
+  EXPECT_THAT(arms_up->success.note, testing::HasSubstr("down(arms)"));
+  // kick_ball's operating condition: a robot that is not standing is told it cannot.
+  Hypotheses sitting;
+  sitting.assume_false = {T("standing(self)")};
+  auto kick = assessor.Assess(T("kick_ball"), Context(), sitting);
+  ASSERT_TRUE(kick) << kick.error().message;
+  EXPECT_EQ(kick->success.mean, 0.0);
+}
+
+TEST(PlanConditions, CompletedStepsAgreeWithInSitu) {
+  // dance (its own prior 0.9) over seven steps on Beta(1, 1)s, raise(arms) and
+  // lower(arms) twice each: "--completed 3" and in situ after three steps must both
+  // scale by C_7 / C_3 (the steps done share unknowns with the rest).
+  auto library = ActionLibrary::LoadFile(std::string(SELFASSESS_SOURCE_DIR) +
+                                         "/nao/library/nao.yaml");
+  ASSERT_TRUE(library) << library.error().message;
+  BeliefStore beliefs = *library->MakeInitialBeliefs();
+  PerformanceModel model;
+  AssessorOptions options;
+  options.monte_carlo.samples = 2000;
+  PlanAssessor assessor(*library, model, &beliefs, options);
+  auto baseline = assessor.Baseline(T("dance"), Context());
+  ASSERT_TRUE(baseline) << baseline.error().message;
+  for (int done : {1, 3, 6}) {
+    auto in_situ = assessor.AssessInSitu(T("dance"), Context(), *baseline, Progress{done, 0.0});
+    ASSERT_TRUE(in_situ) << in_situ.error().message;
+    Hypotheses completed;
+    completed.completed = done;
+    auto what_if = assessor.Assess(T("dance"), Context(), completed);
+    ASSERT_TRUE(what_if) << what_if.error().message;
+    EXPECT_NEAR(what_if->success.mean, in_situ->success.mean, 1e-12) << done << " done";
+    EXPECT_GT(what_if->success.mean, 0.9);
+  }
+}
+
+TEST_F(PlanTest, CompletedStepsOfAComposedPlanAgreeWithInSitu) {
+  // enter_twice: [look(left), look(right), look(left)] on Beta(1, 1)s:
+  // P(rest | first done) = E[p_l^2] E[p_r] / E[p_l] = (1/6) / (1/2) = 1/3 (in situ's
+  // exact conditioning), not the unconditional E[p_r] E[p_l] = 1/4.
+  Hypotheses first;
+  first.completed = 1;
+  PlanAssessment what_if = AssessOrDie("enter_twice", first);
+  EXPECT_NEAR(what_if.success.mean, 1.0 / 3.0, 1e-12) << what_if.success.note;
+}
+
+TEST_F(PlanTest, AStepWithControlStepsAndOnlyASuccessPriorGetsASimulatedDuration) {
+  // search has a prior of its own (a leaf of the plan) but no runs and no
+  // duration_prior: its duration is its plan's, look(left) once or twice (0.5 s each).
+  PlanAssessment plan = AssessOrDie("search_and_grasp");
+  EXPECT_NEAR(plan.success.mean, 0.8 * 0.5, 1e-12);
+  EXPECT_GT(plan.duration.median_s, 1.4) << "about 0.5 s (or 1 s) and grasp's 1 s";
+  EXPECT_LT(plan.duration.median_s, 2.2);
 }
 
 TEST_F(PlanTest, AnActionWithItsOwnModelIsALeafUnlessExpanded) {
@@ -205,6 +377,39 @@ TEST_F(PlanTest, InSituOfAComposedPlanIsExactConditioning) {
   auto in_situ = assessor.AssessInSitu(T("drill"), Context(), baseline, Progress{1, 0.0});
   ASSERT_TRUE(in_situ);
   EXPECT_NEAR(in_situ->success.mean, 1.0 / 3.0, 1e-12);
+}
+
+TEST_F(PlanTest, InSituConditionsTheCurrentStepOnTheTimeItHasRun) {
+  // grip succeeds 8 times in 10 after about 3 s and fails after about 0.5 s. Two
+  // seconds into grip, a failure would almost surely have ended: the plan succeeds
+  // about as often as its last step, look(left) on Beta(1, 1), instead of E[p] / 2.
+  const double success_s[] = {2.6, 2.8, 2.9, 3.0, 3.0, 3.1, 3.2, 3.4};
+  const double failure_s[] = {0.45, 0.55};
+  for (double seconds : success_s) {
+    ASSERT_TRUE(model_.Record(
+        Observation{*Signature::Parse("grip"), Context(), Outcome::kSuccess, seconds}));
+  }
+  for (double seconds : failure_s) {
+    ASSERT_TRUE(model_.Record(
+        Observation{*Signature::Parse("grip"), Context(), Outcome::kFailure, seconds}));
+  }
+  AssessorOptions options;
+  options.monte_carlo.samples = 40000;
+  PlanAssessor assessor(library_, model_, &beliefs_, options);
+  auto baseline = assessor.Baseline(T("grip_and_look"), Context());
+  ASSERT_TRUE(baseline) << baseline.error().message;
+  EXPECT_NEAR(baseline->a_priori_mean, 0.75 * 0.5, 1e-12);
+  auto fresh = assessor.AssessInSitu(T("grip_and_look"), Context(), *baseline, Progress{0, 0.0});
+  ASSERT_TRUE(fresh) << fresh.error().message;
+  EXPECT_NEAR(fresh->success.mean, 0.375, 1e-12);
+  auto running =
+      assessor.AssessInSitu(T("grip_and_look"), Context(), *baseline, Progress{0, 2.0});
+  ASSERT_TRUE(running) << running.error().message;
+  // Not quite 0.5: two failure runs leave the failure durations' spread uncertain (a
+  // heavy-tailed predictive), so some failures could still be running at 2 s.
+  EXPECT_GT(running->success.mean, 0.45) << running->success.note;
+  EXPECT_LT(running->success.mean, 0.5 + 0.02) << running->success.note;
+  EXPECT_THAT(running->success.note, testing::HasSubstr("has run 2 s"));
 }
 
 TEST_F(PlanTest, TheRemainingTimeShrinksAsTheCurrentStepRuns) {

@@ -279,6 +279,33 @@ TEST(PlanMonteCarlo, ElapsedTimeConditionsTheRemainingTime) {
               kSe * result.duration_quantiles_s[0].second.standard_error);
 }
 
+TEST(PlanMonteCarlo, AnInProgressStepsOutcomeIsConditionedOnItsElapsedTime) {
+  // p = 0.8, success LN(log 3, 0.3^2), failure LN(log 0.5, 0.3^2), 2 s elapsed: a
+  // failure would almost surely have ended by now (Q_f = Q(4.62) = 1.9e-6, Q_s =
+  // Q(-1.35) = 0.91), so P(success | running) = 0.8 Q_s / (0.8 Q_s + 0.2 Q_f) ~ 1 - 5e-7.
+  PlanMaker maker;
+  maker.Leaf(maker.Action(8e8, 2e8, Fixed(std::log(3.0), 0.3), Fixed(std::log(0.5), 0.3)),
+             2.0);
+  const MonteCarloResult result = Simulate(maker.plan(), {.samples = 100000, .seed = 23});
+  EXPECT_GT(result.success.value, 0.9999);
+  const double q_success = 1 - Phi(std::log(2.0 / 3.0) / 0.3);
+  const double q_failure = 1 - Phi(std::log(4.0) / 0.3);
+  const double expected = 0.8 * q_success / (0.8 * q_success + 0.2 * q_failure);
+  // Every sample's P(success | parameters) is that value (the parameters are fixed).
+  EXPECT_NEAR(result.success_variance.value, 0.0, 1e-12);
+  EXPECT_GT(expected, 0.99999);
+  // Just started (0.1 s, where both durations survive): close to the plain 0.8.
+  PlanMaker early;
+  early.Leaf(early.Action(8e8, 2e8, Fixed(std::log(3.0), 0.3), Fixed(std::log(0.5), 0.3)),
+             0.1);
+  const MonteCarloResult fresh = Simulate(early.plan(), {.samples = 100000, .seed = 24});
+  const double early_success = 1 - Phi(std::log(0.1 / 3.0) / 0.3);
+  const double early_failure = 1 - Phi(std::log(0.2) / 0.3);
+  const double early_expected =
+      0.8 * early_success / (0.8 * early_success + 0.2 * early_failure);
+  EXPECT_NEAR(fresh.success.value, early_expected, kSe * fresh.success.standard_error);
+}
+
 TEST(PlanMonteCarlo, ElapsedFarInTheTailStillWorks) {
   // z0 = 40: Q(z0) underflows and the exact exponential rejection takes over. There
   // D - e = e (exp(sigma (Z - z0)) - 1) with Z - z0 about Exp(rate z0), so the mean
@@ -307,6 +334,38 @@ TEST(PlanMonteCarlo, ARetriedInProgressLeafStartsAfresh) {
   EXPECT_NEAR(result.duration_mean_s.value,
               ExpectedRemaining(0.0, sigma, elapsed) + std::exp(sigma * sigma / 2),
               kSe * result.duration_mean_s.standard_error);
+}
+
+TEST(PlanMonteCarlo, DurationGivenSuccessLeavesOutTheFailedRuns) {
+  // p = 1/2, success LN(log 3, 0.1^2), failure LN(log 0.5, 0.1^2): the median given
+  // success is 3 s, the mean 3 exp(0.005); over all runs the 0.9-quantile is that of
+  // the successes alone at level 0.8 (half the runs fail below 1 s).
+  PlanMaker maker;
+  maker.Leaf(maker.Action(1e9, 1e9, Fixed(std::log(3.0), 0.1), Fixed(std::log(0.5), 0.1)));
+  const MonteCarloResult result =
+      Simulate(maker.plan(), {.samples = 100000, .seed = 21, .quantiles = {0.5, 0.9}});
+  ASSERT_EQ(result.success_duration_quantiles_s.size(), 2u);
+  EXPECT_EQ(result.success_duration_quantiles_s[0].first, 0.5);
+  const MonteCarloFigure& median = result.success_duration_quantiles_s[0].second;
+  EXPECT_GT(median.standard_error, 0.0);
+  EXPECT_NEAR(median.value, 3.0, kSe * median.standard_error);
+  EXPECT_NEAR(result.success_duration_mean_s.value, 3.0 * std::exp(0.005),
+              kSe * result.success_duration_mean_s.standard_error);
+  const MonteCarloFigure& high = result.success_duration_quantiles_s[1].second;
+  EXPECT_NEAR(high.value, 3.0 * std::exp(0.1 * PhiInverse(0.9)), kSe * high.standard_error);
+  const MonteCarloFigure& all_high = result.duration_quantiles_s[1].second;
+  EXPECT_NEAR(all_high.value, 3.0 * std::exp(0.1 * PhiInverse(0.8)),
+              kSe * all_high.standard_error);
+  EXPECT_LT(result.duration_quantiles_s[0].second.value, 3.0);
+}
+
+TEST(PlanMonteCarlo, NoSuccessNoDurationGivenSuccess) {
+  PlanMaker maker;
+  maker.Leaf(maker.Action(1e-3, 1e9));
+  const MonteCarloResult result = Simulate(maker.plan(), {.samples = 1000, .seed = 22});
+  EXPECT_EQ(result.success.value, 0.0);
+  EXPECT_TRUE(result.success_duration_quantiles_s.empty());
+  EXPECT_EQ(result.duration_quantiles_s.size(), 3u);
 }
 
 TEST(PlanMonteCarlo, DeadlineFigures) {
@@ -462,6 +521,26 @@ TEST(PlanMonteCarlo, EmptyPlansSucceedAtOnce) {
   EXPECT_EQ(result.success_duration_mean_s.value, 0.0);
   maker.Sequence({});
   EXPECT_EQ(Simulate(maker.plan(), {.samples = 1}).success.value, 1.0);
+}
+
+TEST(PlanMonteCarlo, WorkPerSampleIsBounded) {
+  // repeat 2e9 of a leaf would loop 2e9 times per sample: refused before sampling.
+  PlanMaker huge;
+  huge.Repeat(huge.Leaf(huge.Action(1e6, 1)), 2000000000);
+  auto refused = SimulatePlan(huge.plan(), {.samples = 10});
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::kLimitExceeded);
+  EXPECT_NE(refused.error().message.find("max_leaf_runs"), std::string::npos);
+  // The bound is the worst case: retry 10 of a repeat 5 of two leaves = 100 runs.
+  PlanMaker nested;
+  const int a = nested.Action(1, 1);
+  const int b = nested.Action(1, 1);
+  nested.Retry(nested.Repeat(nested.Sequence({nested.Leaf(a), nested.Leaf(b)}), 5), 10);
+  EXPECT_TRUE(SimulatePlan(nested.plan(), {.samples = 10, .max_leaf_runs = 100}));
+  auto over = SimulatePlan(nested.plan(), {.samples = 10, .max_leaf_runs = 99});
+  ASSERT_FALSE(over);
+  EXPECT_EQ(over.error().code, ErrorCode::kLimitExceeded);
+  EXPECT_FALSE(SimulatePlan(nested.plan(), {.samples = 10, .max_leaf_runs = 0}));
 }
 
 TEST(PlanMonteCarlo, InvalidOptionsAreErrors) {
