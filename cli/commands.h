@@ -29,7 +29,7 @@ struct QueryFlags {
   std::vector<std::string> assume;
   int completed = 0;
   std::vector<std::string> without;
-  std::size_t samples = 100000;  // Monte Carlo samples for plans
+  int64_t samples = 100000;  // Monte Carlo samples for plans (signed: -5 is reported as -5)
   uint64_t seed = 1;
   bool json = false;
 };
@@ -48,7 +48,7 @@ struct CompareFlags {
   std::string second;
   std::string by = "success";  // success | duration | deadline=SECONDS
   std::vector<std::string> context;
-  std::size_t samples = 100000;
+  int64_t samples = 100000;
   uint64_t seed = 1;
   bool json = false;
 };

@@ -72,9 +72,12 @@ nlohmann::ordered_json AssessmentObject(const PlanAssessment& assessment) {
       EstimateObject(assessment.success, has_duration ? &assessment.duration : nullptr);
   json["method"] = assessment.method;
   if (assessment.simulation) {
+    // plan_success is the sampled success of the plan from its steps alone: the answer
+    // itself when method is "Monte Carlo", else a cross-check of the exact composition
+    // or the figure an action's own model was scaled by.
     json["monte_carlo"] = {{"samples", assessment.simulation->samples},
-                           {"success", assessment.simulation->success.value},
-                           {"success_se", assessment.simulation->success.standard_error},
+                           {"plan_success", assessment.simulation->success.value},
+                           {"plan_success_se", assessment.simulation->success.standard_error},
                            {"duration_mean_se_s",
                             assessment.simulation->duration_mean_s.standard_error}};
   }
@@ -103,8 +106,10 @@ std::string AssessmentText(const PlanAssessment& assessment) {
       EstimateText(assessment.success, has_duration ? &assessment.duration : nullptr);
   text += fmt::format("  method       {}\n", assessment.method);
   if (assessment.simulation) {
-    text += fmt::format("  monte carlo  {} samples; P(success) {} ± {} (standard error)\n",
+    const bool is_answer = assessment.method.starts_with("Monte Carlo");
+    text += fmt::format("  monte carlo  {} samples; {} {} ± {} (standard error)\n",
                         assessment.simulation->samples,
+                        is_answer ? "P(success)" : "P(its steps succeed)",
                         Number(assessment.simulation->success.value),
                         Number(assessment.simulation->success.standard_error));
   }
@@ -120,9 +125,14 @@ std::string ComparisonJson(const Comparison& comparison) {
   nlohmann::ordered_json json;
   json["by"] = std::string(ToString(comparison.by));
   if (comparison.deadline_s) json["deadline_s"] = *comparison.deadline_s;
-  json["better"] = comparison.better;
-  json["better_action"] = comparison.better == 0 ? comparison.first.success.action
-                                                 : comparison.second.success.action;
+  // A tie (the same figure, as for an action compared with itself) names no winner.
+  const bool tie = comparison.first_value == comparison.second_value;
+  json["tie"] = tie;
+  json["better"] = tie ? nlohmann::ordered_json() : nlohmann::ordered_json(comparison.better);
+  json["better_action"] = tie ? nlohmann::ordered_json()
+                        : nlohmann::ordered_json(comparison.better == 0
+                                                     ? comparison.first.success.action
+                                                     : comparison.second.success.action);
   json["first_value"] = comparison.first_value;
   json["second_value"] = comparison.second_value;
   json["reason"] = comparison.reason;
@@ -132,6 +142,11 @@ std::string ComparisonJson(const Comparison& comparison) {
 }
 
 std::string ComparisonText(const Comparison& comparison) {
+  if (comparison.first_value == comparison.second_value) {
+    return fmt::format("{} and {} are equal by {}: {}\n", comparison.first.success.action,
+                       comparison.second.success.action, ToString(comparison.by),
+                       comparison.reason);
+  }
   const std::string& better = comparison.better == 0 ? comparison.first.success.action
                                                      : comparison.second.success.action;
   return fmt::format("{} is better by {}: {}\n", better, ToString(comparison.by),

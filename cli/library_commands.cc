@@ -2,6 +2,7 @@
 // the experience store without running the robot.
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -24,10 +25,71 @@ Result<ActionLibrary> LoadLibrary(const GlobalFlags& global) {
   return ActionLibrary::LoadFile(ResolveLibraryPath(global.library));
 }
 
-Result<std::unique_ptr<SqliteExperienceStore>> OpenStore(const GlobalFlags& global) {
+// The store `record` writes to, created when missing.
+Result<std::unique_ptr<SqliteExperienceStore>> OpenStoreForWriting(const GlobalFlags& global) {
   auto path = ResolveDatabasePath(global.database);
   if (!path) return std::unexpected(path.error());
   return SqliteExperienceStore::Open(*path);
+}
+
+// The store of a command that only reads (query, compare, report), opened read-only:
+// a database the user may only read can be queried, and nothing is ever written or
+// created. nullptr when the file does not exist in an existing directory: nothing has
+// been recorded there yet. A missing or unusable directory is the store's error.
+Result<std::unique_ptr<SqliteExperienceStore>> OpenStoreForReading(const GlobalFlags& global) {
+  namespace fs = std::filesystem;
+  auto path = ResolveDatabasePath(global.database);
+  if (!path) return std::unexpected(path.error());
+  std::error_code error;
+  if (!fs::exists(*path, error)) {
+    const fs::path parent = fs::path(*path).parent_path();
+    if (fs::is_directory(parent.empty() ? fs::path(".") : parent, error)) {
+      return std::unique_ptr<SqliteExperienceStore>();
+    }
+  }
+  SqliteExperienceStore::Options options;
+  options.read_only = true;
+  return SqliteExperienceStore::Open(*path, options);
+}
+
+// A script's head with its argument types: raise(?part:bodypart).
+std::string ArgsText(const ActionScript& script) {
+  std::vector<std::string> args;
+  for (const ArgumentSpec& arg : script.args) {
+    args.push_back(arg.type.empty() ? "?" + arg.variable : "?" + arg.variable + ":" + arg.type);
+  }
+  if (args.empty()) return script.name;
+  return fmt::format("{}({})", script.name, fmt::join(args, ", "));
+}
+
+// The heads of the library's scripts called `name`, with their argument types and
+// members: "raise(?part:bodypart) with bodypart one of arms, leftarm, rightarm".
+std::string HeadsNamed(const ActionLibrary& library, const std::string& name) {
+  std::vector<std::string> heads;
+  for (const ActionScript& script : library.scripts()) {
+    if (script.name != name) continue;
+    std::vector<std::string> members;
+    for (const ArgumentSpec& arg : script.args) {
+      auto type = library.types().find(arg.type);
+      if (type == library.types().end()) continue;
+      std::vector<std::string> values;
+      for (const Term& member : type->second) values.push_back(member.ToString());
+      members.push_back(fmt::format("{} one of {}", arg.type, fmt::join(values, ", ")));
+    }
+    std::string head = ArgsText(script);
+    if (!members.empty()) head += fmt::format(" with {}", fmt::join(members, "; "));
+    heads.push_back(std::move(head));
+  }
+  return fmt::format("{}", fmt::join(heads, ", or "));
+}
+
+// Monte Carlo samples from a flag: at least 1.
+Result<std::size_t> CheckSamples(int64_t samples) {
+  if (samples < 1) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--samples {}: must be at least 1", samples));
+  }
+  return static_cast<std::size_t>(samples);
 }
 
 // A term the library knows: a parse error or an unknown action is bad input.
@@ -38,8 +100,8 @@ Result<Term> ParseKnownAction(const ActionLibrary& library, const std::string& t
     return MakeError(ErrorCode::kNotFound,
                      library.HasActionNamed(term->name())
                          ? fmt::format("unknown action '{}': no script of the library takes "
-                                       "these arguments",
-                                       text)
+                                       "these arguments; {} is {}",
+                                       text, term->name(), HeadsNamed(library, term->name()))
                          : fmt::format("unknown action '{}': the library has no action '{}' "
                                        "(see selfassess actions)",
                                        text, term->name()));
@@ -47,28 +109,23 @@ Result<Term> ParseKnownAction(const ActionLibrary& library, const std::string& t
   return term;
 }
 
-Result<double> ParseSeconds(const std::string& text, std::string_view flag) {
+// Seconds given to `flag` ("--duration", or "--by deadline=" whose value follows the
+// '=' directly): finite and not negative, and above zero when `positive`.
+Result<double> ParseSeconds(const std::string& text, std::string_view flag, bool positive) {
+  const std::string shown = flag.ends_with('=') ? fmt::format("{}{}", flag, text)
+                                                : fmt::format("{} {}", flag, text);
   double value = 0.0;
   auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size()) {
     return MakeError(ErrorCode::kInvalidArgument,
-                     fmt::format("{} '{}' is not a number of seconds", flag, text));
+                     fmt::format("{}: '{}' is not a number of seconds", shown, text));
   }
-  if (!std::isfinite(value) || value < 0.0) {
+  if (!std::isfinite(value) || value < 0.0 || (positive && value == 0.0)) {
     return MakeError(ErrorCode::kInvalidArgument,
-                     fmt::format("{} {}: a duration must be finite and not negative", flag,
-                                 text));
+                     fmt::format("{}: a duration must be finite and {}", shown,
+                                 positive ? "above 0 s" : "not negative"));
   }
   return value;
-}
-
-std::string ArgsText(const ActionScript& script) {
-  std::vector<std::string> args;
-  for (const ArgumentSpec& arg : script.args) {
-    args.push_back(arg.type.empty() ? "?" + arg.variable : "?" + arg.variable + ":" + arg.type);
-  }
-  if (args.empty()) return script.name;
-  return fmt::format("{}({})", script.name, fmt::join(args, ", "));
 }
 
 // What an assessment needs: the library's initial beliefs and the model rebuilt from
@@ -82,8 +139,9 @@ Result<AssessmentInputs> LoadAssessmentInputs(const GlobalFlags& global,
                                               const ActionLibrary& library) {
   auto beliefs = library.MakeInitialBeliefs();
   if (!beliefs) return std::unexpected(beliefs.error());
-  auto store = OpenStore(global);
+  auto store = OpenStoreForReading(global);
   if (!store) return std::unexpected(store.error());
+  if (!*store) return AssessmentInputs{std::move(*beliefs), PerformanceModel()};
   auto model = (*store)->RebuildModel();
   if (!model) return std::unexpected(model.error());
   return AssessmentInputs{std::move(*beliefs), std::move(*model)};
@@ -100,10 +158,13 @@ Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags) {
                      fmt::format("--within {}: seconds must be finite and not negative",
                                  *flags.within_s));
   }
-  if (flags.threshold) {
-    auto valid = ValidateProbability(*flags.threshold, fmt::format("--threshold {}",
-                                                                   *flags.threshold));
-    if (!valid) return valid;
+  if (flags.threshold && !(*flags.threshold > 0.0 && *flags.threshold < 1.0)) {
+    // P(p > 0) = 1 and P(p > 1) = 0 whatever was learned: a threshold says something
+    // only strictly inside (0, 1).
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("--threshold {}: expected a probability strictly between 0 "
+                                 "and 1",
+                                 *flags.threshold));
   }
   if (flags.completed < 0) {
     return MakeError(ErrorCode::kInvalidArgument,
@@ -138,7 +199,9 @@ Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags) {
   options.success.threshold = flags.threshold;
   options.duration.within_s = flags.within_s;
   options.monte_carlo.deadline_s = flags.within_s;
-  options.monte_carlo.samples = flags.samples;
+  auto samples = CheckSamples(flags.samples);
+  if (!samples) return std::unexpected(samples.error());
+  options.monte_carlo.samples = *samples;
   options.monte_carlo.seed = flags.seed;
   PlanAssessor assessor(*library, inputs->model, &inputs->beliefs, options);
   auto assessment = assessor.Assess(*term, *context, hypotheses);
@@ -160,7 +223,7 @@ Result<void> RunCompare(const GlobalFlags& global, const CompareFlags& flags) {
     by = CompareBy::kDuration;
   } else if (flags.by.rfind("deadline=", 0) == 0) {
     by = CompareBy::kDeadline;
-    auto seconds = ParseSeconds(flags.by.substr(9), "--by deadline=");
+    auto seconds = ParseSeconds(flags.by.substr(9), "--by deadline=", /*positive=*/false);
     if (!seconds) return std::unexpected(seconds.error());
     deadline_s = *seconds;
   } else {
@@ -179,7 +242,9 @@ Result<void> RunCompare(const GlobalFlags& global, const CompareFlags& flags) {
   auto inputs = LoadAssessmentInputs(global, *library);
   if (!inputs) return std::unexpected(inputs.error());
   AssessorOptions options;
-  options.monte_carlo.samples = flags.samples;
+  auto samples = CheckSamples(flags.samples);
+  if (!samples) return std::unexpected(samples.error());
+  options.monte_carlo.samples = *samples;
   options.monte_carlo.seed = flags.seed;
   PlanAssessor assessor(*library, inputs->model, &inputs->beliefs, options);
   auto comparison = assessor.Compare(*first, *second, by, deadline_s, *context);
@@ -197,7 +262,7 @@ Result<void> RunRecord(const GlobalFlags& global, const RecordFlags& flags) {
   if (!outcome) return std::unexpected(outcome.error().WithContext("--outcome"));
   std::optional<double> duration_s;
   if (flags.duration) {
-    auto parsed = ParseSeconds(*flags.duration, "--duration");
+    auto parsed = ParseSeconds(*flags.duration, "--duration", /*positive=*/true);
     if (!parsed) return std::unexpected(parsed.error());
     duration_s = *parsed;
   }
@@ -209,7 +274,7 @@ Result<void> RunRecord(const GlobalFlags& global, const RecordFlags& flags) {
   if (!term) return std::unexpected(term.error());
   auto signature = Signature::FromTerm(*term);
   if (!signature) return std::unexpected(signature.error());
-  auto store = OpenStore(global);
+  auto store = OpenStoreForWriting(global);
   if (!store) return std::unexpected(store.error());
   ExecutionRecord record(Observation{*signature, *context, *outcome, duration_s});
   auto id = (*store)->RecordExecution(record);
@@ -278,8 +343,13 @@ Result<void> RunReport(const GlobalFlags& global, const ReportFlags& flags) {
     return MakeError(ErrorCode::kInvalidArgument,
                      fmt::format("--format '{}': expected md or json", flags.format));
   }
-  auto store = OpenStore(global);
+  auto store = OpenStoreForReading(global);
   if (!store) return std::unexpected(store.error());
+  if (!*store) {
+    return MakeError(ErrorCode::kNotFound,
+                     fmt::format("no missions recorded: the database '{}' does not exist",
+                                 *ResolveDatabasePath(global.database)));
+  }
   int64_t mission_id = 0;
   if (flags.mission) {
     mission_id = *flags.mission;

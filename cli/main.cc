@@ -2,7 +2,10 @@
 // to the commands in cli/commands.h. Exit status 0 on success, 2 on bad usage or bad
 // input, 1 on other failures; every error is one line on stderr.
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -10,6 +13,21 @@
 #include "cli/commands.h"
 
 namespace {
+
+// The first argument that is neither a global option nor its value: what the user
+// meant as the command.
+std::optional<std::string> FirstCommandWord(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view argument = argv[i];
+    if (argument == "--db" || argument == "--library") {
+      ++i;  // its value
+      continue;
+    }
+    if (argument.starts_with("-")) continue;
+    return std::string(argument);
+  }
+  return std::nullopt;
+}
 
 int Fail(const selfassess::Error& error) {
   std::string message = error.message;
@@ -56,7 +74,7 @@ int main(int argc, char** argv) {
   chat->add_option("--context", chat_flags.context,
                    "The situation, e.g. --context floor=carpet --context battery=0.4");
   chat->add_option("--report-dir", chat_flags.report_dir,
-                   "Where the mission report goes (default: reports/ next to the database)");
+                   "Where the mission report goes (default: NAME-reports/ next to the database NAME.db)");
 
   SimulateFlags simulate_flags;
   CLI::App* simulate = app.add_subcommand(
@@ -100,7 +118,7 @@ int main(int argc, char** argv) {
   compare->add_option("FIRST", compare_flags.first, "An action or plan")->required();
   compare->add_option("SECOND", compare_flags.second, "Another action or plan")->required();
   compare->add_option("--by", compare_flags.by,
-                      "success (P(success)), duration (expected seconds) or deadline=SECONDS "
+                      "success (P(success)), duration (median seconds) or deadline=SECONDS "
                       "(P(success within it))")
       ->capture_default_str();
   compare->add_option("--context", compare_flags.context, "A context feature k=v (repeatable)");
@@ -137,8 +155,25 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     if (error.get_exit_code() == 0) return app.exit(error);  // --help
     std::string message = error.what();
+    if (app.get_subcommands().empty()) {
+      // CLI11 says "A subcommand is required" for a misspelt one: name it instead.
+      if (auto word = FirstCommandWord(argc, argv)) {
+        std::vector<std::string> names;
+        for (const CLI::App* command : app.get_subcommands({})) names.push_back(command->get_name());
+        message = fmt::format("unknown command '{}': expected one of {}", *word,
+                              fmt::join(names, ", "));
+      }
+    }
     fmt::print(stderr, "selfassess: {} (see selfassess --help)\n", message);
     return 2;
+  }
+
+  for (const char* flag : {"--db", "--library"}) {
+    if (app.get_option(flag)->count() > 0 &&
+        (std::string(flag) == "--db" ? global.database : global.library).empty()) {
+      fmt::print(stderr, "selfassess: {} '': the path is empty\n", flag);
+      return 2;
+    }
   }
 
   selfassess::Result<void> result;

@@ -50,8 +50,10 @@ std::string DefaultDemoScriptPath() {
 }
 
 std::string ReportDirectoryFor(const std::string& database_path) {
-  std::filesystem::path parent = std::filesystem::path(database_path).parent_path();
-  return (parent.empty() ? std::filesystem::path("reports") : parent / "reports").string();
+  const std::filesystem::path database(database_path);
+  // One directory per database: two databases side by side never overwrite each
+  // other's mission-N reports.
+  return (database.parent_path() / (database.stem().string() + "-reports")).string();
 }
 
 }  // namespace selfassess::cli

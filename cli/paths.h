@@ -23,7 +23,8 @@ std::string ResolveLibraryPath(const std::string& flag);
 // The demonstration chat script of this source tree (nao/demo.script).
 std::string DefaultDemoScriptPath();
 
-// The directory mission reports go to for a database: "<db dir>/reports".
+// The directory mission reports go to for a database: "<db dir>/<db stem>-reports"
+// (experience.db: experience-reports/).
 std::string ReportDirectoryFor(const std::string& database_path);
 
 }  // namespace selfassess::cli

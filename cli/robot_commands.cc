@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <system_error>
 
@@ -14,6 +15,7 @@
 #include "cli/commands.h"
 #include "cli/paths.h"
 #include "cli/session.h"
+#include "data/sqlite_experience_store.h"
 #include "dialogue/chat_script.h"
 #include "dialogue/responder.h"
 
@@ -30,18 +32,14 @@ std::string_view Trim(std::string_view text) {
   return text;
 }
 
-// Plays `script_path` in `session` and prints the transcript. The mission is finished
-// (and its report written) whether or not the script plays to the end.
-Result<std::string> PlayScript(Session& session, const std::string& script_path,
+// Plays a loaded script in `session` and prints the transcript. The mission is finished
+// (and its report written) whether or not the script plays to the end: what ran is
+// recorded. (A script that does not load never gets a session: callers load it first.)
+Result<std::string> PlayScript(Session& session, const ChatScript& script,
                                const std::string& speaker, const std::string& report_dir) {
-  auto script = LoadChatScript(script_path);
-  if (!script) {
-    (void)session.Finish(report_dir);
-    return std::unexpected(script.error());
-  }
   Conversation conversation(session.manager(), speaker);
   ScriptPlayer player(conversation, session.manager(), session.virtual_clock());
-  auto transcript = player.Play(*script);
+  auto transcript = player.Play(script);
   if (transcript) {
     for (const std::string& line : *transcript) fmt::print("{}\n", line);
     std::fflush(stdout);
@@ -49,6 +47,44 @@ Result<std::string> PlayScript(Session& session, const std::string& script_path,
   auto report = session.Finish(report_dir);
   if (!transcript) return std::unexpected(transcript.error());
   return report;
+}
+
+// Whether the database at `path` may be replaced by a fresh demo: it must be a
+// selfassess database whose missions are all demos. Errors say why not (exit 2).
+Result<void> CheckOnlyDemoMissions(const std::string& path) {
+  SqliteExperienceStore::Options options;
+  options.read_only = true;
+  auto store = SqliteExperienceStore::Open(path, options);
+  if (!store) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("the demo would replace '{}', which is not a demo database "
+                                 "({}): give another --out",
+                                 path, store.error().message));
+  }
+  auto missions = (*store)->Missions();
+  if (!missions) return std::unexpected(missions.error());
+  std::size_t in_missions = 0;
+  for (const MissionRecord& mission : *missions) {
+    if (mission.kind != "demo") {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       fmt::format("the demo would replace '{}', which holds a {} mission "
+                                   "(mission {}): give another --out",
+                                   path, mission.kind, mission.id));
+    }
+    auto executions = (*store)->ExecutionsOf(mission.id);
+    if (!executions) return std::unexpected(executions.error());
+    in_missions += executions->size();
+  }
+  std::size_t all = 0;
+  auto counted = (*store)->ForEachExecution([&](const Observation&) { ++all; });
+  if (!counted) return std::unexpected(counted.error());
+  if (all != in_missions) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("the demo would replace '{}', which holds {} execution(s) "
+                                 "recorded outside a demo: give another --out",
+                                 path, all - in_missions));
+  }
+  return Ok();
 }
 
 Result<void> Interactive(Session& session, const std::string& speaker,
@@ -86,6 +122,13 @@ Result<void> RunChat(const GlobalFlags& global, const ChatFlags& flags) {
   if (!context) return std::unexpected(context.error().WithContext("--context"));
   auto database = ResolveDatabasePath(global.database);
   if (!database) return std::unexpected(database.error());
+  // A script that does not load is bad input: no mission is started for it.
+  std::optional<ChatScript> script;
+  if (!flags.script.empty()) {
+    auto loaded = LoadChatScript(flags.script);
+    if (!loaded) return std::unexpected(loaded.error());
+    script = std::move(*loaded);
+  }
   SessionOptions options;
   options.database_path = *database;
   options.library_path = ResolveLibraryPath(global.library);
@@ -97,8 +140,8 @@ Result<void> RunChat(const GlobalFlags& global, const ChatFlags& flags) {
   if (!session) return std::unexpected(session.error());
   std::string report_dir =
       flags.report_dir.empty() ? ReportDirectoryFor(*database) : flags.report_dir;
-  if (flags.script.empty()) return Interactive(**session, flags.speaker, report_dir);
-  auto report = PlayScript(**session, flags.script, flags.speaker, report_dir);
+  if (!script) return Interactive(**session, flags.speaker, report_dir);
+  auto report = PlayScript(**session, *script, flags.speaker, report_dir);
   if (!report) return std::unexpected(report.error());
   return Ok();
 }
@@ -111,10 +154,19 @@ Result<void> RunDemo(const GlobalFlags& global, const DemoFlags& flags) {
     return MakeError(ErrorCode::kIo, fmt::format("cannot create the demo directory '{}': {}",
                                                  flags.out, error.message()));
   }
+  auto script = LoadChatScript(DefaultDemoScriptPath());
+  if (!script) return std::unexpected(script.error());
   std::string database = global.database;
   if (database.empty()) {
-    // The demo's own database in its own directory: replaced by a fresh one every run.
-    database = (fs::path(flags.out) / "experience.db").string();
+    // The demo's own database in its own directory, replaced by a fresh one every run:
+    // named demo.db so that it is never a user's experience.db, and removed only when
+    // it holds nothing but demo missions.
+    database = (fs::path(flags.out) / "demo.db").string();
+    if (fs::exists(database)) {
+      if (auto replaceable = CheckOnlyDemoMissions(database); !replaceable) {
+        return std::unexpected(replaceable.error());
+      }
+    }
     for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(database + suffix, error);
   } else if (fs::exists(database)) {
     return MakeError(ErrorCode::kInvalidArgument,
@@ -129,7 +181,7 @@ Result<void> RunDemo(const GlobalFlags& global, const DemoFlags& flags) {
   options.seed = flags.seed;
   auto session = Session::Open(options);
   if (!session) return std::unexpected(session.error());
-  auto report = PlayScript(**session, DefaultDemoScriptPath(), "Tyler", flags.out);
+  auto report = PlayScript(**session, *script, "Tyler", flags.out);
   if (!report) return std::unexpected(report.error());
   fmt::print("\nMission report: {}\n", *report);
   return Ok();

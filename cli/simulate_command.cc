@@ -71,6 +71,12 @@ Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) 
                      fmt::format("--goal {}: no action of the library performs or achieves it",
                                  flags.goal));
   }
+  // Everything the goal manager would refuse (an argument left unbound) is refused
+  // before any mission is written. The ranking does not matter here.
+  auto selectable = ActionSelector(*library).Select(
+      *goal, [](const Term&, const Context&) -> Result<SuccessEstimate> { return SuccessEstimate{}; },
+      *fixed);
+  if (!selectable) return std::unexpected(selectable.error().WithContext("--goal"));
   auto database = ResolveDatabasePath(global.database);
   if (!database) return std::unexpected(database.error());
   auto store = SqliteExperienceStore::Open(*database);

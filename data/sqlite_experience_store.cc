@@ -69,6 +69,42 @@ Result<void> CheckPath(const std::string& path, bool read_only) {
   return Ok();
 }
 
+// How a read-only connection reaches a database in WAL mode. SQLite needs the
+// shared-memory file beside it: it creates it when the directory is writable, uses it
+// when it and the log exist, and otherwise can only read the file as immutable, which
+// is exact when no log is pending (every write checkpointed into the file, as after a
+// clean close) and would silently miss the log's transactions when one is.
+enum class ReadOnlyAccess { kShared, kImmutable };
+
+Result<ReadOnlyAccess> ReadOnlyAccessFor(const std::string& path) {
+  fs::path directory = fs::path(path).parent_path();
+  if (directory.empty()) directory = ".";
+  if (::access(directory.c_str(), W_OK | X_OK) == 0) return ReadOnlyAccess::kShared;
+  std::error_code error;
+  const bool has_log = fs::exists(path + "-wal", error) && fs::file_size(path + "-wal", error) > 0;
+  const bool has_shm = fs::exists(path + "-shm", error);
+  if (has_log && has_shm) return ReadOnlyAccess::kShared;
+  if (!has_log) return ReadOnlyAccess::kImmutable;
+  return IoError(fmt::format("cannot read database '{}': its write-ahead log has "
+                             "transactions not yet in the file (a writer has it open, or "
+                             "did not close it), and directory '{}' is not writable, so "
+                             "they cannot be read; retry when the writer has closed it",
+                             path, directory.string()));
+}
+
+// A file: URI for SQLite naming `path` (%, ? and # escaped) with a query string.
+std::string FileUri(const std::string& path, std::string_view query) {
+  std::string uri = "file:";
+  for (char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      uri += fmt::format("%{:02X}", static_cast<unsigned char>(c));
+    } else {
+      uri += c;
+    }
+  }
+  return fmt::format("{}?{}", uri, query);
+}
+
 }  // namespace
 
 // --- Options, opening --------------------------------------------------------------
@@ -107,11 +143,19 @@ Result<std::unique_ptr<SqliteExperienceStore>> SqliteExperienceStore::Open(
   try {
     // NOMUTEX: the store's own mutex serializes every use of the connection, so
     // SQLite's per-call connection mutex would only cost time on the scan.
-    const int flags =
-        SQLite::OPEN_NOMUTEX |
-        (options.read_only ? SQLite::OPEN_READONLY
-                           : (SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE));
-    SQLite::Database db(path, flags, options.busy_timeout_ms);
+    int flags = SQLite::OPEN_NOMUTEX |
+                (options.read_only ? SQLite::OPEN_READONLY
+                                   : (SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE));
+    std::string name = path;
+    if (options.read_only && !in_memory) {
+      auto access = ReadOnlyAccessFor(path);
+      if (!access) return std::unexpected(access.error());
+      if (*access == ReadOnlyAccess::kImmutable) {
+        name = FileUri(path, "immutable=1");
+        flags |= SQLite::OPEN_URI;
+      }
+    }
+    SQLite::Database db(name, flags, options.busy_timeout_ms);
     // SQLite reads the file lazily: the first read (CheckSchema) is what reports a file
     // that is not a database, or one locked by another connection.
     // Refuse a newer or foreign database before changing anything in it.

@@ -55,34 +55,36 @@ void LogDurationStats::Merge(const LogDurationStats& other) {
 }
 
 namespace {
-// Durations of zero (an instantaneous action) are floored at one microsecond so that
-// their logarithm is finite.
-constexpr double kMinDurationS = 1e-6;
-double LogDuration(double duration_s) { return std::log(std::max(duration_s, kMinDurationS)); }
+// The log-duration of a measured duration; nullopt for an unmeasured one and for 0 s
+// (a step rejected before it moved, a condition check): the log-normal has no mass
+// there, and one log(0) clamped to a tiny value would drag its mean and inflate its
+// spread by orders of magnitude. The outcome still counts.
+std::optional<double> LogDuration(const std::optional<double>& duration_s) {
+  if (!duration_s || !(*duration_s > 0.0)) return std::nullopt;
+  return std::log(*duration_s);
+}
 }  // namespace
 
 void CellStats::Add(const Observation& observation) {
   switch (observation.outcome) {
     case Outcome::kSuccess:
       successes += 1.0;
-      if (observation.duration_s) success_log_durations.Add(LogDuration(*observation.duration_s));
+      if (auto log_s = LogDuration(observation.duration_s)) success_log_durations.Add(*log_s);
       break;
     case Outcome::kFailure:
       failures += 1.0;
-      if (observation.duration_s) failure_log_durations.Add(LogDuration(*observation.duration_s));
+      if (auto log_s = LogDuration(observation.duration_s)) failure_log_durations.Add(*log_s);
       break;
     case Outcome::kTimeout:
       failures += 1.0;
       timeouts += 1.0;
-      if (observation.duration_s) {
-        censored_log_durations.push_back(LogDuration(*observation.duration_s));
-      }
+      // "It would have taken at least t": at t = 0 that says nothing.
+      if (auto log_s = LogDuration(observation.duration_s)) censored_log_durations.push_back(*log_s);
       break;
     case Outcome::kCanceled:
       canceled += 1.0;
-      if (observation.duration_s) {
-        censored_log_durations.push_back(LogDuration(*observation.duration_s));
-      }
+      // "It would have taken at least t": at t = 0 that says nothing.
+      if (auto log_s = LogDuration(observation.duration_s)) censored_log_durations.push_back(*log_s);
       break;
   }
 }

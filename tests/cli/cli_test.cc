@@ -39,12 +39,17 @@ class CliTest : public testing::Test {
     EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
     EXPECT_THAT(result.err, testing::StartsWith("selfassess: "));
   }
-  int ExecutionCount() {
-    CommandResult count = RunCommand("sqlite3 " + ShellQuote(db_) +
-                                     " 'select count(*) from executions'");
+  // Rows of a table; 0 when the database was never created (reading commands create
+  // nothing).
+  int CountRows(const std::string& table) {
+    if (!std::filesystem::exists(db_)) return 0;
+    CommandResult count =
+        RunCommand("sqlite3 " + ShellQuote(db_) + " 'select count(*) from " + table + "'");
     EXPECT_EQ(count.exit_code, 0) << count.err;
     return std::atoi(count.out.c_str());
   }
+  int MissionCount() { return CountRows("missions"); }
+  int ExecutionCount() { return CountRows("executions"); }
 
   TempDir dir_;
   std::string db_ = dir_ / "experience.db";
@@ -98,6 +103,86 @@ TEST_F(CliTest, DemoRefusesAnExistingDatabase) {
   EXPECT_EQ(demo.exit_code, 2);
   ExpectOneLineError(demo);
   EXPECT_THAT(demo.err, HasSubstr("fresh database"));
+}
+
+// The demo's own database is DIR/demo.db: a user's experience.db in DIR is never
+// touched, and a demo.db holding anything but demo missions is not replaced.
+TEST_F(CliTest, DemoNeverReplacesAUsersDatabase) {
+  std::string out = dir_ / "shared";
+  std::filesystem::create_directories(out);
+  std::string users = out + "/experience.db";
+  CommandResult record = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(users) +
+                                    " record dance --outcome success");
+  ASSERT_EQ(record.exit_code, 0) << record.err;
+  ASSERT_EQ(RunCommand(ShellQuote(kBinary) + " demo --out " + ShellQuote(out)).exit_code, 0);
+  CommandResult kept = RunCommand("sqlite3 " + ShellQuote(users) +
+                                  " 'select count(*) from executions'");
+  EXPECT_EQ(kept.out, "1\n") << "the user's database keeps its execution";
+  // Rerunning replaces the demo's own database; one with a foreign execution is refused.
+  ASSERT_EQ(RunCommand(ShellQuote(kBinary) + " demo --out " + ShellQuote(out)).exit_code, 0);
+  ASSERT_EQ(RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(out + "/demo.db") +
+                       " record dance --outcome failure")
+                .exit_code,
+            0);
+  CommandResult refused = RunCommand(ShellQuote(kBinary) + " demo --out " + ShellQuote(out));
+  EXPECT_EQ(refused.exit_code, 2);
+  ExpectOneLineError(refused);
+  EXPECT_THAT(refused.err, HasSubstr("recorded outside a demo"));
+}
+
+// Reading commands open the database read-only: a missing one is answered from the
+// priors and not created.
+TEST_F(CliTest, ReadingCommandsCreateNothing) {
+  for (const char* arguments : {"query dance", "compare dance 'look(left)' --samples 2000"}) {
+    CommandResult result = Run(arguments);
+    EXPECT_EQ(result.exit_code, 0) << arguments << ": " << result.err;
+  }
+  EXPECT_THAT(Run("query dance").out, HasSubstr("mean 0.9,"));
+  CommandResult report = Run("report");
+  EXPECT_EQ(report.exit_code, 2);
+  ExpectOneLineError(report);
+  EXPECT_FALSE(std::filesystem::exists(db_)) << "nothing was created";
+}
+
+// Bad input that used to leave traces: a goal with an unbound argument, a chat script
+// that does not load. Nothing is recorded for them.
+TEST_F(CliTest, RejectedMissionsLeaveNoMission) {
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);
+  CommandResult simulate = Run("simulate --missions 2 --goal 'raise(?x)'");
+  EXPECT_EQ(simulate.exit_code, 2);
+  ExpectOneLineError(simulate);
+  std::string script = dir_ / "bad.script";
+  WriteFile(script, "Human: Please dance.\n@wait abc\n");
+  CommandResult chat = Run("chat --script " + ShellQuote(script));
+  EXPECT_EQ(chat.exit_code, 2);
+  ExpectOneLineError(chat);
+  EXPECT_EQ(MissionCount(), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "experience-reports"));
+}
+
+TEST_F(CliTest, UsageMistakesAreNamed) {
+  CommandResult bogus = Run("bogus");
+  EXPECT_EQ(bogus.exit_code, 2);
+  ExpectOneLineError(bogus);
+  EXPECT_THAT(bogus.err, HasSubstr("unknown command 'bogus'"));
+  CommandResult empty = RunCommand(ShellQuote(kBinary) + " --db '' query dance");
+  EXPECT_EQ(empty.exit_code, 2);
+  ExpectOneLineError(empty);
+  CommandResult unbound = Run("describe raise");
+  EXPECT_EQ(unbound.exit_code, 2);
+  EXPECT_THAT(unbound.err, HasSubstr("raise(?part:bodypart) with bodypart one of arms"));
+  CommandResult tie = Run("compare dance dance");
+  ASSERT_EQ(tie.exit_code, 0) << tie.err;
+  EXPECT_THAT(tie.out, HasSubstr("dance and dance are equal by success"));
+}
+
+// A chat's report goes beside its database, in a directory named after it.
+TEST_F(CliTest, ChatReportsGoBesideTheirDatabase) {
+  std::string script = dir_ / "hello.script";
+  WriteFile(script, "Human: Hello Dempster.\n");
+  CommandResult chat = Run("chat --script " + ShellQuote(script));
+  ASSERT_EQ(chat.exit_code, 0) << chat.err;
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir_ / "experience-reports") / "mission-1.md"));
 }
 
 TEST_F(CliTest, RecordThenQueryUpdatesTheDistribution) {
@@ -216,6 +301,7 @@ TEST_F(CliTest, RecordRejectsBadDurationsAndOutcomesAndWritesNothing) {
         "record dance --outcome success --duration nan",
         "record dance --outcome success --duration inf",
         "record dance --outcome success --duration 3s",
+        "record dance --outcome success --duration 0",
         "record dance --outcome maybe",
         "record dance --outcome success --context floor",
         "record dance --outcome success --context floor=carpet --context floor=tile",
@@ -232,6 +318,8 @@ TEST_F(CliTest, RecordRejectsBadDurationsAndOutcomesAndWritesNothing) {
 TEST_F(CliTest, BadLevelsAndThresholdsAreBadInput) {
   for (const char* arguments : {"query dance --level 1", "query dance --level 0",
                                 "query dance --level x", "query dance --threshold 1.5",
+                                "query dance --threshold 0", "query dance --threshold 1",
+                                "query dance --samples -5", "compare dance dance --samples 0",
                                 "query dance --context =x"}) {
     CommandResult query = Run(arguments);
     EXPECT_EQ(query.exit_code, 2) << arguments;

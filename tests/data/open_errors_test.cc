@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -37,43 +38,85 @@ TEST(OpenErrors, MissingDirectoryIsAnIoError) {
   EXPECT_FALSE(fs::exists(dir.File("no")));  // parent directories are never created
 }
 
-// Root ignores permission bits, so when the tests run as root the open is tried in a
-// child process that has dropped to the unprivileged user "nobody" (uid 65534).
-TEST(OpenErrors, UnwritableDirectoryIsAnIoError) {
-  TempDir dir;
+// Runs `check` as the unprivileged user "nobody" (uid 65534) in a child process when
+// the tests run as root (root ignores permission bits), else directly. Its result: 0
+// for pass, else a code the caller explains; 20 when privileges could not be dropped.
+int RunUnprivileged(const std::function<int()>& check) {
+  if (::geteuid() != 0) return check();
+  pid_t child = ::fork();
+  if (child < 0) return 21;
+  if (child == 0) {
+    if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(20);
+    ::_exit(check());
+  }
+  int status = 0;
+  if (::waitpid(child, &status, 0) != child || !WIFEXITED(status)) return 22;
+  return WEXITSTATUS(status);
+}
+
+// A directory others may enter and read but not write, inside `dir`.
+fs::path ReadOnlyDirectory(TempDir& dir) {
   const fs::path locked = dir.path() / "locked";
   fs::create_directory(locked);
   fs::permissions(dir.path(), fs::perms::all);  // nobody may enter the temp directory
   fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec |
                               fs::perms::others_read | fs::perms::others_exec);
+  return locked;
+}
+
+TEST(OpenErrors, UnwritableDirectoryIsAnIoError) {
+  TempDir dir;
+  const fs::path locked = ReadOnlyDirectory(dir);
   const std::string path = (locked / "experience.db").string();
-  auto try_open = [&]() -> int {
+  const int result = RunUnprivileged([&]() -> int {
     auto store = SqliteExperienceStore::Open(path);
     if (store.has_value()) return 10;
     if (store.error().code != ErrorCode::kIo) return 11;
     if (store.error().message.find(path) == std::string::npos) return 12;
     if (store.error().message.find("not writable") == std::string::npos) return 13;
     return 0;
-  };
-  int result = 0;
-  if (::geteuid() == 0) {
-    pid_t child = ::fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-      if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(20);
-      ::_exit(try_open());
-    }
-    int status = 0;
-    ASSERT_EQ(::waitpid(child, &status, 0), child);
-    ASSERT_TRUE(WIFEXITED(status));
-    result = WEXITSTATUS(status);
-  } else {
-    result = try_open();
-  }
+  });
   fs::permissions(locked, fs::perms::owner_all);
   EXPECT_EQ(result, 0) << "10 opened, 11 wrong code, 12 path not named, 13 cause not named, "
                           "20 could not drop privileges";
   EXPECT_FALSE(fs::exists(path));
+}
+
+// A database the user may read but not write, in a directory it cannot write either
+// (no shared-memory file can be made beside it): read-only it still reads, exactly,
+// and leaves nothing behind.
+TEST(OpenErrors, ReadOnlyOpenReadsADatabaseInAnUnwritableDirectory) {
+  TempDir dir;
+  const fs::path locked = dir.path() / "locked";
+  fs::create_directory(locked);
+  const std::string path = (locked / "experience.db").string();
+  {
+    auto store = OpenOrDie(path);
+    ASSERT_NE(store, nullptr);
+    ASSERT_TRUE(store->RecordExecution(ExecutionRecord(Obs("raise(arms)", Outcome::kSuccess))));
+    ASSERT_TRUE(store->RecordExecution(ExecutionRecord(Obs("raise(arms)", Outcome::kFailure))));
+  }  // closed cleanly: the log is checkpointed into the file and removed
+  ASSERT_FALSE(fs::exists(path + "-wal"));
+  fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write |
+                            fs::perms::others_read);
+  ReadOnlyDirectory(dir);
+  const int result = RunUnprivileged([&]() -> int {
+    SqliteStoreOptions options;
+    options.read_only = true;
+    auto store = SqliteExperienceStore::Open(path, options);
+    if (!store.has_value()) return 10;
+    auto model = (*store)->RebuildModel();
+    if (!model.has_value()) return 11;
+    const CellStats* cell = nullptr;
+    if (const auto* cells = model->Find(*Signature::Parse("raise(arms)"))) cell = &cells->total;
+    if (cell == nullptr || cell->successes != 1.0 || cell->failures != 1.0) return 12;
+    return 0;
+  });
+  fs::permissions(locked, fs::perms::owner_all);
+  EXPECT_EQ(result, 0) << "10 not opened, 11 not read, 12 wrong counts, 20 could not drop "
+                          "privileges";
+  EXPECT_FALSE(fs::exists(path + "-shm"));
+  EXPECT_FALSE(fs::exists(path + "-wal"));
 }
 
 TEST(OpenErrors, FileUsedAsDirectoryIsAnIoError) {

@@ -149,7 +149,8 @@ TEST(DurationModel, ProbabilityWithinInvertsTheQuantile) {
 }
 
 TEST(DurationModel, NoNaNWithoutDataOneObservationOrZeroDurations) {
-  // Zero durations reach the model as log(1e-6) (performance_model.cc floors them).
+  // Extreme log durations (a microsecond) stay finite too. (Zero durations never reach
+  // the model: performance_model.cc keeps them out of the duration statistics.)
   const double zero = std::log(1e-6);
   for (const LogDurationStats& stats :
        {LogDurationStats{}, StatsOf({0.3}), StatsOf({zero}), StatsOf({zero, zero, zero}),

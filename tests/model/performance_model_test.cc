@@ -67,6 +67,23 @@ TEST(PerformanceModel, RejectsBadDurationsAndChangesNothing) {
   EXPECT_EQ(model.Find(*Signature::Parse("look(left)")), nullptr);
 }
 
+// 0 s (a step rejected before it moved) counts its outcome, not its duration: one
+// log(0) clamped to a tiny value would wreck the log-normal's mean and spread.
+TEST(PerformanceModel, ZeroDurationsCountTheOutcomeButNotTheDuration) {
+  PerformanceModel model;
+  ASSERT_TRUE(model.Record(Obs("look(left)", {}, Outcome::kSuccess, 0.0)));
+  ASSERT_TRUE(model.Record(Obs("look(left)", {}, Outcome::kFailure, 0.0)));
+  ASSERT_TRUE(model.Record(Obs("look(left)", {}, Outcome::kTimeout, 0.0)));
+  ASSERT_TRUE(model.Record(Obs("look(left)", {}, Outcome::kSuccess, 2.0)));
+  const CellStats& cell = model.Find(*Signature::Parse("look(left)"))->total;
+  EXPECT_EQ(cell.successes, 2.0);
+  EXPECT_EQ(cell.failures, 2.0);
+  EXPECT_EQ(cell.success_log_durations.count, 1.0);
+  EXPECT_DOUBLE_EQ(cell.success_log_durations.sum, std::log(2.0));
+  EXPECT_EQ(cell.failure_log_durations.count, 0.0);
+  EXPECT_TRUE(cell.censored_log_durations.empty());
+}
+
 TEST(PerformanceModel, RecordCellEqualsRecordingEachExecution) {
   std::vector<Observation> observations = {
       Obs("grasp(cup)", {"clutter=high"}, Outcome::kSuccess, 2.0),

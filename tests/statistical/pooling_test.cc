@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <random>
 #include <vector>
 
@@ -67,6 +68,12 @@ struct Setting {
   double concentration;
   unsigned seed;
 };
+
+// Names the setting in test output (else gtest prints its bytes, padding included).
+void PrintTo(const Setting& setting, std::ostream* out) {
+  *out << "mean " << setting.mean << ", concentration " << setting.concentration
+       << ", seed " << setting.seed;
+}
 
 class PoolingTest : public testing::TestWithParam<Setting> {};
 
