@@ -80,6 +80,19 @@ nlohmann::ordered_json AssessmentObject(const PlanAssessment& assessment) {
                            {"plan_success_se", assessment.simulation->success.standard_error},
                            {"duration_mean_se_s",
                             assessment.simulation->duration_mean_s.standard_error}};
+    // The time of every sampled run, a failure ending the plan early (the `duration`
+    // object above is the time given success).
+    nlohmann::ordered_json all_runs;
+    all_runs["mean_s"] = assessment.simulation->duration_mean_s.value;
+    nlohmann::ordered_json quantiles;
+    for (const auto& [q, figure] : assessment.simulation->duration_quantiles_s) {
+      quantiles[FormatNumber(q)] = figure.value;
+    }
+    all_runs["quantiles"] = quantiles;
+    if (assessment.simulation->within_deadline) {
+      all_runs["p_within"] = assessment.simulation->within_deadline->value;
+    }
+    json["monte_carlo"]["all_runs"] = all_runs;
   }
   if (assessment.success_within_deadline) {
     json["success_within_deadline"] = assessment.success_within_deadline->value;
