@@ -127,38 +127,40 @@ void GoalExecutor::Start(NodeId id, std::unique_lock<std::mutex>& lock) {
     node.status = ActionStatus::kCheckingPreconditions;
   }
   NotifyNode(id);
-  const ExecutionNode& node = tree_.node(id);
-  if (node.kind == ExecutionNode::Kind::kControl) {
+  if (tree_.node(id).kind == ExecutionNode::Kind::kControl) {
     StartControl(id);
     return;
   }
-  if (node.script == nullptr) {
+  // No reference to the node is kept from here on: the condition checks add nodes,
+  // which may move the tree's storage.
+  const ActionScript* script = tree_.node(id).script;
+  if (script == nullptr) {
     Finish(id, ActionStatus::kFailed,
            Because(Justification::Reason::kUnsupported,
-                   fmt::format("no script of the library runs {}", node.action.ToString())));
+                   fmt::format("no script of the library runs {}",
+                               tree_.node(id).action.ToString())));
     return;
   }
   Predict(id);
-  const ActionScript& script = *node.script;
-  if (auto failing = CheckConditions(id, "pre", script.pre)) {
+  if (auto failing = CheckConditions(id, "pre", script->pre)) {
     Finish(id, ActionStatus::kFailed,
            Because(Justification::Reason::kPreconditionFailed,
                    fmt::format("the pre-condition {} did not hold", failing->ToString()),
                    *failing));
     return;
   }
-  if (auto failing = CheckConditions(id, "operating", script.operating)) {
+  if (auto failing = CheckConditions(id, "operating", script->operating)) {
     Finish(id, ActionStatus::kFailed,
            Because(Justification::Reason::kOperatingConditionFailed,
                    fmt::format("the operating condition {} did not hold", failing->ToString()),
                    *failing));
     return;
   }
-  if (script.primitive) {
+  if (script->primitive) {
     RunPrimitive(id, lock);
     return;
   }
-  if (tree_.StepChildren(id).empty()) AddStepNodes(id, script.steps);  // the root's exist
+  if (tree_.StepChildren(id).empty()) AddStepNodes(id, script->steps);  // the root's exist
   tree_.node(id).status = ActionStatus::kRunning;
   tree_.node(id).ran = true;
   NotifyNode(id);
@@ -312,15 +314,19 @@ void GoalExecutor::PropagateFailure(NodeId failed_child) {
 
 bool GoalExecutor::WatchOperatingConditions() {
   for (std::size_t i = 0; i < frames_.size(); ++i) {
-    const ExecutionNode& node = tree_.node(frames_[i].node);
-    if (frames_[i].kind != Frame::Kind::kScript || node.script == nullptr ||
-        node.script->operating.empty()) {
+    // Ids and copies, never references into the tree: the check below adds a node,
+    // which may move every node.
+    const NodeId id = frames_[i].node;
+    const ActionScript* script = tree_.node(id).script;
+    if (frames_[i].kind != Frame::Kind::kScript || script == nullptr ||
+        script->operating.empty()) {
       continue;
     }
-    auto holds = env_.beliefs->HoldsAll(node.script->operating, node.arguments);
+    auto holds = env_.beliefs->HoldsAll(script->operating, tree_.node(id).arguments);
     if (holds && *holds) continue;
-    std::optional<Term> failing = CheckConditions(node.id, "operating", node.script->operating);
-    std::string what = failing ? failing->ToString() : JoinTerms(node.script->operating);
+    const std::string violated_action = tree_.node(id).action.ToString();
+    std::optional<Term> failing = CheckConditions(id, "operating", script->operating);
+    const std::string what = failing ? failing->ToString() : JoinTerms(script->operating);
     const std::string not_run = "it never ran because an operating condition failed";
     // The frames inside the violated one (scripts, control steps, groups) end with it.
     while (frames_.size() > i + 1) {
@@ -333,12 +339,12 @@ bool GoalExecutor::WatchOperatingConditions() {
       inner_node.justification =
           Because(Justification::Reason::kOperatingConditionFailed,
                   fmt::format("the operating condition {} of {} stopped holding", what,
-                              node.action.ToString()),
+                              violated_action),
                   failing);
-      if (inner_node.kind == ExecutionNode::Kind::kAction) {
-        Record(inner_node.id, Outcome::kFailure);
+      if (tree_.node(inner.node).kind == ExecutionNode::Kind::kAction) {
+        Record(inner.node, Outcome::kFailure);
       }
-      NotifyNode(inner_node.id);
+      NotifyNode(inner.node);
     }
     Frame violated = std::move(frames_.back());
     frames_.pop_back();

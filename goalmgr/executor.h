@@ -170,7 +170,8 @@ class GoalExecutor {
   void EndGoal();
   // Adds a condition-check node under `parent`, evaluates `conditions`, and returns the
   // first failing condition (nullopt when all hold). A belief-store error counts as a
-  // failure and is named in the node's justification.
+  // failure and is named in the node's justification. Adds a node: references into the
+  // tree taken before the call may dangle after it.
   std::optional<Term> CheckConditions(NodeId parent, const std::string& label,
                                       const std::vector<Term>& conditions);
   // Checks the operating conditions of every running script, outermost first; fails

@@ -682,6 +682,57 @@ TEST_F(ControlStepsTest, OperatingConditionsAreWatchedInsideControlSteps) {
   EXPECT_THAT(SignatureKeys(), ElementsAre("fall", "tumble", "wave"));
 }
 
+// A script `slump` whose operating condition fails inside a repeat, after `looks`
+// look(left) steps: its tree has looks + 7 nodes when the condition is checked.
+std::string SlumpLibraryYaml(int looks) {
+  std::string yaml(kControlLibraryYaml);
+  yaml += "  - name: slump\n    operating: [standing(?actor)]\n    fail_post: [slumped(?actor)]\n"
+          "    steps:\n";
+  for (int i = 0; i < looks; ++i) yaml += "      - look(left)\n";
+  yaml += "      - repeat: [fall]\n        times: 2\n    say: slump\n";
+  return yaml;
+}
+
+// Regression: the check of a violated operating condition adds a node, which can move
+// the tree's nodes; the justification of the inner frames used to read the outer
+// script's name from the old storage ("the operating condition standing(self) of 
+// stopped holding"). The prefix lengths put the new node on several growth boundaries
+// of the node vector (8 and 16 nodes).
+TEST(ControlStepsOperating, TheJustificationSurvivesTheTreeGrowingDuringTheCheck) {
+  bool crossed_a_boundary = false;
+  for (int looks = 0; looks <= 10; ++looks) {
+    SCOPED_TRACE(testing::Message() << looks << " look(left) steps first");
+    auto library = ActionLibrary::LoadString(SlumpLibraryYaml(looks), "slump.yaml");
+    ASSERT_TRUE(library) << library.error().message;
+    VirtualClock clock;
+    FakeRobot robot(clock, 1.0);
+    PerformanceModel model;
+    GoalManager manager(*library, *library->MakeInitialBeliefs(), model, robot, clock);
+    GoalId id = *manager.Submit(T("slump"));
+    manager.RunUntilIdle();
+    EXPECT_EQ(manager.GetGoal(id)->status, GoalStatus::kFailed);
+    auto tree = manager.TreeOf(id);
+    ASSERT_TRUE(tree);
+    const NodeId repeat = tree->StepChildren(tree->root()).back();
+    const std::vector<NodeId> runs = tree->StepChildren(repeat);
+    ASSERT_EQ(runs.size(), 2u);
+    for (NodeId inner : {repeat, runs[1]}) {
+      EXPECT_EQ(tree->node(inner).status, ActionStatus::kFailed);
+      EXPECT_EQ(tree->node(inner).justification.text,
+                "the operating condition standing(self) of slump stopped holding");
+      EXPECT_EQ(tree->node(inner).justification.condition, T("standing(self)"));
+    }
+    EXPECT_EQ(tree->node(tree->root()).justification.text,
+              "the operating condition standing(self) stopped holding");
+    // The last check node is the one added while the frames were unwound.
+    const NodeId check = static_cast<NodeId>(tree->size()) - 1;
+    EXPECT_EQ(tree->node(check).label, "operating");
+    EXPECT_EQ(tree->node(check).parent, tree->root());
+    crossed_a_boundary |= check == 8 || check == 16;
+  }
+  EXPECT_TRUE(crossed_a_boundary);
+}
+
 // ---- pause, resume, cancel, introspection
 // ----------------------------------------------
 
