@@ -255,13 +255,7 @@ void GoalExecutor::Finish(NodeId id, ActionStatus status, Justification justific
   node.justification = std::move(justification);
   node.end_s = env_.clock->NowS();
   if (paused_node_ == id) paused_node_.reset();
-  if (status == ActionStatus::kFailed && node.script != nullptr) {
-    // Failure post-conditions: a failure to apply them is noted, never fatal.
-    if (auto applied = env_.beliefs->Apply(node.script->fail_post, node.arguments); !applied) {
-      node.justification.text += "; its failure post-conditions could not be applied: " +
-                                 applied.error().message;
-    }
-  }
+  if (status == ActionStatus::kFailed) ApplyFailurePostConditions(id);
   // An execution is recorded when the action was attempted: not when its pre- or
   // operating conditions stopped it from starting, nor when it never ran.
   const bool attempted = node.kind == ExecutionNode::Kind::kAction && node.ran;
@@ -328,7 +322,9 @@ bool GoalExecutor::WatchOperatingConditions() {
     std::optional<Term> failing = CheckConditions(id, "operating", script->operating);
     const std::string what = failing ? failing->ToString() : JoinTerms(script->operating);
     const std::string not_run = "it never ran because an operating condition failed";
-    // The frames inside the violated one (scripts, control steps, groups) end with it.
+    // The frames inside the violated one (scripts, control steps, groups) end with it,
+    // innermost first; an interrupted script gets its failure post-conditions as in
+    // Finish().
     while (frames_.size() > i + 1) {
       Frame inner = std::move(frames_.back());
       frames_.pop_back();
@@ -341,6 +337,7 @@ bool GoalExecutor::WatchOperatingConditions() {
                   fmt::format("the operating condition {} of {} stopped holding", what,
                               violated_action),
                   failing);
+      ApplyFailurePostConditions(inner.node);
       if (tree_.node(inner.node).kind == ExecutionNode::Kind::kAction) {
         Record(inner.node, Outcome::kFailure);
       }
@@ -396,6 +393,16 @@ std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::stri
   }
   NotifyNode(id);
   return result;
+}
+
+void GoalExecutor::ApplyFailurePostConditions(NodeId id) {
+  ExecutionNode& node = tree_.node(id);
+  if (node.script == nullptr) return;
+  // A failure to apply them is noted in the justification, never fatal.
+  if (auto applied = env_.beliefs->Apply(node.script->fail_post, node.arguments); !applied) {
+    node.justification.text +=
+        "; its failure post-conditions could not be applied: " + applied.error().message;
+  }
 }
 
 void GoalExecutor::EndGoal() {

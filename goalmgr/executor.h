@@ -1,7 +1,9 @@
 // The executor of one goal: walks its action script through the execution tree, one
 // event at a time. Pre-conditions are checked against the BeliefStore before a step,
 // operating conditions are watched between steps, post-conditions are applied and
-// checked after; primitives run through the Robot. The control steps run for real:
+// checked after; primitives run through the Robot. A script that fails, or is
+// interrupted by an outer script's operating condition, gets its failure
+// post-conditions. The control steps run for real:
 // `if` decided by the beliefs (or by an observation, for a condition marked `p:`),
 // `retry`, `repeat` and `choose` (goalmgr/control_steps.cc). After every action it
 // records the outcome in the PerformanceModel and tells every ExecutionObserver. The
@@ -174,6 +176,9 @@ class GoalExecutor {
   // tree taken before the call may dangle after it.
   std::optional<Term> CheckConditions(NodeId parent, const std::string& label,
                                       const std::vector<Term>& conditions);
+  // Applies the failure post-conditions of the script node `id` (none for a node without
+  // a script); a failure to apply them is appended to its justification.
+  void ApplyFailurePostConditions(NodeId id);
   // Checks the operating conditions of every running script, outermost first; fails
   // the innermost frames up to and including the violated one. Returns false then.
   bool WatchOperatingConditions();

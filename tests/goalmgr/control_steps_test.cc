@@ -733,6 +733,36 @@ TEST(ControlStepsOperating, TheJustificationSurvivesTheTreeGrowingDuringTheCheck
   EXPECT_TRUE(crossed_a_boundary);
 }
 
+// An inner script interrupted by its outer script's operating condition fails like any
+// failed script: its failure post-conditions are applied.
+TEST(ControlStepsOperating, InterruptedInnerScriptsGetTheirFailurePostConditions) {
+  std::string yaml(kControlLibraryYaml);
+  yaml +=
+      "  - name: slouch\n    fail_post: [slouched(?actor)]\n"
+      "    steps: [wave, fall, wave]\n    say: slouch\n"
+      "  - name: stand_guard\n    operating: [standing(?actor)]\n"
+      "    fail_post: [off_guard(?actor)]\n    steps: [slouch, wave]\n    say: stand guard\n";
+  auto library = ActionLibrary::LoadString(yaml, "guard.yaml");
+  ASSERT_TRUE(library) << library.error().message;
+  VirtualClock clock;
+  FakeRobot robot(clock, 1.0);
+  PerformanceModel model;
+  GoalManager manager(*library, *library->MakeInitialBeliefs(), model, robot, clock);
+  GoalId id = *manager.Submit(T("stand_guard"));
+  manager.RunUntilIdle();
+  EXPECT_EQ(manager.GetGoal(id)->status, GoalStatus::kFailed);
+  EXPECT_THAT(robot.calls(), ElementsAre("wave", "fall"));
+  BeliefStore beliefs = manager.Beliefs();
+  EXPECT_TRUE(*beliefs.Holds(T("off_guard(self)")));
+  EXPECT_TRUE(*beliefs.Holds(T("slouched(self)"))) << "the interrupted inner script's fail_post";
+  auto tree = manager.TreeOf(id);
+  ASSERT_TRUE(tree);
+  const NodeId slouch = tree->StepChildren(tree->root()).front();
+  EXPECT_EQ(tree->node(slouch).status, ActionStatus::kFailed);
+  EXPECT_EQ(tree->node(slouch).justification.reason,
+            Justification::Reason::kOperatingConditionFailed);
+}
+
 // ---- pause, resume, cancel, introspection
 // ----------------------------------------------
 
