@@ -437,6 +437,63 @@ Result<LogisticContextModel> LogisticContextModel::Fit(
   return LogisticContextModel(std::move(impl));
 }
 
+Interval LogitNormalHighestDensity(double m, double s, double level) {
+  SELFASSESS_CHECK(level > 0.0 && level < 1.0 && s >= 0.0);
+  if (s == 0.0) return {Sigmoid(m), Sigmoid(m)};
+  const boost::math::normal_distribution<double> normal;
+  // The interval whose lower tail holds probability u.
+  auto at = [&](double u) {
+    return Interval{Sigmoid(m + s * boost::math::quantile(normal, u)),
+                    Sigmoid(m + s * boost::math::quantile(normal, u + level))};
+  };
+  auto width = [&](double u) {
+    Interval interval = at(u);
+    return interval.upper - interval.lower;
+  };
+  constexpr double kEdge = 1e-12;  // Φ⁻¹ of 0 or 1 is infinite
+  const double low = kEdge;
+  const double high = 1.0 - level - kEdge;
+  constexpr int kGrid = 64;
+  const double step = (high - low) / kGrid;
+  int best = 0;
+  double best_width = width(low);
+  for (int i = 1; i <= kGrid; ++i) {
+    const double w = width(low + i * step);
+    if (w < best_width) {
+      best_width = w;
+      best = i;
+    }
+  }
+  // Golden-section search in the grid cells either side of the best point.
+  double a = low + std::max(best - 1, 0) * step;
+  double b = low + std::min(best + 1, kGrid) * step;
+  const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
+  double c = b - ratio * (b - a);
+  double d = a + ratio * (b - a);
+  double wc = width(c);
+  double wd = width(d);
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    if (wc < wd) {
+      b = d;
+      d = c;
+      wd = wc;
+      c = b - ratio * (b - a);
+      wc = width(c);
+    } else {
+      a = c;
+      c = d;
+      wc = wd;
+      d = a + ratio * (b - a);
+      wd = width(d);
+    }
+  }
+  const double u = 0.5 * (a + b);
+  Interval interval = width(u) <= best_width ? at(u) : at(low + best * step);
+  interval.lower = std::clamp(interval.lower, 0.0, 1.0);
+  interval.upper = std::clamp(interval.upper, 0.0, 1.0);
+  return interval;
+}
+
 LogisticContextModel::Prediction LogisticContextModel::Predict(const Context& context,
                                                                double level) const {
   SELFASSESS_CHECK(level > 0.0 && level < 1.0);

@@ -165,6 +165,13 @@ class LogisticContextModel {
   std::shared_ptr<const Impl> impl_;
 };
 
+// The highest-density (shortest) interval holding `level` of σ(η), η ~ N(m, s²): the
+// shortest [σ(m + s z₁), σ(m + s z₂)] with Φ(z₂) − Φ(z₁) = level, since σ is monotone.
+// Found on a grid of Φ(z₁) refined by golden-section search, so a U-shaped logit-normal
+// (large s) gets its shortest interval, at one end, too. Within [0, 1].
+// REQUIRES: 0 < level < 1, s >= 0.
+Interval LogitNormalHighestDensity(double m, double s, double level);
+
 namespace internal {
 
 // The fit's objective, −log p(θ | data) up to a constant, at coefficients `theta` (in the

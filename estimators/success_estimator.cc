@@ -85,7 +85,7 @@ std::optional<ConcentrationFit> SuccessEstimator::CachedConcentration(
   return result;
 }
 
-std::shared_ptr<const LogisticContextModel> SuccessEstimator::CachedLogistic(
+Result<std::shared_ptr<const LogisticContextModel>> SuccessEstimator::CachedLogistic(
     const std::string& key, const std::vector<ContextCounts>& data,
     double base_log_odds) const {
   std::string full_key = fmt::format("{}@{:.17g}", key, base_log_odds);
@@ -102,9 +102,11 @@ std::shared_ptr<const LogisticContextModel> SuccessEstimator::CachedLogistic(
   options.base_log_odds_sd = options_.logistic_base_sd;
   options.coefficient_sd = options_.logistic_coefficient_sd;
   auto fit = LogisticContextModel::Fit(data, options);
-  std::shared_ptr<const LogisticContextModel> model;
-  if (fit) model = std::make_shared<const LogisticContextModel>(std::move(*fit));
-  logistic_cache_[full_key] = model;
+  Result<std::shared_ptr<const LogisticContextModel>> model =
+      fit ? Result<std::shared_ptr<const LogisticContextModel>>(
+                std::make_shared<const LogisticContextModel>(std::move(*fit)))
+          : std::unexpected(fit.error());
+  logistic_cache_.insert_or_assign(full_key, model);
   return model;
 }
 
@@ -281,11 +283,17 @@ SuccessEstimator::Level SuccessEstimator::ContextLevel(const Signature& signatur
     return fall_back(fmt::format("{} was never recorded with context features",
                                  signature.key()));
   }
-  auto model = CachedLogistic("logistic:" + signature.key(), data, Logit(parent_mean));
-  if (!model || !model->converged()) {
-    return fall_back(fmt::format("the logistic context fit did not converge{}: answered by "
-                                 "the signature level",
-                                 model ? " (" + model->message() + ")" : ""));
+  auto fitted = CachedLogistic("logistic:" + signature.key(), data, Logit(parent_mean));
+  if (!fitted) {
+    return fall_back(fmt::format("the logistic context model cannot be fitted ({}): "
+                                 "answered by the signature level",
+                                 fitted.error().message));
+  }
+  const std::shared_ptr<const LogisticContextModel>& model = *fitted;
+  if (!model->converged()) {
+    return fall_back(fmt::format("the logistic context fit did not converge ({}): answered "
+                                 "by the signature level",
+                                 model->message()));
   }
   LogisticContextModel::Prediction prediction = model->Predict(context, options_.level);
   auto beta = BetaBernoulli::FromAlphaBeta(prediction.alpha, prediction.beta);
@@ -458,6 +466,11 @@ void SuccessEstimator::Fill(const Level& level, SuccessEstimate& estimate) const
     estimate.mean = level.logistic->mean;
     estimate.sd = level.logistic->sd;
     estimate.interval = level.logistic->interval;
+    // The highest-density interval of the same posterior, not of the Beta's.
+    estimate.hdi = options_.highest_density
+                       ? LogitNormalHighestDensity(level.logistic->linear_mean,
+                                                   level.logistic->linear_sd, options_.level)
+                       : estimate.interval;
     if (options_.threshold) {
       // P(σ(η) > t) = P(η > logit t) under the Laplace posterior of η.
       double z = (Logit(*options_.threshold) - level.logistic->linear_mean) /

@@ -45,8 +45,9 @@ struct EstimatorOptions {
   double level = 0.9;
   // Default none. When set, estimates also report P(p > threshold).
   std::optional<double> threshold;
-  // Default true. The highest-density interval costs about 50 quantile evaluations;
-  // callers on a hot path that only need the equal-tailed interval turn it off.
+  // Default true. The highest-density interval costs over a hundred quantile
+  // evaluations (about 80 us against 10 us for the rest of a query); callers on a hot
+  // path that only need the equal-tailed interval turn it off.
   bool highest_density = true;
   // Default 2. A script without an explicit prior uses the moment-matched Beta of its
   // composed steps as its prior, capped at this strength (pseudo-observations) so its
@@ -146,7 +147,8 @@ class SuccessEstimator {
   std::optional<ConcentrationFit> CachedConcentration(const std::string& key,
                                                       const std::vector<BinomialCounts>& cells,
                                                       double mean) const;
-  std::shared_ptr<const LogisticContextModel> CachedLogistic(
+  // The fit, or why it could not be made (an error of LogisticContextModel::Fit).
+  Result<std::shared_ptr<const LogisticContextModel>> CachedLogistic(
       const std::string& key, const std::vector<ContextCounts>& data,
       double base_log_odds) const;
 
@@ -157,7 +159,8 @@ class SuccessEstimator {
   mutable std::mutex cache_mutex_;
   mutable std::uint64_t cache_version_ = 0;
   mutable std::map<std::string, std::optional<ConcentrationFit>> concentration_cache_;
-  mutable std::map<std::string, std::shared_ptr<const LogisticContextModel>> logistic_cache_;
+  mutable std::map<std::string, Result<std::shared_ptr<const LogisticContextModel>>>
+      logistic_cache_;
 };
 
 }  // namespace selfassess

@@ -405,5 +405,50 @@ TEST(LogisticContext, BadInputIsAnError) {
   EXPECT_EQ(cost.error().code, ErrorCode::kInvalidArgument);
 }
 
+// The shortest interval of σ(η), η ~ N(m, s²), holding `level`: against a brute-force
+// scan of the lower tail probability u on a fine grid (with Φ⁻¹ by bisection on erfc,
+// independent of the implementation's Boost quantile).
+TEST(LogitNormalHighestDensity, IsTheShortestIntervalWithTheLevel) {
+  auto phi_inverse = [](double u) {
+    double lo = -40.0;
+    double hi = 40.0;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (0.5 * std::erfc(-mid / std::numbers::sqrt2) < u ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  auto sigmoid = [](double x) { return 1.0 / (1.0 + std::exp(-x)); };
+  struct Case {
+    double m, s, level;
+  };
+  for (const Case& c : {Case{0.5, 0.8, 0.9}, Case{2.0, 0.5, 0.95}, Case{-1.0, 1.2, 0.8},
+                        Case{0.0, 3.0, 0.9}}) {
+    double best = 2.0;
+    for (int i = 1; i < 20000; ++i) {
+      const double u = (1.0 - c.level) * i / 20000.0;
+      best = std::min(best, sigmoid(c.m + c.s * phi_inverse(u + c.level)) -
+                                sigmoid(c.m + c.s * phi_inverse(u)));
+    }
+    Interval hdi = LogitNormalHighestDensity(c.m, c.s, c.level);
+    // The grid's spacing bounds how far its minimum sits above the true one.
+    EXPECT_NEAR(hdi.upper - hdi.lower, best, 1e-5) << c.m << " " << c.s;
+    EXPECT_LE(hdi.upper - hdi.lower, best + 1e-9) << c.m << " " << c.s;
+    // It holds `level` of the distribution: Φ(logit upper) − Φ(logit lower) = level.
+    auto logit = [](double p) { return std::log(p / (1.0 - p)); };
+    auto cdf = [&](double p) {
+      if (p <= 0.0) return 0.0;
+      if (p >= 1.0) return 1.0;
+      return 0.5 * std::erfc(-(logit(p) - c.m) / c.s / std::numbers::sqrt2);
+    };
+    EXPECT_NEAR(cdf(hdi.upper) - cdf(hdi.lower), c.level, 1e-6) << c.m << " " << c.s;
+  }
+  // U-shaped (s = 3): the shortest interval runs to an end of [0, 1].
+  Interval u_shaped = LogitNormalHighestDensity(0.0, 3.0, 0.9);
+  EXPECT_TRUE(u_shaped.lower < 1e-6 || u_shaped.upper > 1.0 - 1e-6);
+  Interval point = LogitNormalHighestDensity(1.0, 0.0, 0.9);
+  EXPECT_DOUBLE_EQ(point.lower, point.upper);
+}
+
 }  // namespace
 }  // namespace selfassess

@@ -191,6 +191,33 @@ TEST_F(SuccessEstimatorTest, SeveralFeaturesAreAnsweredByTheLogisticModel) {
   SuccessEstimate numeric = EstimateOrDie("raise(arms)", {"battery=0.4"});
   EXPECT_EQ(numeric.source, EstimateSource::kLogistic);
   EXPECT_THAT(numeric.note, testing::HasSubstr("never seen"));
+  // The highest-density interval is of the logistic posterior too (not of its
+  // moment-matched Beta): no longer than its equal-tailed interval, and that interval
+  // when highest_density is off.
+  const SuccessEstimate* shortest = &bad;
+  EXPECT_LE(shortest->hdi.upper - shortest->hdi.lower,
+            shortest->interval.upper - shortest->interval.lower + 1e-12);
+  EXPECT_GT(shortest->hdi.upper - shortest->hdi.lower,
+            0.9 * (shortest->interval.upper - shortest->interval.lower));
+  EstimatorOptions equal_tailed;
+  equal_tailed.highest_density = false;
+  auto plain = SuccessEstimator(library_, model_, equal_tailed)
+                   .Estimate(T("raise(arms)"), *Context::Parse({"clutter=high", "light=dim"}));
+  ASSERT_TRUE(plain) << plain.error().message;
+  EXPECT_EQ(plain->hdi.lower, plain->interval.lower);
+  EXPECT_EQ(plain->hdi.upper, plain->interval.upper);
+}
+
+// A logistic model that cannot be fitted (a feature recorded both as a category and as
+// a number) falls back to the signature level and says why, not "did not converge".
+TEST_F(SuccessEstimatorTest, ALogisticFitThatCannotBeMadeSaysWhy) {
+  RecordN("raise(arms)", 3, 1, {"battery=low"});
+  RecordN("raise(arms)", 2, 2, {"battery=0.4"});
+  SuccessEstimate estimate = EstimateOrDie("raise(arms)", {"battery=0.4", "light=dim"});
+  EXPECT_EQ(estimate.source, EstimateSource::kSignature);
+  EXPECT_THAT(estimate.note, testing::HasSubstr("cannot be fitted"));
+  EXPECT_THAT(estimate.note, testing::HasSubstr("battery"));
+  EXPECT_DOUBLE_EQ(estimate.mean, 6.0 / 10.0);
 }
 
 TEST_F(SuccessEstimatorTest, ThresholdAndLevelAreReported) {
