@@ -217,24 +217,40 @@ void GoalExecutor::RunPrimitive(NodeId id, std::unique_lock<std::mutex>& lock) {
 }
 
 void GoalExecutor::CompleteScript() {
-  NodeId id = frames_.back().node;
+  const NodeId id = frames_.back().node;
   frames_.pop_back();
-  const ExecutionNode& node = tree_.node(id);
-  if (auto applied = env_.beliefs->Apply(node.script->post, node.arguments); !applied) {
+  const ActionScript& script = *tree_.node(id).script;
+  const Bindings arguments = tree_.node(id).arguments;
+  if (auto valid = env_.beliefs->CheckEffects(script.post, arguments); !valid) {
     Finish(id, ActionStatus::kFailed,
            Because(Justification::Reason::kPostconditionFailed,
-                   "its post-conditions could not be applied: " + applied.error().message));
+                   "its post-conditions could not be applied: " + valid.error().message));
     return;
   }
-  // Every positive post-condition must now hold and every retracted one must not.
-  std::vector<Term> expected;
-  for (const Term& post : node.script->post) expected.push_back(post);
-  if (auto failing = CheckConditions(id, "post", expected)) {
-    Finish(id, ActionStatus::kFailed,
-           Because(Justification::Reason::kPostconditionFailed,
-                   fmt::format("the post-condition {} did not hold", failing->ToString()),
-                   *failing));
-    return;
+  // Post-conditions take effect in order (DESIGN.md section 4): not(P) retracts every
+  // fact matching P, and a later one may assert again part of what an earlier one
+  // retracted (not(looking(?any)), looking(left)). So each one is checked right after
+  // it is applied, against the state it was meant to produce; every one is applied, and
+  // the first that did not hold fails the script.
+  Result<std::optional<Term>> failing = std::optional<Term>();
+  for (const Term& post : script.post) {
+    if (auto applied = env_.beliefs->Apply({post}, arguments); !applied) {
+      Finish(id, ActionStatus::kFailed,
+             Because(Justification::Reason::kPostconditionFailed,
+                     "its post-conditions could not be applied: " + applied.error().message));
+      return;
+    }
+    if (!failing || failing->has_value()) continue;  // the first failure is kept
+    failing = env_.beliefs->FirstFailing({post}, arguments);
+  }
+  if (!script.post.empty()) {
+    if (auto failed = SettleCheck(AddCheck(id, "post", script.post), "post", failing)) {
+      Finish(id, ActionStatus::kFailed,
+             Because(Justification::Reason::kPostconditionFailed,
+                     fmt::format("the post-condition {} did not hold", failed->ToString()),
+                     *failed));
+      return;
+    }
   }
   Finish(id, ActionStatus::kSucceeded,
          Because(Justification::Reason::kSucceeded, "every step succeeded"));
@@ -354,9 +370,8 @@ bool GoalExecutor::WatchOperatingConditions() {
   return true;
 }
 
-std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::string& label,
-                                                  const std::vector<Term>& conditions) {
-  if (conditions.empty()) return std::nullopt;
+NodeId GoalExecutor::AddCheck(NodeId parent, const std::string& label,
+                              const std::vector<Term>& conditions) {
   ExecutionNode check;
   check.kind = ExecutionNode::Kind::kCondition;
   check.label = label;
@@ -368,12 +383,15 @@ std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::stri
   check.context = tree_.node(parent).context;
   check.start_s = env_.clock->NowS();
   check.end_s = check.start_s;
-  NodeId id = tree_.Add(std::move(check), parent);
-  ExecutionNode& node = tree_.node(id);
-  auto failing = env_.beliefs->FirstFailing(conditions, node.arguments);
+  return tree_.Add(std::move(check), parent);
+}
+
+std::optional<Term> GoalExecutor::SettleCheck(NodeId check_id, const std::string& label,
+                                              const Result<std::optional<Term>>& failing) {
+  ExecutionNode& node = tree_.node(check_id);
   std::optional<Term> result;
   if (!failing) {
-    result = Substitute(conditions.front(), node.arguments);
+    result = node.conditions.front();
     node.status = ActionStatus::kFailed;
     node.justification = Because(Justification::Reason::kPreconditionFailed,
                                  "the check could not be evaluated: " + failing.error().message,
@@ -391,8 +409,15 @@ std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::stri
     node.justification = Because(Justification::Reason::kSucceeded,
                                  fmt::format("{} held", JoinTerms(node.conditions, " and ")));
   }
-  NotifyNode(id);
+  NotifyNode(check_id);
   return result;
+}
+
+std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::string& label,
+                                                  const std::vector<Term>& conditions) {
+  if (conditions.empty()) return std::nullopt;
+  const NodeId id = AddCheck(parent, label, conditions);
+  return SettleCheck(id, label, env_.beliefs->FirstFailing(conditions, tree_.node(id).arguments));
 }
 
 void GoalExecutor::ApplyFailurePostConditions(NodeId id) {

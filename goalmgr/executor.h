@@ -1,9 +1,10 @@
 // The executor of one goal: walks its action script through the execution tree, one
 // event at a time. Pre-conditions are checked against the BeliefStore before a step,
 // operating conditions are watched between steps, post-conditions are applied and
-// checked after; primitives run through the Robot. A script that fails, or is
-// interrupted by an outer script's operating condition, gets its failure
-// post-conditions. The control steps run for real:
+// checked after, in order (each checked right after it is applied, so that
+// [not(looking(?any)), looking(left)] holds as meant); primitives run through the Robot.
+// A script that fails, or is interrupted by an outer script's operating condition, gets
+// its failure post-conditions. The control steps run for real:
 // `if` decided by the beliefs (or by an observation, for a condition marked `p:`),
 // `retry`, `repeat` and `choose` (goalmgr/control_steps.cc). After every action it
 // records the outcome in the PerformanceModel and tells every ExecutionObserver. The
@@ -176,6 +177,12 @@ class GoalExecutor {
   // tree taken before the call may dangle after it.
   std::optional<Term> CheckConditions(NodeId parent, const std::string& label,
                                       const std::vector<Term>& conditions);
+  // The two halves of CheckConditions: adds the (not yet settled) check node for
+  // `conditions` under `parent`; then settles it from `failing` (the first condition
+  // that did not hold, or the belief-store error) and returns the failing condition.
+  NodeId AddCheck(NodeId parent, const std::string& label, const std::vector<Term>& conditions);
+  std::optional<Term> SettleCheck(NodeId check_id, const std::string& label,
+                                  const Result<std::optional<Term>>& failing);
   // Applies the failure post-conditions of the script node `id` (none for a node without
   // a script); a failure to apply them is appended to its justification.
   void ApplyFailurePostConditions(NodeId id);

@@ -166,6 +166,94 @@ TEST_F(GoalManagerTest, AViolatedOperatingConditionStopsTheScript) {
   EXPECT_EQ(Totals("fall").successes, 1.0);
 }
 
+// Scripts whose post-conditions take effect in order (DESIGN.md section 4), on top of the
+// test library; and one whose post-condition cannot be made to hold (a fact derived by
+// a rule is not removed by retracting it).
+std::string SequentialPostLibraryYaml() {
+  return std::string(testing_support::kTestLibraryYaml) + R"yaml(  - name: face_left
+    steps: [look(left)]
+    post: [not(looking(?any)), looking(left)]
+    say: face left
+  - name: close_eyes
+    steps: [look(right)]
+    post: [looking(up), not(looking(?any))]
+    say: close my eyes
+  - name: calm_down
+    steps: [look(left)]
+    post: [not(busy(self))]
+    say: calm down
+rules: ["busy(self) :- looking(left)"]
+)yaml";
+}
+
+class SequentialPostConditionsTest : public testing::Test {
+ protected:
+  SequentialPostConditionsTest()
+      : library_(*ActionLibrary::LoadString(SequentialPostLibraryYaml(), "post.yaml")),
+        robot_(clock_, 1.0),
+        manager_(library_, *library_.MakeInitialBeliefs(), model_, robot_, clock_) {}
+
+  // The script's "post" check node.
+  static const ExecutionNode* PostCheck(const ExecutionTree& tree) {
+    for (const ExecutionNode& node : tree.nodes()) {
+      if (node.kind == ExecutionNode::Kind::kCondition && node.label == "post") return &node;
+    }
+    return nullptr;
+  }
+
+  ActionLibrary library_;
+  VirtualClock clock_;
+  FakeRobot robot_;
+  PerformanceModel model_;
+  GoalManager manager_;
+};
+
+// Regression: all post-conditions used to be applied first and checked afterwards, so
+// not(looking(?any)) failed once looking(left) had been asserted after it.
+TEST_F(SequentialPostConditionsTest, ALaterPostConditionMayAssertWhatAnEarlierOneRetracted) {
+  GoalId id = *manager_.Submit(T("face_left"));
+  manager_.RunUntilIdle();
+  auto goal = manager_.GetGoal(id);
+  EXPECT_EQ(goal->status, GoalStatus::kSatisfied) << goal->justification;
+  BeliefStore beliefs = manager_.Beliefs();
+  EXPECT_TRUE(*beliefs.Holds(T("looking(left)")));
+  EXPECT_FALSE(*beliefs.Holds(T("looking(forward)")));
+  const SignatureCells* cells = model_.Find(*Signature::Parse("face_left"));
+  ASSERT_NE(cells, nullptr);
+  EXPECT_EQ(cells->total.successes, 1.0);
+  EXPECT_EQ(cells->total.failures, 0.0);
+  auto tree = manager_.TreeOf(id);
+  ASSERT_TRUE(tree);
+  const ExecutionNode* check = PostCheck(*tree);
+  ASSERT_NE(check, nullptr);
+  EXPECT_EQ(check->status, ActionStatus::kSucceeded);
+  EXPECT_THAT(check->conditions, testing::ElementsAre(T("not(looking(?any))"), T("looking(left)")));
+}
+
+TEST_F(SequentialPostConditionsTest, ALaterRetractionWinsOverAnEarlierAssertion) {
+  GoalId id = *manager_.Submit(T("close_eyes"));
+  manager_.RunUntilIdle();
+  EXPECT_EQ(manager_.GetGoal(id)->status, GoalStatus::kSatisfied)
+      << manager_.GetGoal(id)->justification;
+  EXPECT_FALSE(*manager_.Beliefs().Holds(T("looking(?any)")));
+}
+
+TEST_F(SequentialPostConditionsTest, APostConditionThatDoesNotHoldStillFailsTheScript) {
+  GoalId id = *manager_.Submit(T("calm_down"));
+  manager_.RunUntilIdle();
+  auto goal = manager_.GetGoal(id);
+  EXPECT_EQ(goal->status, GoalStatus::kFailed);
+  EXPECT_EQ(goal->justification, "the post-condition not(busy(self)) did not hold");
+  auto tree = manager_.TreeOf(id);
+  ASSERT_TRUE(tree);
+  EXPECT_EQ(tree->node(tree->root()).justification.reason,
+            Justification::Reason::kPostconditionFailed);
+  const ExecutionNode* check = PostCheck(*tree);
+  ASSERT_NE(check, nullptr);
+  EXPECT_EQ(check->status, ActionStatus::kFailed);
+  EXPECT_EQ(check->justification.condition, T("not(busy(self))"));
+}
+
 TEST_F(GoalManagerTest, CancelStopsTheGoalAndCancelsWhatIsLeft) {
   GoalId id = SubmitOrDie("dance");
   ASSERT_TRUE(manager_.RunUntilFinished(T("lower(arms)")));
