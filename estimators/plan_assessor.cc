@@ -594,6 +594,26 @@ Result<PlanExplanation> PlanAssessor::Explain(const Term& action, const Context&
     }
     explanation.steps.push_back(risk);
   }
+  // An action with a model of its own (the dance's 0.9) fails with its own probability,
+  // not its steps' composition: the failure shares are scaled to it, and a step's
+  // improvement is spread by the rule of in situ answers, P^(log C' / log C).
+  auto own = success_.EstimateOwn(action, context);
+  if (!own) return std::unexpected(own.error());
+  std::string scaled;
+  if (*own) {
+    const double own_mean = (*own)->mean;
+    const double composed_failure = 1.0 - simulated->success.value;  // the shares' sum
+    for (StepRisk& risk : explanation.steps) {
+      if (composed_failure > 0.0) risk.failure_share *= (1.0 - own_mean) / composed_failure;
+      if (exact->exact) {
+        risk.success_if_perfect =
+            ScaleByPlan(own_mean, risk.success_if_perfect, explanation.success, 1.0);
+      }
+    }
+    scaled = fmt::format("; scaled to its own model's P(success) {} (its steps alone: {})",
+                         Num(own_mean), Num(explanation.success));
+    explanation.success = own_mean;
+  }
   std::sort(explanation.steps.begin(), explanation.steps.end(),
             [](const StepRisk& a, const StepRisk& b) { return a.failure_share > b.failure_share; });
   if (!explanation.steps.empty()) explanation.most_likely_to_fail = explanation.steps.front();
@@ -607,10 +627,11 @@ Result<PlanExplanation> PlanAssessor::Explain(const Term& action, const Context&
     }
   }
   explanation.note = exact->exact
-                         ? fmt::format("failure shares by Monte Carlo ({} samples); improvements exact",
-                                       simulated->samples)
-                         : fmt::format("by Monte Carlo ({} samples); {}", simulated->samples,
-                                       exact->reason);
+                         ? fmt::format("failure shares by Monte Carlo ({} samples); "
+                                       "improvements exact{}",
+                                       simulated->samples, scaled)
+                         : fmt::format("by Monte Carlo ({} samples); {}{}", simulated->samples,
+                                       exact->reason, scaled);
   return explanation;
 }
 

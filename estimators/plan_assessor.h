@@ -85,7 +85,9 @@ struct StepRisk {
 };
 
 struct PlanExplanation {
-  double success = 0.0;                   // the plan's composed success
+  // The action's success: its own model's when it has one (the shares and
+  // improvements are then scaled to it), else its plan's composition.
+  double success = 0.0;
   std::vector<StepRisk> steps;            // every action variable, riskiest first
   std::optional<StepRisk> most_likely_to_fail;
   // Unset when the plan's success has no exact answer (improvements are exact only).

@@ -440,6 +440,27 @@ TEST_F(PlanTest, ExplainNamesTheRiskiestStepAndTheBestImprovement) {
   EXPECT_GT(explanation->best_improvement->success_if_perfect, explanation->success);
 }
 
+// glance has its own model (prior 0.9) over three unknown looks: the steps alone
+// would fail 1 - E[p_l^2] E[p_r] = 1 - (1/3)(1/2) = 5/6 of the time, the action 1/10.
+// The failure shares are scaled to 0.1, and an improvement follows the in situ rule.
+TEST_F(PlanTest, ExplainScalesToTheActionsOwnModel) {
+  AssessorOptions options;
+  options.monte_carlo.samples = 40000;
+  PlanAssessor assessor(library_, model_, &beliefs_, options);
+  auto explanation = assessor.Explain(T("glance"), Context());
+  ASSERT_TRUE(explanation) << explanation.error().message;
+  EXPECT_DOUBLE_EQ(explanation->success, 0.9);
+  double shares = 0.0;
+  for (const StepRisk& risk : explanation->steps) shares += risk.failure_share;
+  EXPECT_NEAR(shares, 0.1, 1e-9);
+  ASSERT_TRUE(explanation->best_improvement);
+  // Perfect look(left): the steps' success becomes E[p_r] = 1/2, so 0.9^(log 0.5 / log(1/6)).
+  EXPECT_EQ(explanation->best_improvement->step, "look(left)");
+  EXPECT_NEAR(explanation->best_improvement->success_if_perfect,
+              std::pow(0.9, std::log(0.5) / std::log(1.0 / 6.0)), 1e-9);
+  EXPECT_THAT(explanation->note, testing::HasSubstr("scaled to its own model"));
+}
+
 TEST_F(PlanTest, CompareBySuccessDurationAndDeadline) {
   RecordN("push", 18, 2, 2.5);
   RecordN("open", 10, 10, 1.0);
