@@ -94,8 +94,7 @@ void GoalExecutor::StartIf(NodeId id) {
   std::string why;
   std::optional<bool> held = DecideIf(id, why);
   if (!held) {
-    Finish(id, ActionStatus::kFailed,
-           Because(Justification::Reason::kPreconditionFailed, why));
+    Finish(id, ActionStatus::kFailed, Because(Justification::Reason::kConditionError, why));
     return;
   }
   const Step& step = *tree_.node(id).step;
@@ -172,7 +171,7 @@ std::optional<bool> GoalExecutor::DecideIf(NodeId if_node, std::string& why) {
       ExecutionNode& node = tree_.node(check_id);
       node.status = ActionStatus::kFailed;
       node.justification =
-          Because(Justification::Reason::kPreconditionFailed,
+          Because(Justification::Reason::kConditionError,
                   "the check could not be evaluated: " + holds.error().message,
                   conditions.front());
       NotifyNode(check_id);

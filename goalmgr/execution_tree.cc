@@ -45,6 +45,7 @@ std::string_view ToString(Justification::Reason reason) {
     case Justification::Reason::kNotRun: return "not-run";
     case Justification::Reason::kUnsupported: return "unsupported";
     case Justification::Reason::kConditionFalse: return "condition-false";
+    case Justification::Reason::kConditionError: return "condition-error";
   }
   return "none";
 }

@@ -48,6 +48,7 @@ struct Justification {
     kNotRun,                     // an earlier step failed, so it never ran
     kUnsupported,                // it asks for something this version cannot do
     kConditionFalse,             // an if's `condition` did not hold (its else branch ran)
+    kConditionError,             // `condition` could not be evaluated against the beliefs
   };
   Reason reason = Reason::kNone;
   std::optional<Term> condition;

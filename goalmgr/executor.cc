@@ -393,7 +393,7 @@ std::optional<Term> GoalExecutor::SettleCheck(NodeId check_id, const std::string
   if (!failing) {
     result = node.conditions.front();
     node.status = ActionStatus::kFailed;
-    node.justification = Because(Justification::Reason::kPreconditionFailed,
+    node.justification = Because(Justification::Reason::kConditionError,
                                  "the check could not be evaluated: " + failing.error().message,
                                  result);
   } else if (failing->has_value()) {

@@ -173,8 +173,8 @@ class GoalExecutor {
   void EndGoal();
   // Adds a condition-check node under `parent`, evaluates `conditions`, and returns the
   // first failing condition (nullopt when all hold). A belief-store error counts as a
-  // failure and is named in the node's justification. Adds a node: references into the
-  // tree taken before the call may dangle after it.
+  // failure (kConditionError) and is named in the node's justification. Adds a node:
+  // references into the tree taken before the call may dangle after it.
   std::optional<Term> CheckConditions(NodeId parent, const std::string& label,
                                       const std::vector<Term>& conditions);
   // The two halves of CheckConditions: adds the (not yet settled) check node for
@@ -205,7 +205,7 @@ class GoalExecutor {
   // the robot observes each one (the observation is recorded and the observed facts
   // asserted or retracted), else by the beliefs. Returns
   // whether it held; nullopt when the beliefs could not be evaluated (the check node
-  // then fails, naming why).
+  // then fails with kConditionError, naming why; so does the if node).
   std::optional<bool> DecideIf(NodeId if_node, std::string& why);
   // Adds the next group node of the top kLoop frame and pushes its kGroup frame.
   void StartGroup();

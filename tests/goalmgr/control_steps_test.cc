@@ -408,6 +408,65 @@ TEST_F(ControlStepsTest, APartlyObservedConjunctionFallsBackToTheBeliefs) {
       << "nothing asserted or retracted";
 }
 
+// Regression: an if whose condition cannot be evaluated (the beliefs' resolution depth
+// runs out) used to fail as kPreconditionFailed; it fails with kConditionError.
+TEST(ControlStepsIf, AConditionThatCannotBeEvaluatedFailsTheIfWithAConditionError) {
+  constexpr std::string_view kYaml = R"yaml(robot:
+  name: Dempster
+beliefs: [standing(self)]
+rules: ["endless(?x) :- endless(?x)"]
+actions:
+  - name: wave
+    primitive: true
+    say: wave
+  - name: wave_if_endless
+    steps:
+      - if: [endless(door)]
+        then: [wave]
+    say: wave if the door is endless
+  - name: wave_when_endless
+    pre: [endless(door)]
+    steps: [wave]
+    say: wave when the door is endless
+)yaml";
+  auto library = ActionLibrary::LoadString(kYaml, "endless.yaml");
+  ASSERT_TRUE(library) << library.error().message;
+  VirtualClock clock;
+  FakeRobot robot(clock, 1.0);
+  PerformanceModel model;
+  GoalManager manager(*library, *library->MakeInitialBeliefs(), model, robot, clock);
+  GoalId id = *manager.Submit(T("wave_if_endless"));
+  manager.RunUntilIdle();
+  EXPECT_EQ(manager.GetGoal(id)->status, GoalStatus::kFailed);
+  EXPECT_TRUE(robot.calls().empty());
+  auto tree = manager.TreeOf(id);
+  ASSERT_TRUE(tree);
+  const ExecutionNode& if_node = tree->node(tree->StepChildren(tree->root()).front());
+  EXPECT_EQ(if_node.status, ActionStatus::kFailed);
+  EXPECT_EQ(if_node.justification.reason, Justification::Reason::kConditionError);
+  EXPECT_THAT(if_node.justification.text, HasSubstr("could not be evaluated"));
+  ASSERT_FALSE(if_node.children.empty());
+  const ExecutionNode& check = tree->node(if_node.children.front());
+  EXPECT_EQ(check.label, "if");
+  EXPECT_EQ(check.justification.reason, Justification::Reason::kConditionError);
+  EXPECT_EQ(ToString(Justification::Reason::kConditionError), "condition-error");
+
+  // A pre-condition check that cannot be evaluated: the check node says so; the action
+  // still fails because its pre-condition was not established.
+  GoalId guarded = *manager.Submit(T("wave_when_endless"));
+  manager.RunUntilIdle();
+  EXPECT_EQ(manager.GetGoal(guarded)->status, GoalStatus::kFailed);
+  auto guarded_tree = manager.TreeOf(guarded);
+  ASSERT_TRUE(guarded_tree);
+  const ExecutionNode& root = guarded_tree->node(guarded_tree->root());
+  EXPECT_EQ(root.justification.reason, Justification::Reason::kPreconditionFailed);
+  ASSERT_FALSE(root.children.empty());
+  const ExecutionNode& pre = guarded_tree->node(root.children.back());
+  EXPECT_EQ(pre.label, "pre");
+  EXPECT_EQ(pre.justification.reason, Justification::Reason::kConditionError);
+  EXPECT_THAT(pre.justification.text, HasSubstr("could not be evaluated"));
+}
+
 // ---- retry ---------------------------------------------------------------------------
 
 TEST_F(ControlStepsTest, RetrySucceedsOnTheSecondAttempt) {
