@@ -398,8 +398,14 @@ std::optional<GoalId> GoalManager::FindGoal(const Term& target) const {
     Bindings b;
     return Unify(goal.target, target, a) || Unify(goal.action, target, b);
   };
-  for (auto it = active_.rbegin(); it != active_.rend(); ++it) {
-    if (matches(*it->goal)) return it->goal->id;
+  // A goal that has started and not ended (running or suspended) first, newest first as
+  // in RunningEntryFor; then one still waiting to start; then the one that ended last.
+  for (bool started : {true, false}) {
+    for (auto it = active_.rbegin(); it != active_.rend(); ++it) {
+      if (it->goal->started_s.has_value() == started && matches(*it->goal)) {
+        return it->goal->id;
+      }
+    }
   }
   for (auto it = past_.rbegin(); it != past_.rend(); ++it) {
     if (matches(*it->goal)) return it->goal->id;

@@ -124,8 +124,10 @@ class GoalManager {
   std::vector<Goal> PastGoals() const;     // ended; in the order they ended
   // The goal that is running or suspended, most recently started first; else nullopt.
   std::optional<GoalId> CurrentGoal() const;
-  // The goal a term refers to (dance): the newest active goal whose target or action
-  // unifies with it, else the newest past one.
+  // The goal a term refers to (dance), among the goals whose target or action unifies
+  // with it: the newest that has started and not ended (running or suspended), else the
+  // newest that has not started yet (pending, or suspended before it started), else the
+  // one that ended last; nullopt when there is none.
   std::optional<GoalId> FindGoal(const Term& target) const;
   // A copy of the goal's execution tree. Errors: kNotFound.
   [[nodiscard]] Result<ExecutionTree> TreeOf(GoalId id) const;

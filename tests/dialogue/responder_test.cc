@@ -122,6 +122,20 @@ TEST_F(ConversationTest, CancelEndsTheGoal) {
   EXPECT_EQ(Say("Cancel."), "I am not doing anything right now.");
 }
 
+// Regression: with more dances queued behind the paused one, the step questions about
+// dance used to describe the newest queued dance ("I raise my arms").
+TEST_F(ConversationTest, StepQueriesAboutAnActionDescribeTheGoalThatHasStarted) {
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(Say("Please dance."), "Okay.");
+  RunUntilFinished("look(left)");
+  ASSERT_EQ(Say("Pause."), "Okay.");
+  EXPECT_EQ(Say("What are you doing?"),
+            "I have paused dance: the current step is that I look right.");
+  EXPECT_EQ(Say("What is the current step of dance?"),
+            "The current step of dance is that I look right.");
+  EXPECT_EQ(Say("What is the previous step of dance?"),
+            "The previous step of dance is that I look left.");
+}
+
 TEST_F(ConversationTest, StepQueriesBeforeAGoal) {
   EXPECT_EQ(Say("What is the current step of dance?"), "I have not been asked to dance.");
   EXPECT_EQ(Say("What is the next step of raise your arms?"),

@@ -254,6 +254,32 @@ TEST_F(SequentialPostConditionsTest, APostConditionThatDoesNotHoldStillFailsTheS
   EXPECT_EQ(check->justification.condition, T("not(busy(self))"));
 }
 
+// Regression: FindGoal returned the newest active goal even when it had not started, so
+// "What is the current step of dance?" described a queued dance instead of the paused one.
+TEST_F(GoalManagerTest, FindGoalPrefersAStartedGoalThenAPendingOneThenAPastOne) {
+  EXPECT_FALSE(manager_.FindGoal(T("dance")));
+  GoalId first = SubmitOrDie("dance");
+  GoalId second = SubmitOrDie("dance");
+  GoalId third = SubmitOrDie("dance");
+  EXPECT_EQ(manager_.FindGoal(T("dance")), third) << "nothing started: the newest pending";
+  ASSERT_TRUE(manager_.RunUntilFinished(T("look(left)")));
+  ASSERT_TRUE(manager_.Suspend(first));
+  EXPECT_EQ(manager_.FindGoal(T("dance")), first) << "the started (paused) one";
+  EXPECT_EQ(StepText(StepLocation::kCurrent, *manager_.FindGoal(T("dance"))),
+            "look(right) paused");
+  ASSERT_TRUE(manager_.Resume(first));
+  ASSERT_TRUE(manager_.RunUntilFinished(T("dance")));
+  EXPECT_EQ(manager_.GetGoal(first)->status, GoalStatus::kSatisfied);
+  EXPECT_EQ(manager_.FindGoal(T("dance")), third) << "a pending one before a past one";
+  ASSERT_TRUE(manager_.Step());  // the second dance starts
+  EXPECT_EQ(manager_.GetGoal(second)->status, GoalStatus::kActive);
+  EXPECT_EQ(manager_.FindGoal(T("dance")), second);
+  manager_.RunUntilIdle();
+  EXPECT_EQ(manager_.FindGoal(T("dance")), third) << "all ended: the one that ended last";
+  EXPECT_EQ(manager_.FindGoal(T("danced(self)")), std::nullopt)
+      << "the target or action must unify";
+}
+
 TEST_F(GoalManagerTest, CancelStopsTheGoalAndCancelsWhatIsLeft) {
   GoalId id = SubmitOrDie("dance");
   ASSERT_TRUE(manager_.RunUntilFinished(T("lower(arms)")));
