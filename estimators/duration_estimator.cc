@@ -1,12 +1,12 @@
 #include "estimators/duration_estimator.h"
 
-#include <algorithm>
-#include <cmath>
-#include <utility>
+#include <fmt/format.h>
 
+#include <algorithm>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/tools/minima.hpp>
-#include <fmt/format.h>
+#include <cmath>
+#include <utility>
 
 namespace selfassess {
 namespace {
@@ -19,7 +19,7 @@ const std::vector<double> kComposeQuantiles = {0.1, 0.5, 0.9};
 
 std::string Num(double value) { return fmt::format("{:.4g}", value); }
 
-bool HasRuns(const LogDurationStats& uncensored, const std::vector<double>& censored) {
+bool HasRuns(const LogDurationStats& uncensored, std::span<const double> censored) {
   return uncensored.count > 0.0 || !censored.empty();
 }
 
@@ -34,7 +34,8 @@ std::pair<double, double> LogNormalOf(const DurationEstimate& estimate) {
     if (std::fabs(q - 0.9) < 1e-12) high = seconds;
   }
   double m = std::log(std::max(estimate.median_s, 1e-9));
-  double s = (low > 0.0 && high > low) ? (std::log(high) - std::log(low)) / (2.0 * kZ90) : 0.0;
+  double s =
+      (low > 0.0 && high > low) ? (std::log(high) - std::log(low)) / (2.0 * kZ90) : 0.0;
   return {m, s};
 }
 
@@ -43,23 +44,25 @@ std::pair<double, double> LogNormalOf(const DurationEstimate& estimate) {
 Result<void> DurationOptions::Validate() const {
   for (double q : quantiles) {
     if (!std::isfinite(q) || q <= 0.0 || q >= 1.0) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       fmt::format("duration quantile {} must lie strictly between 0 and 1", q));
+      return MakeError(
+          ErrorCode::kInvalidArgument,
+          fmt::format("duration quantile {} must lie strictly between 0 and 1", q));
     }
   }
   if (within_s && (!std::isfinite(*within_s) || *within_s < 0.0)) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     fmt::format("within {} s: must be finite and not negative", *within_s));
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format("within {} s: must be finite and not negative", *within_s));
   }
   if (max_depth < 1) {
     return MakeError(ErrorCode::kInvalidArgument,
                      fmt::format("max_depth {} must be at least 1", max_depth));
   }
-  return Ok();
+  return censored_fit.Validate();
 }
 
-std::optional<double> FitBetweenCellSd(const std::vector<CellMean>& cells, double parent_mean,
-                                       double within_variance) {
+std::optional<double> FitBetweenCellSd(const std::vector<CellMean>& cells,
+                                       double parent_mean, double within_variance) {
   std::size_t used = 0;
   for (const CellMean& cell : cells) used += cell.count >= 1.0 ? 1 : 0;
   if (used < 2) return std::nullopt;
@@ -81,11 +84,61 @@ std::optional<double> FitBetweenCellSd(const std::vector<CellMean>& cells, doubl
   return std::exp(log_tau);
 }
 
-DurationEstimator::DurationEstimator(const ActionLibrary& library, const PerformanceModel& model,
+std::optional<CellMean> CensoredCellMean(const LogDurationStats& uncensored,
+                                         std::span<const double> censored_log_durations,
+                                         double sigma) {
+  if (uncensored.count < 1.0 || !std::isfinite(sigma) || !(sigma > 0.0))
+    return std::nullopt;
+  const double n = uncensored.count;
+  const double xbar = uncensored.sum / n;
+  // l(mu) in units of 1 / sigma^2 where convenient; `information` is -l''(mu) sigma^2.
+  struct Evaluation {
+    double value = 0.0;
+    double slope = 0.0;
+    double information = 0.0;
+  };
+  auto evaluate = [&](double mu) {
+    Evaluation e;
+    const double residual = xbar - mu;
+    e.value = -0.5 * n * residual * residual / (sigma * sigma);
+    e.slope = n * residual / (sigma * sigma);
+    e.information = n;
+    for (double c : censored_log_durations) {
+      const double z = (c - mu) / sigma;
+      const double log_q = LogNormalSurvival(z);
+      const double mills = std::exp(-0.5 * z * z - 0.5 * std::log(2.0 * kPi) - log_q);
+      e.value += log_q;
+      e.slope += mills / sigma;
+      e.information += std::clamp(mills * (mills - z), 0.0, 1.0);
+    }
+    return e;
+  };
+  double mu = xbar;
+  Evaluation at = evaluate(mu);
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const double step = at.slope * sigma * sigma / at.information;
+    double t = 1.0;
+    Evaluation next = evaluate(mu + step);
+    while (!(next.value >= at.value) && t > 1e-12) {
+      t *= 0.5;
+      next = evaluate(mu + t * step);
+    }
+    if (!(next.value >= at.value)) break;
+    mu += t * step;
+    at = next;
+    if (std::abs(t * step) < 1e-10 * sigma) break;
+  }
+  if (!std::isfinite(mu) || !std::isfinite(at.information)) return std::nullopt;
+  return CellMean{mu, at.information};
+}
+
+DurationEstimator::DurationEstimator(const ActionLibrary& library,
+                                     const PerformanceModel& model,
                                      DurationOptions options)
     : library_(library), model_(model), options_(std::move(options)) {}
 
-Result<LogNormalDurationModel> DurationEstimator::PriorOf(const Signature& signature) const {
+Result<LogNormalDurationModel> DurationEstimator::PriorOf(
+    const Signature& signature) const {
   auto match = library_.Find(signature.term());
   if (!match) {
     return MakeError(ErrorCode::kNotFound,
@@ -94,7 +147,8 @@ Result<LogNormalDurationModel> DurationEstimator::PriorOf(const Signature& signa
   const ActionScript& script = *match->script;
   if (script.duration_prior) {
     auto prior = LogNormalDurationModel::FromPrior(*script.duration_prior);
-    if (!prior) return std::unexpected(prior.error().WithContext(script.location.ToString()));
+    if (!prior)
+      return std::unexpected(prior.error().WithContext(script.location.ToString()));
     return prior;
   }
   if (!script.primitive && !options_.failures) {
@@ -111,48 +165,198 @@ Result<LogNormalDurationModel> DurationEstimator::PriorOf(const Signature& signa
   return LogNormalDurationModel::WeakDefault();
 }
 
+const LogDurationStats& DurationEstimator::Uncensored(const CellStats& cell) const {
+  return options_.failures ? cell.failure_log_durations : cell.success_log_durations;
+}
+
+std::span<const double> DurationEstimator::Censored(const CellStats& cell) const {
+  // Only success durations are censored: a time-out says nothing about how long a
+  // failure would have taken.
+  if (options_.failures) return {};
+  return cell.censored_log_durations;
+}
+
+Result<DurationEstimate> DurationEstimator::FromCell(const LogNormalDurationModel& prior,
+                                                     const CellStats& cell,
+                                                     EstimateSource source) const {
+  auto estimate =
+      EstimateDuration(prior, Uncensored(cell), Censored(cell), options_.quantiles,
+                       options_.within_s, options_.censored_fit);
+  if (!estimate) return estimate;
+  estimate->source = source;
+  return estimate;
+}
+
+Result<DurationEstimate> DurationEstimator::PriorOnly(const SignaturePrior& prior) const {
+  auto estimate = FromCell(prior.model, CellStats{}, prior.source);
+  if (!estimate) return estimate;
+  estimate->prior = prior.description;
+  return estimate;
+}
+
+std::optional<LogNormalDurationModel> DurationEstimator::PooledPrior(
+    const NormalInverseGamma& parent, const std::vector<const CellStats*>& siblings,
+    std::size_t* cells_used) const {
+  const double parent_mean = parent.mean;
+  const double within_variance = std::max(parent.scale / (parent.shape - 1.0), 1e-6);
+  const double parent_variance_mu = within_variance / parent.kappa;
+  std::vector<CellMean> means;
+  for (const CellStats* sibling : siblings) {
+    auto mean = CensoredCellMean(Uncensored(*sibling), Censored(*sibling),
+                                 std::sqrt(within_variance));
+    if (mean) means.push_back(*mean);
+  }
+  if (cells_used != nullptr) *cells_used = means.size();
+  auto tau = FitBetweenCellSd(means, parent_mean, within_variance);
+  if (!tau) return std::nullopt;
+  // Prior variance of mu_cell: tau^2 + Var[mu_parent]; its weight in runs therefore
+  // never exceeds the parent's kappa (its effective number of runs).
+  const double kappa =
+      std::min(std::max(within_variance / (*tau * *tau + parent_variance_mu), 1e-3),
+               std::max(parent.kappa, 1e-3));
+  auto prior = LogNormalDurationModel::FromParameters(
+      NormalInverseGamma{parent_mean, kappa, 2.0, within_variance});
+  if (!prior) return std::nullopt;
+  return *prior;
+}
+
+Result<DurationEstimator::SignaturePrior> DurationEstimator::BasePriorOf(
+    const Signature& signature) const {
+  auto model = PriorOf(signature);
+  if (!model) return std::unexpected(model.error());
+  auto match = library_.Find(signature.term());
+  EstimateSource source = EstimateSource::kDefault;
+  if (match && match->script->duration_prior) {
+    source = EstimateSource::kPrior;
+  } else if (!model->is_weak_default()) {
+    source = EstimateSource::kComposed;
+  }
+  return SignaturePrior{*model, source, model->description(), ""};
+}
+
+Result<DurationEstimator::SignaturePrior> DurationEstimator::SignaturePriorOf(
+    const Signature& signature, const SignaturePrior& base_prior) const {
+  SignaturePrior base = base_prior;
+  const LogNormalDurationModel* base_model = &base_prior.model;
+  if (signature.arity() == 0) return base;
+  // Level 3: the recorded signatures of the action with the same arity and runs.
+  std::vector<const CellStats*> siblings;
+  CellStats pooled;
+  for (const Signature& sibling : model_.SignaturesOf(signature.action())) {
+    if (sibling.arity() != signature.arity()) continue;
+    const CellStats& total = model_.Find(sibling)->total;
+    if (!HasRuns(Uncensored(total), Censored(total))) continue;
+    siblings.push_back(&total);
+    pooled.Merge(total);
+  }
+  if (siblings.size() < 2) return base;
+  const std::string action = fmt::format("{}/{}", signature.action(), signature.arity());
+  auto centre = FromCell(*base_model, pooled, EstimateSource::kAction);
+  if (!centre) return std::unexpected(centre.error());
+  if (centre->fit_failed) {
+    base.note = fmt::format(
+        "the censored fit over the signatures of {} failed, so its prior "
+        "is not pooled towards them",
+        action);
+    return base;
+  }
+  std::size_t used = 0;
+  auto prior = PooledPrior(centre->parameters, siblings, &used);
+  if (!prior) {
+    base.note = fmt::format(
+        "fewer than two signatures of {} with completed runs: its prior "
+        "is not pooled towards them",
+        action);
+    return base;
+  }
+  const NormalInverseGamma& p = prior->parameters();
+  return SignaturePrior{
+      *prior, EstimateSource::kAction,
+      fmt::format(
+          "pooled over {} signatures of {}: centred on their median {} s, weight {} "
+          "runs fitted by empirical Bayes",
+          used, action, Num(std::exp(p.mean)), Num(p.kappa)),
+      ""};
+}
+
 Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
     const Signature& signature, const Context& context) const {
-  auto prior = PriorOf(signature);
+  auto base = BasePriorOf(signature);
+  if (!base) return std::unexpected(base.error());
+  auto prior = SignaturePriorOf(signature, *base);
   if (!prior) return std::unexpected(prior.error());
-  const bool failures = options_.failures;
-  static const std::vector<double> kNoCensored;
-  auto uncensored_of = [&](const CellStats& cell) -> const LogDurationStats& {
-    return failures ? cell.failure_log_durations : cell.success_log_durations;
+  auto add_note = [](DurationEstimate& estimate, const std::string& why) {
+    if (why.empty()) return;
+    estimate.note = estimate.note.empty() ? why : estimate.note + "; " + why;
   };
-  auto censored_of = [&](const CellStats& cell) -> const std::vector<double>& {
-    return failures ? kNoCensored : cell.censored_log_durations;
+  auto runs = [&](const CellStats& cell) {
+    return Uncensored(cell).count + static_cast<double>(Censored(cell).size());
   };
-  auto estimate_from = [&](const LogNormalDurationModel& model, const CellStats& cell,
-                           EstimateSource source) -> Result<DurationEstimate> {
-    auto estimate = EstimateDuration(model, uncensored_of(cell), censored_of(cell),
-                                     options_.quantiles, options_.within_s);
-    if (!estimate) return estimate;
-    estimate->source = source;
-    return estimate;
+  // The parent of the signature level: the action (its pooled prior, or the runs of
+  // every signature of the action on this one's prior), else the prior alone.
+  // `failed` says why the signature level did not answer, for the note.
+  auto parent_level =
+      [&](const std::string& failed) -> Result<std::optional<DurationEstimate>> {
+    auto prior_alone =
+        [&](const SignaturePrior& which,
+            const std::string& why) -> Result<std::optional<DurationEstimate>> {
+      auto estimate = PriorOnly(which);
+      if (!estimate) return std::unexpected(estimate.error());
+      add_note(*estimate, why);
+      return std::optional<DurationEstimate>(std::move(*estimate));
+    };
+    if (prior->source == EstimateSource::kAction) {
+      return prior_alone(*prior,
+                         failed.empty()
+                             ? fmt::format("no runs of {} itself: its prior pooled over "
+                                           "the signatures of {}",
+                                           signature.key(), signature.action())
+                             : failed + ": answered by the action level");
+    }
+    const CellStats* action = model_.FindAction(signature.action());
+    const SignatureCells* own = model_.Find(signature);
+    const double own_runs = own != nullptr ? runs(own->total) : 0.0;
+    // The action's runs answer only when they hold more than the signature's own.
+    if (signature.arity() > 0 && action != nullptr && runs(*action) > own_runs) {
+      auto estimate = FromCell(base->model, *action, EstimateSource::kAction);
+      if (!estimate) return std::unexpected(estimate.error());
+      if (!estimate->fit_failed) {
+        add_note(*estimate,
+                 failed.empty()
+                     ? fmt::format("no runs of {} itself: the runs of every {} "
+                                   "signature",
+                                   signature.key(), signature.action())
+                     : failed + ": answered by the runs of every " + signature.action() +
+                           " signature");
+        return std::optional<DurationEstimate>(std::move(*estimate));
+      }
+      const std::string why = fmt::format(
+          "{}{}the censored fit of every {} signature's runs failed too: answered by the "
+          "prior alone",
+          failed, failed.empty() ? "" : "; ", signature.action());
+      return prior_alone(*base, why);
+    }
+    if (failed.empty()) return std::optional<DurationEstimate>();
+    return prior_alone(*base, failed + ": answered by the prior alone");
   };
 
   const SignatureCells* cells = model_.Find(signature);
-  if (cells == nullptr || !HasRuns(uncensored_of(cells->total), censored_of(cells->total))) {
-    // Level 3: the runs of the whole action.
-    const CellStats* action = model_.FindAction(signature.action());
-    if (signature.arity() > 0 && action != nullptr &&
-        HasRuns(uncensored_of(*action), censored_of(*action))) {
-      auto estimate = estimate_from(*prior, *action, EstimateSource::kAction);
-      if (!estimate) return std::unexpected(estimate.error());
-      estimate->note = fmt::format("no runs of {} itself: the runs of every {} signature",
-                                   signature.key(), signature.action());
-      return std::optional<DurationEstimate>(std::move(*estimate));
-    }
-    return std::optional<DurationEstimate>();
+  if (cells == nullptr || !HasRuns(Uncensored(cells->total), Censored(cells->total))) {
+    return parent_level("");
   }
-  auto signature_level = estimate_from(*prior, cells->total, EstimateSource::kSignature);
+  auto signature_level = FromCell(prior->model, cells->total, EstimateSource::kSignature);
   if (!signature_level) return std::unexpected(signature_level.error());
-  if (context.empty()) return std::optional<DurationEstimate>(std::move(*signature_level));
+  if (signature_level->fit_failed) {
+    return parent_level(fmt::format("the censored fit of {} failed ({})", signature.key(),
+                                    signature_level->note));
+  }
+  signature_level->prior = prior->description;
+  add_note(*signature_level, prior->note);
+  if (context.empty())
+    return std::optional<DurationEstimate>(std::move(*signature_level));
 
-  auto fall_back = [&](std::string why) {
-    signature_level->note =
-        signature_level->note.empty() ? why : signature_level->note + "; " + why;
+  auto fall_back = [&](const std::string& why) {
+    add_note(*signature_level, why);
     return std::optional<DurationEstimate>(std::move(*signature_level));
   };
   // The cell asked for and its siblings: one feature's values, or every exact context.
@@ -173,41 +377,39 @@ Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
     for (const auto& [other, stats] : cells->by_context) siblings.push_back(&stats);
     what = "contexts";
   }
-  if (cell == nullptr || !HasRuns(uncensored_of(*cell), censored_of(*cell))) {
-    return fall_back(fmt::format("no runs in {}: answered without context", context.ToString()));
+  if (cell == nullptr || !HasRuns(Uncensored(*cell), Censored(*cell))) {
+    return fall_back(
+        fmt::format("no runs in {}: answered without context", context.ToString()));
   }
-  LogNormalDurationModel parent = prior->Updated(uncensored_of(cells->total));
-  const double parent_mean = parent.PosteriorMeanMu();
-  const double within_variance = parent.PosteriorMeanSigmaSquared();
-  std::vector<CellMean> means;
-  for (const CellStats* sibling : siblings) {
-    const LogDurationStats& stats = uncensored_of(*sibling);
-    if (stats.count >= 1.0) means.push_back({stats.sum / stats.count, stats.count});
+  // Centred on the signature level's own posterior: the censored fit's moments when it
+  // has censored runs, so that the slow, censored runs are not dropped here.
+  std::size_t used = 0;
+  auto cell_prior = PooledPrior(signature_level->parameters, siblings, &used);
+  if (!cell_prior) {
+    return fall_back(
+        fmt::format("fewer than two {} with completed runs, so the context cell "
+                    "equals the signature level",
+                    what));
   }
-  auto tau = FitBetweenCellSd(means, parent_mean, within_variance);
-  if (!tau) {
-    return fall_back(fmt::format("fewer than two {} with runs, so the context cell equals the "
-                                 "signature level",
-                                 what));
+  auto estimate = FromCell(*cell_prior, *cell, EstimateSource::kContext);
+  if (!estimate) return std::unexpected(estimate.error());
+  if (estimate->fit_failed) {
+    return fall_back(
+        "the context cell's censored fit failed: answered by the signature level");
   }
-  const double kappa = std::clamp(within_variance / (*tau * *tau), 1e-3, 1e4);
-  auto cell_prior = LogNormalDurationModel::FromParameters(
-      NormalInverseGamma{parent_mean, kappa, 2.0, std::max(within_variance, 1e-6)});
-  if (!cell_prior) return fall_back("the pooled prior is degenerate");
-  auto estimate = estimate_from(*cell_prior, *cell, EstimateSource::kContext);
-  if (!estimate || estimate->fit_failed) {
-    return fall_back("the context cell's censored fit failed: answered by the signature level");
-  }
-  estimate->prior = fmt::format("centred on the signature level (median {} s), weight {} runs "
-                                "fitted by empirical Bayes over {} {}",
-                                Num(std::exp(parent_mean)), Num(kappa), means.size(), what);
+  const NormalInverseGamma& p = cell_prior->parameters();
+  estimate->prior = fmt::format(
+      "centred on the signature level (median {} s), weight {} runs "
+      "fitted by empirical Bayes over {} {}",
+      Num(std::exp(p.mean)), Num(p.kappa), used, what);
   return std::optional<DurationEstimate>(std::move(*estimate));
 }
 
-Result<DurationEstimate> DurationEstimator::Compose(const ScriptMatch& match,
-                                                    const Context& context, int depth,
-                                                    std::vector<std::string>& stack) const {
-  const std::string name = fmt::format("{}/{}", match.script->name, match.script->arity());
+Result<DurationEstimate> DurationEstimator::Compose(
+    const ScriptMatch& match, const Context& context, int depth,
+    std::vector<std::string>& stack) const {
+  const std::string name =
+      fmt::format("{}/{}", match.script->name, match.script->arity());
   if (std::find(stack.begin(), stack.end(), name) != stack.end() ||
       depth >= options_.max_depth) {
     return MakeError(ErrorCode::kLimitExceeded,
@@ -222,14 +424,15 @@ Result<DurationEstimate> DurationEstimator::Compose(const ScriptMatch& match,
   for (const Step& step : match.script->steps) {
     if (step.kind != Step::Kind::kAction) {
       stack.pop_back();
-      return MakeError(ErrorCode::kUnsupported,
-                       fmt::format("{}: the '{}' step of '{}' needs the plan estimator",
-                                   step.location.ToString(), ToString(step.kind),
-                                   match.script->name));
+      return MakeError(
+          ErrorCode::kUnsupported,
+          fmt::format("{}: the '{}' step of '{}' needs the plan estimator",
+                      step.location.ToString(), ToString(step.kind), match.script->name));
     }
-    DurationEstimator inner(library_, model_, DurationOptions{kComposeQuantiles, std::nullopt,
-                                                              options_.failures,
-                                                              options_.max_depth});
+    DurationOptions inner_options = options_;
+    inner_options.quantiles = kComposeQuantiles;
+    inner_options.within_s.reset();
+    DurationEstimator inner(library_, model_, std::move(inner_options));
     auto part = inner.EstimateWithDepth(Substitute(step.action, match.bindings), context,
                                         depth + 1, stack);
     if (!part) {
@@ -259,26 +462,26 @@ Result<DurationEstimate> DurationEstimator::Compose(const ScriptMatch& match,
   if (options_.within_s) {
     estimate.within_s = options_.within_s;
     estimate.probability_within =
-        *options_.within_s <= 0.0 ? 0.0
-                                  : StandardNormalCdf((std::log(*options_.within_s) - m) /
-                                                      std::max(s, 1e-12));
+        *options_.within_s <= 0.0
+            ? 0.0
+            : StandardNormalCdf((std::log(*options_.within_s) - m) / std::max(s, 1e-12));
   }
   estimate.n = n;
   constexpr double kPointWeight = 1e6;  // a near-point NIG at the matched log-normal
-  estimate.parameters =
-      NormalInverseGamma{m, kPointWeight, kPointWeight, std::max(s_squared, 1e-12) * (kPointWeight - 1.0)};
+  estimate.parameters = NormalInverseGamma{
+      m, kPointWeight, kPointWeight, std::max(s_squared, 1e-12) * (kPointWeight - 1.0)};
   estimate.source = EstimateSource::kComposed;
   estimate.prior = "none of its own: the sum of its steps' durations";
   const std::size_t steps = match.script->steps.size();
-  estimate.note = fmt::format("the sum of {} step{}, matched to a log-normal (Fenton–Wilkinson)",
-                              steps, steps == 1 ? "" : "s");
+  estimate.note =
+      fmt::format("the sum of {} step{}, matched to a log-normal (Fenton–Wilkinson)",
+                  steps, steps == 1 ? "" : "s");
   return estimate;
 }
 
-Result<DurationEstimate> DurationEstimator::EstimateWithDepth(const Term& action,
-                                                              const Context& context, int depth,
-                                                              std::vector<std::string>& stack)
-    const {
+Result<DurationEstimate> DurationEstimator::EstimateWithDepth(
+    const Term& action, const Context& context, int depth,
+    std::vector<std::string>& stack) const {
   auto signature = Signature::FromTerm(action);
   if (!signature) return std::unexpected(signature.error());
   auto match = library_.Find(action);
@@ -299,11 +502,12 @@ Result<DurationEstimate> DurationEstimator::EstimateWithDepth(const Term& action
   } else {
     auto prior = PriorOf(*signature);
     if (!prior) return std::unexpected(prior.error());
-    auto prior_only =
-        EstimateDuration(*prior, LogDurationStats{}, {}, options_.quantiles, options_.within_s);
+    auto prior_only = EstimateDuration(*prior, LogDurationStats{}, {}, options_.quantiles,
+                                       options_.within_s);
     if (!prior_only) return prior_only;
     estimate = std::move(*prior_only);
-    estimate.source = prior->is_weak_default() ? EstimateSource::kDefault : EstimateSource::kPrior;
+    estimate.source =
+        prior->is_weak_default() ? EstimateSource::kDefault : EstimateSource::kPrior;
   }
   estimate.action = action.ToString();
   estimate.context = context;

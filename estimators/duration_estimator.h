@@ -1,21 +1,30 @@
 // The duration estimate of an action by the same back-off chain as success:
 //   1. context   the cell of the one feature asked (or of the exact context when
-//                several are asked), with a prior centred on the signature level and a
-//                pooling strength fitted by empirical Bayes over the sibling cells;
-//   2. signature its own runs over all contexts, on its prior;
-//   3. action    the runs of every signature of its action;
+//                several are asked), with a prior centred on the signature level's
+//                posterior and a pooling strength fitted by empirical Bayes over the
+//                sibling cells;
+//   2. signature its own runs over all contexts, on its prior; when sibling signatures
+//                of its action have runs, that prior is centred on the action level
+//                with a strength fitted by empirical Bayes over the signatures;
+//   3. action    a signature without runs of its own: that pooled prior, or (with only
+//                one other signature recorded) the runs of its action on its prior;
 //   4. composed  a script's steps: the sum of their durations (Fenton–Wilkinson:
 //                a log-normal with the sum's mean and variance);
 //   prior / default: the library's duration_prior alone, else a weak default.
 // Successful and failed runs are kept apart (Options::failures); time-outs and
-// cancellations are right-censored success durations, always included.
+// cancellations are right-censored success durations, always included. A censored fit
+// that fails falls back to the parent level (context -> signature -> action -> prior),
+// which `source` reports and `note` explains; no estimate is NaN.
 #ifndef SELFASSESS_ESTIMATORS_DURATION_ESTIMATOR_H_
 #define SELFASSESS_ESTIMATORS_DURATION_ESTIMATOR_H_
 
+#include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "estimators/censored_duration_fit.h"
 #include "estimators/duration_estimate.h"
 #include "model/action_library.h"
 #include "model/context.h"
@@ -37,20 +46,36 @@ struct DurationOptions {
   bool failures = false;
   // Default 32. Deepest nesting of scripts expanded during composition.
   int max_depth = 32;
+  // Iterations and grid of every censored fit (estimators/censored_duration_fit.h).
+  CensoredFitOptions censored_fit;
 
   [[nodiscard]] Result<void> Validate() const;
 };
 
 // The normal-normal empirical-Bayes pooling of cell means: cell means of log duration
 // xbar_c ~ Normal(parent_mean, tau^2 + sigma^2 / n_c), with sigma^2 the parent's
-// E[sigma^2]; tau maximizes that marginal likelihood (Brent's method on log tau).
-// Returns tau, or nullopt with fewer than two cells.
+// E[sigma^2]; tau maximizes that marginal likelihood (Brent's method on log tau over
+// [1e-4, 10]). Cells with count < 1 are ignored. Returns tau, or nullopt with fewer
+// than two cells.
 struct CellMean {
   double mean = 0.0;   // xbar_c, log seconds
-  double count = 0.0;  // n_c uncensored runs
+  double count = 0.0;  // n_c: runs, or the effective runs of a censored cell
 };
-std::optional<double> FitBetweenCellSd(const std::vector<CellMean>& cells, double parent_mean,
-                                       double within_variance);
+std::optional<double> FitBetweenCellSd(const std::vector<CellMean>& cells,
+                                       double parent_mean, double within_variance);
+
+// The censoring-aware mean of one cell for FitBetweenCellSd: the maximum-likelihood mu
+// of log duration with sigma fixed (at the parent's), from the uncensored runs and the
+// right-censored c_j,
+//   l(mu) = -n (xbar - mu)^2 / (2 sigma^2) + sum_j log Q((c_j - mu) / sigma),
+// concave in mu (Newton with backtracking from xbar), and as count its Fisher
+// information in runs, n + sum_j lambda(z_j) (lambda(z_j) - z_j), lambda the inverse
+// Mills ratio: a censored run counts as less than one run. Without censored runs it
+// is {xbar, n}. Returns nullopt with fewer than one uncensored run (the likelihood of
+// censored runs alone has no maximum) or a sigma that is not positive and finite.
+std::optional<CellMean> CensoredCellMean(const LogDurationStats& uncensored,
+                                         std::span<const double> censored_log_durations,
+                                         double sigma);
 
 class DurationEstimator {
  public:
@@ -65,19 +90,58 @@ class DurationEstimator {
   [[nodiscard]] Result<DurationEstimate> Estimate(const Term& action,
                                                   const Context& context = {}) const;
 
-  // The prior duration model of a signature: FromPrior(duration_prior), else the weak
-  // default. Errors (kInvalidArgument) for a bad duration_prior, naming it.
+  // The base prior duration model of a signature: FromPrior(duration_prior), else (a
+  // script) its composed duration weighted like one run, else the weak default; not
+  // the pooled prior of level 2. Errors (kInvalidArgument) for a bad duration_prior,
+  // naming it.
   [[nodiscard]] Result<LogNormalDurationModel> PriorOf(const Signature& signature) const;
 
   const DurationOptions& options() const { return options_; }
 
  private:
+  // A signature's prior with its provenance.
+  struct SignaturePrior {
+    LogNormalDurationModel model;
+    // kPrior, kComposed or kDefault for the base prior; kAction when pooled.
+    EstimateSource source = EstimateSource::kDefault;
+    // "pooled over 3 signatures of look/1: centred on their median 0.5 s, ...".
+    std::string description;
+    // Why pooling was not used, when it was tried and was not.
+    std::string note;
+  };
+  // The pooled prior of one cell among its siblings, centred on `parent` (a posterior):
+  //   mu_cell | sigma^2 ~ Normal(E[mu_parent], sigma^2 / kappa),
+  //   kappa = E[sigma^2] / (tau^2 + Var[mu_parent]), in [1e-3, kappa_parent],
+  // sigma^2 ~ InvGamma(2, E[sigma^2]) (E[sigma^2] the parent's, weighed like 4 runs),
+  // tau fitted by FitBetweenCellSd over the siblings' CensoredCellMean. The prior
+  // variance of mu_cell is the between-cell spread plus the parent's own uncertainty,
+  // so the prior is never worth more runs than the parent has. nullopt with fewer
+  // than two siblings with an uncensored run; *cells_used receives how many were used.
+  std::optional<LogNormalDurationModel> PooledPrior(
+      const NormalInverseGamma& parent, const std::vector<const CellStats*>& siblings,
+      std::size_t* cells_used) const;
+  // PriorOf with its source (kPrior, kComposed or kDefault).
+  Result<SignaturePrior> BasePriorOf(const Signature& signature) const;
+  // `base` or, for a signature with arguments whose action has at least two recorded
+  // signatures of its arity with runs, the prior pooled towards the action's posterior
+  // (`base` updated with all their runs), source kAction.
+  Result<SignaturePrior> SignaturePriorOf(const Signature& signature,
+                                          const SignaturePrior& base) const;
+  // The next-duration estimate of `cell` under `prior` (uncensored and censored runs of
+  // the kind asked), with `source` set.
+  Result<DurationEstimate> FromCell(const LogNormalDurationModel& prior,
+                                    const CellStats& cell, EstimateSource source) const;
+  // The estimate of a signature's prior alone, with its source.
+  Result<DurationEstimate> PriorOnly(const SignaturePrior& prior) const;
+  const LogDurationStats& Uncensored(const CellStats& cell) const;
+  std::span<const double> Censored(const CellStats& cell) const;
   Result<std::optional<DurationEstimate>> OwnEstimate(const Signature& signature,
                                                       const Context& context) const;
   Result<DurationEstimate> Compose(const ScriptMatch& match, const Context& context,
                                    int depth, std::vector<std::string>& stack) const;
   Result<DurationEstimate> EstimateWithDepth(const Term& action, const Context& context,
-                                             int depth, std::vector<std::string>& stack) const;
+                                             int depth,
+                                             std::vector<std::string>& stack) const;
 
   const ActionLibrary& library_;
   const PerformanceModel& model_;

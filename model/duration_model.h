@@ -89,7 +89,8 @@ class LogNormalDurationModel {
 
   const NormalInverseGamma& parameters() const { return parameters_; }
   // Where the prior came from: "library duration_prior median 1.27 s, spread 0.3",
-  // "weak default duration prior (median 1 s, spread 1)", or the parameters.
+  // "weak default duration prior (median 1 s, spread 0.71, weight 0.1 run)", or the
+  // parameters.
   const std::string& description() const { return description_; }
   // True for WeakDefault() and its updates.
   bool is_weak_default() const { return weak_default_; }
