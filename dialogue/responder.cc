@@ -267,6 +267,17 @@ std::string Conversation::Resume() {
   if (auto done = manager_.Resume(chosen->id); !done) {
     return fmt::format("I cannot resume: {}.", done.error().message);
   }
+  // A goal of higher priority that started during the pause keeps the robot
+  // (GoalManager::Resume): say so rather than let "Okay." promise more.
+  std::optional<Goal> resumed = manager_.GetGoal(chosen->id);
+  std::optional<GoalId> current = manager_.CurrentGoal();
+  if (resumed && resumed->status == GoalStatus::kSuspended && current && *current != chosen->id) {
+    if (std::optional<Goal> running = manager_.GetGoal(*current)) {
+      const ActionLibrary& library = manager_.library();
+      return fmt::format("Okay. I will continue to {} after I {}.",
+                         SayAction(library, resumed->action), SayAction(library, running->action));
+    }
+  }
   return "Okay.";
 }
 

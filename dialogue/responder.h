@@ -37,7 +37,8 @@ class Conversation {
   //   probability  "The probability that I dance is 0.9." (GoalManager::Assess)
   //   do           "Okay." (GoalManager::Submit) / "I do not know how to fly."
   //   suspend, resume, cancel   "Okay." / "I am not doing anything right now." /
-  //                "There is nothing to resume."
+  //                "There is nothing to resume." / "Okay. I will continue to dance after
+  //                I exercise." (resumed behind a goal of higher priority)
   //   stepOf       "The current step of dance is that I look right." /
   //                "I have not been asked to dance." / "Dance has no previous step yet."
   //   unknown      "Sorry, I did not understand that."

@@ -146,11 +146,47 @@ Result<void> GoalManager::Resume(GoalId id) {
   }
   goal.suspended_by_request = false;
   goal.justification.clear();
-  goal.status = goal.started_s ? GoalStatus::kActive : GoalStatus::kPending;
-  entry->executor->ClearPaused();
+  Entry* running = RunningEntry();
+  if (!goal.started_s) {
+    // It never had the robot: it waits for its turn like any pending goal.
+    goal.status = GoalStatus::kPending;
+    entry->executor->ClearPaused();
+  } else if (running == nullptr) {
+    goal.status = GoalStatus::kActive;
+    entry->executor->ClearPaused();
+  } else if (options_.preempt && goal.priority >= running->goal->priority) {
+    // It takes the robot back from the goal that ran during the pause; that one is
+    // preempted (its running primitive completes first) and resumes by itself later.
+    Goal& preempted = *running->goal;
+    preempted.status = GoalStatus::kSuspended;
+    preempted.suspended_by_request = false;
+    preempted.justification =
+        fmt::format("preempted by goal {} ({}), resumed", goal.id, goal.target.ToString());
+    if (!running->executor->in_primitive()) running->executor->MarkPaused();
+    NotifyGoal(preempted);
+    goal.status = GoalStatus::kActive;
+    entry->executor->ClearPaused();
+  } else {
+    // Suspended, not by request: Schedule() resumes it in its turn. Its next step stays
+    // marked paused meanwhile, as a preempted goal's does.
+    goal.status = GoalStatus::kSuspended;
+    goal.justification = fmt::format("waiting for goal {} ({})", running->goal->id,
+                                     running->goal->target.ToString());
+  }
   NotifyGoal(goal);
   changed_.notify_all();
   return Ok();
+}
+
+GoalManager::Entry* GoalManager::RunningEntry() {
+  for (Entry& entry : active_) {
+    if (entry.goal->status == GoalStatus::kActive) return &entry;
+  }
+  return nullptr;
+}
+
+const GoalManager::Entry* GoalManager::RunningEntry() const {
+  return const_cast<GoalManager*>(this)->RunningEntry();
 }
 
 Result<void> GoalManager::Cancel(GoalId id) {
@@ -184,10 +220,7 @@ void GoalManager::MoveToPast(Entry& entry) {
 }
 
 GoalManager::Entry* GoalManager::Schedule() {
-  Entry* running = nullptr;
-  for (Entry& entry : active_) {
-    if (entry.goal->status == GoalStatus::kActive) running = &entry;
-  }
+  Entry* running = RunningEntry();
   // The best goal that could start or resume: highest priority, then earliest
   // deadline, then highest assessed success, then arrival.
   auto better = [&](const Entry& a, const Entry& b, double success_a, double success_b) {
@@ -376,12 +409,14 @@ std::vector<Goal> GoalManager::PastGoals() const {
 
 std::optional<GoalId> GoalManager::CurrentGoal() const {
   std::lock_guard lock(mutex_);
+  if (const Entry* running = RunningEntry()) {
+    return running->goal->id;
+  }
   std::optional<GoalId> current;
   double latest = -std::numeric_limits<double>::infinity();
   for (const Entry& entry : active_) {
     const Goal& goal = *entry.goal;
-    bool running = goal.status == GoalStatus::kActive || goal.status == GoalStatus::kSuspended;
-    if (!running) continue;
+    if (goal.status != GoalStatus::kSuspended) continue;
     double started = goal.started_s.value_or(goal.submitted_s);
     if (started >= latest) {
       latest = started;

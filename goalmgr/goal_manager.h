@@ -92,6 +92,18 @@ class GoalManager {
   // step is marked paused. Errors: kNotFound, kFailedPrecondition when it has ended.
   [[nodiscard]] Result<void> Suspend(GoalId id);
   // Resumes a suspended goal. Errors: kNotFound, kFailedPrecondition when not suspended.
+  // What happens next depends on what runs meanwhile:
+  //  - nothing runs: the goal is active again and goes on at its next step;
+  //  - it had not started: it is pending again and starts in its turn (a pending goal
+  //    preempts only a running goal of strictly lower priority);
+  //  - another goal runs (it started while this one was paused) and preemption is on,
+  //    and this goal's priority is equal or higher: this goal takes the robot back at
+  //    the next step boundary (a running primitive completes first). The pause lent the
+  //    robot to the other goal, so an equal priority is settled in favour of the goal
+  //    that had it first; the other is suspended as preempted and resumes by itself;
+  //  - otherwise (lower priority, or preemption off): it waits, suspended but not by
+  //    request ("waiting for goal 2 (wave)"), and resumes by itself when the scheduler
+  //    picks it (priority, deadline, success, arrival).
   [[nodiscard]] Result<void> Resume(GoalId id);
   // Cancels a goal that has not ended; a running primitive is asked to stop.
   [[nodiscard]] Result<void> Cancel(GoalId id);
@@ -122,7 +134,8 @@ class GoalManager {
   std::optional<Goal> GetGoal(GoalId id) const;
   std::vector<Goal> ActiveGoals() const;   // pending, active, suspended; arrival order
   std::vector<Goal> PastGoals() const;     // ended; in the order they ended
-  // The goal that is running or suspended, most recently started first; else nullopt.
+  // The goal that is running (active); else the suspended goal most recently started
+  // (or submitted, when none started); else nullopt.
   std::optional<GoalId> CurrentGoal() const;
   // The goal a term refers to (dance), among the goals whose target or action unifies
   // with it: the newest that has started and not ended (running or suspended), else the
@@ -176,6 +189,9 @@ class GoalManager {
 
   Entry* FindEntry(GoalId id);
   const Entry* FindEntry(GoalId id) const;
+  // The active goal (at most one is active at a time), or nullptr. REQUIRES: the lock.
+  Entry* RunningEntry();
+  const Entry* RunningEntry() const;
   // The goal that should run now (and activates it), or nullptr.
   Entry* Schedule();
   bool StepLocked(std::unique_lock<std::mutex>& lock);

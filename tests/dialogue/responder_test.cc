@@ -136,6 +136,54 @@ TEST_F(ConversationTest, StepQueriesAboutAnActionDescribeTheGoalThatHasStarted) 
             "The previous step of dance is that I look left.");
 }
 
+// The dance library plus a second script, to have two goals at once.
+std::string DanceAndExerciseLibrary() {
+  return std::string(testing_support::kDanceLibrary) + R"yaml(  - name: exercise
+    steps: [raise(arms), lower(arms), raise(arms), lower(arms)]
+    say: exercise
+)yaml";
+}
+
+// Regression: after "Pause.", "Please exercise." and "Resume.", the exercise went on to
+// its end before the dance although "Resume." had answered "Okay.". At equal priority the
+// resumed dance takes the robot back at the next step boundary.
+TEST(ConversationResume, AResumedGoalGoesOnBeforeTheGoalThatRanDuringThePause) {
+  auto world = testing_support::MakeWorld(DanceAndExerciseLibrary());
+  ASSERT_TRUE(world);
+  Conversation conversation(*world->manager, "Tyler");
+  ASSERT_EQ(conversation.Respond("Please dance."), "Okay.");
+  ASSERT_TRUE(world->manager->RunUntilFinished(*Term::Parse("look(left)")));
+  ASSERT_EQ(conversation.Respond("Pause."), "Okay.");
+  ASSERT_EQ(conversation.Respond("Please exercise."), "Okay.");
+  ASSERT_TRUE(world->manager->RunUntilFinished(*Term::Parse("raise(arms)")));
+  EXPECT_EQ(conversation.Respond("What are you doing?"),
+            "I am doing exercise: the current step is that I lower my arms.");
+  EXPECT_EQ(conversation.Respond("Resume."), "Okay.");
+  EXPECT_EQ(conversation.Respond("What are you doing?"),
+            "I am doing dance: the current step is that I look right.");
+  ASSERT_TRUE(world->manager->RunUntilFinished(*Term::Parse("look(right)")));
+  EXPECT_EQ(world->robot.calls().size(), 5u) << "the dance went on first";
+  world->manager->RunUntilIdle();
+  for (const Goal& goal : world->manager->PastGoals()) {
+    EXPECT_EQ(goal.status, GoalStatus::kSatisfied) << goal.target.ToString();
+  }
+  EXPECT_EQ(world->manager->PastGoals().size(), 2u);
+}
+
+TEST(ConversationResume, AResumedGoalBehindAMoreImportantOneSaysWhenItWillGoOn) {
+  auto world = testing_support::MakeWorld(DanceAndExerciseLibrary());
+  ASSERT_TRUE(world);
+  Conversation conversation(*world->manager, "Tyler");
+  ASSERT_EQ(conversation.Respond("Please dance."), "Okay.");
+  ASSERT_TRUE(world->manager->RunUntilFinished(*Term::Parse("look(left)")));
+  ASSERT_EQ(conversation.Respond("Pause."), "Okay.");
+  ASSERT_TRUE(world->manager->Submit(*Term::Parse("exercise"), /*priority=*/5));
+  ASSERT_TRUE(world->manager->Step());
+  EXPECT_EQ(conversation.Respond("Resume."), "Okay. I will continue to dance after I exercise.");
+  EXPECT_EQ(conversation.Respond("What are you doing?"),
+            "I am doing exercise: the current step is that I raise my arms.");
+}
+
 TEST_F(ConversationTest, StepQueriesBeforeAGoal) {
   EXPECT_EQ(Say("What is the current step of dance?"), "I have not been asked to dance.");
   EXPECT_EQ(Say("What is the next step of raise your arms?"),

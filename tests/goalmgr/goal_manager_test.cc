@@ -324,6 +324,82 @@ TEST_F(GoalManagerTest, AHigherPriorityGoalPreemptsAtTheNextStepBoundary) {
   EXPECT_THAT(robot_.calls(), testing::ElementsAre("raise(arms)", "look(left)", "lower(arms)"));
 }
 
+// Regression: Resume() made the goal active while another goal ran, and Schedule then
+// treated the later of the two active goals as the running one, so the resumed dance
+// waited for the wave to end whatever their priorities. A goal resumed at equal or
+// higher priority takes over at the next step boundary; the other is preempted and
+// resumes by itself afterwards.
+TEST_F(GoalManagerTest, AResumedGoalTakesOverFromAGoalOfEqualPriority) {
+  GoalId dance = SubmitOrDie("dance");
+  ASSERT_TRUE(manager_.RunUntilFinished(T("look(left)")));
+  ASSERT_TRUE(manager_.Suspend(dance));
+  GoalId wave = SubmitOrDie("wave");
+  ASSERT_TRUE(manager_.RunUntilFinished(T("raise(arms)"), wave));
+  ASSERT_TRUE(manager_.Resume(dance));
+  EXPECT_EQ(manager_.GetGoal(dance)->status, GoalStatus::kActive);
+  EXPECT_EQ(manager_.GetGoal(wave)->status, GoalStatus::kSuspended);
+  EXPECT_FALSE(manager_.GetGoal(wave)->suspended_by_request);
+  EXPECT_THAT(manager_.GetGoal(wave)->justification, testing::HasSubstr("preempted by goal"));
+  EXPECT_EQ(manager_.CurrentGoal(), dance) << "the running goal, not the later-started one";
+  manager_.RunUntilIdle();
+  EXPECT_EQ(manager_.GetGoal(dance)->status, GoalStatus::kSatisfied);
+  EXPECT_EQ(manager_.GetGoal(wave)->status, GoalStatus::kSatisfied);
+  EXPECT_THAT(robot_.calls(),
+              testing::ElementsAre("raise(arms)", "lower(arms)", "look(left)",  // dance
+                                   "raise(arms)",                               // wave
+                                   "look(right)", "look(forward)", "raise(arms)",
+                                   "lower(arms)",    // the rest of the dance
+                                   "lower(arms)"));  // the rest of the wave
+}
+
+TEST_F(GoalManagerTest, AResumedGoalOfLowerPriorityWaitsForTheRunningOne) {
+  GoalId dance = SubmitOrDie("dance", 0);
+  ASSERT_TRUE(manager_.RunUntilFinished(T("look(left)")));
+  ASSERT_TRUE(manager_.Suspend(dance));
+  GoalId wave = SubmitOrDie("wave", 5);
+  ASSERT_TRUE(manager_.RunUntilFinished(T("raise(arms)"), wave));
+  ASSERT_TRUE(manager_.Resume(dance));
+  auto waiting = manager_.GetGoal(dance);
+  EXPECT_EQ(waiting->status, GoalStatus::kSuspended);
+  EXPECT_FALSE(waiting->suspended_by_request) << "it resumes by itself";
+  EXPECT_THAT(waiting->justification, testing::HasSubstr("waiting for goal"));
+  EXPECT_EQ(StepText(StepLocation::kCurrent, dance), "look(right) paused");
+  EXPECT_EQ(manager_.GetGoal(wave)->status, GoalStatus::kActive);
+  EXPECT_EQ(manager_.CurrentGoal(), wave);
+  manager_.RunUntilIdle();
+  EXPECT_EQ(manager_.GetGoal(dance)->status, GoalStatus::kSatisfied);
+  EXPECT_EQ(manager_.GetGoal(wave)->status, GoalStatus::kSatisfied);
+  EXPECT_THAT(robot_.calls(),
+              testing::ElementsAre("raise(arms)", "lower(arms)", "look(left)", "raise(arms)",
+                                   "lower(arms)",  // the wave ends first
+                                   "look(right)", "look(forward)", "raise(arms)",
+                                   "lower(arms)"));
+}
+
+TEST(GoalManagerResume, WithoutPreemptionAResumedGoalWaitsForTheRunningOne) {
+  ActionLibrary library = LoadTestLibrary();
+  VirtualClock clock;
+  FakeRobot robot(clock, 1.0);
+  PerformanceModel model;
+  GoalManagerOptions options;
+  options.preempt = false;
+  GoalManager manager(library, *library.MakeInitialBeliefs(), model, robot, clock, options);
+  GoalId dance = *manager.Submit(T("dance"), 5);
+  ASSERT_TRUE(manager.RunUntilFinished(T("look(left)")));
+  ASSERT_TRUE(manager.Suspend(dance));
+  GoalId wave = *manager.Submit(T("wave"), 0);
+  ASSERT_TRUE(manager.RunUntilFinished(T("raise(arms)"), wave));
+  ASSERT_TRUE(manager.Resume(dance));
+  EXPECT_EQ(manager.GetGoal(dance)->status, GoalStatus::kSuspended);
+  EXPECT_EQ(manager.GetGoal(wave)->status, GoalStatus::kActive);
+  manager.RunUntilIdle();
+  EXPECT_EQ(manager.GetGoal(dance)->status, GoalStatus::kSatisfied);
+  EXPECT_THAT(robot.calls(),
+              testing::ElementsAre("raise(arms)", "lower(arms)", "look(left)", "raise(arms)",
+                                   "lower(arms)", "look(right)", "look(forward)",
+                                   "raise(arms)", "lower(arms)"));
+}
+
 TEST_F(GoalManagerTest, EqualPriorityGoalsRunInArrivalOrder) {
   GoalId first = SubmitOrDie("look(left)");
   GoalId second = SubmitOrDie("look(right)");
