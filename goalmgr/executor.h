@@ -118,8 +118,11 @@ class GoalExecutor {
   // ending a retry's attempt still has to apply its post-conditions).
   void MarkPaused();
   void ClearPaused();
-  // Cancels: a running primitive is asked to stop; the next Advance() ends the goal.
+  // Cancels: a running primitive is asked to stop; the next Advance() ends the goal
+  // (each Advance() after a cancel ends nodes, it never starts one).
   void RequestCancel();
+  // True once RequestCancel() was called (the goal may not have ended yet).
+  bool cancel_requested() const { return cancel_requested_; }
 
   const ExecutionTree& tree() const { return tree_; }
   Goal& goal() { return goal_; }

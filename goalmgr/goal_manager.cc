@@ -293,6 +293,12 @@ bool GoalManager::StepLocked(std::unique_lock<std::mutex>& lock) {
   stepping_ = true;
   executor->Advance(lock);  // may release the lock while a primitive runs
   stepping_ = false;
+  // A cancel requested while a primitive ran is carried out now: the primitive may have
+  // completed all the same (a stop in its last moment), and a goal also paused by
+  // request would never be advanced again. Canceling takes no robot time.
+  if (executor->cancel_requested()) {
+    while (!executor->finished()) executor->Advance(lock);
+  }
   if (executor->finished()) {
     if (Entry* done = FindEntry(goal->id)) MoveToPast(*done);
   } else if (goal->status == GoalStatus::kSuspended) {

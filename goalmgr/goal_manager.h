@@ -105,7 +105,11 @@ class GoalManager {
   //    request ("waiting for goal 2 (wave)"), and resumes by itself when the scheduler
   //    picks it (priority, deadline, success, arrival).
   [[nodiscard]] Result<void> Resume(GoalId id);
-  // Cancels a goal that has not ended; a running primitive is asked to stop.
+  // Cancels a goal that has not ended; a running primitive is asked to stop. Without a
+  // running primitive the goal ends (canceled) before this returns; with one, as soon as
+  // the primitive returns, even when it completed despite the stop (a stop in its last
+  // moment) and even when the goal is suspended. Errors: kNotFound, kFailedPrecondition
+  // when it has ended.
   [[nodiscard]] Result<void> Cancel(GoalId id);
 
   // Synchronous driving. Step() performs one event of the goal that should run now and

@@ -291,6 +291,36 @@ TEST_F(GoalManagerTest, CancelStopsTheGoalAndCancelsWhatIsLeft) {
   EXPECT_FALSE(manager_.Cancel(id)) << "an ended goal cannot be canceled again";
 }
 
+// Regression: a stop that arrives in the last moment of a primitive does not cancel it
+// (RealClock::SleepFor can return the full duration then), so the primitive succeeded and
+// the cancel was left for the next Advance(); a goal paused by request is never advanced
+// again, and stayed suspended although "Stop." had answered "Okay.".
+TEST_F(GoalManagerTest, ACancelThatArrivesAsAPrimitiveCompletesIsCarriedOut) {
+  GoalId id = SubmitOrDie("dance");
+  ASSERT_TRUE(manager_.Step());  // the dance starts
+  int hooks = 0;
+  robot_.SetAfterSleep([&](const Signature&) {
+    if (hooks++ > 0) return;
+    EXPECT_TRUE(manager_.Suspend(id));  // "Pause." then "Stop." while raise(arms) ends
+    EXPECT_TRUE(manager_.Cancel(id));
+  });
+  ASSERT_TRUE(manager_.Step());  // raise(arms)
+  auto goal = manager_.GetGoal(id);
+  EXPECT_EQ(goal->status, GoalStatus::kCanceled);
+  EXPECT_FALSE(manager_.Step());
+  EXPECT_EQ(hooks, 1);
+  EXPECT_THAT(robot_.calls(), testing::ElementsAre("raise(arms)"));
+  EXPECT_EQ(Totals("raise(arms)").successes, 1.0) << "the primitive did complete";
+  EXPECT_EQ(Totals("dance").canceled, 1.0);
+  EXPECT_TRUE(manager_.ActiveGoals().empty());
+  ASSERT_EQ(manager_.PastGoals().size(), 1u);
+  auto tree = manager_.TreeOf(id);
+  ASSERT_TRUE(tree);
+  for (const ExecutionNode& node : tree->nodes()) {
+    EXPECT_TRUE(IsTerminal(node.status)) << node.action.ToString();
+  }
+}
+
 TEST_F(GoalManagerTest, AStateGoalSelectsTheScriptByPostCondition) {
   GoalId id = SubmitOrDie("danced(self)");
   EXPECT_EQ(manager_.GetGoal(id)->action, T("dance"));

@@ -1,10 +1,12 @@
 // A scriptable fake Robot for unit tests: every primitive succeeds after a fixed
 // duration unless told otherwise; outcomes can be queued per signature; calls are
-// counted. Takes its time on the given Clock, like a real body.
+// counted; a hook can act at the end of each primitive. Takes its time on the given
+// Clock, like a real body.
 #ifndef SELFASSESS_TESTS_SUPPORT_FAKE_ROBOT_H_
 #define SELFASSESS_TESTS_SUPPORT_FAKE_ROBOT_H_
 
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -45,6 +47,14 @@ class FakeRobot : public Robot {
     std::lock_guard lock(mutex_);
     observations_[condition] = value;
   }
+  // Called in every Execute() once the primitive's time has passed and before its result
+  // is decided, without the robot's lock: a test acts there "in the last moment" of a
+  // primitive (a stop requested then does not cancel it). The goal manager's lock is
+  // released while a primitive runs, so the hook may call the manager.
+  void SetAfterSleep(std::function<void(const Signature&)> hook) {
+    std::lock_guard lock(mutex_);
+    after_sleep_ = std::move(hook);
+  }
 
   bool CanExecute(const Signature& primitive) const override {
     std::lock_guard lock(mutex_);
@@ -65,6 +75,12 @@ class FakeRobot : public Robot {
       }
     }
     double waited = clock_.SleepFor(result.duration_s, stop);
+    std::function<void(const Signature&)> after_sleep;
+    {
+      std::lock_guard lock(mutex_);
+      after_sleep = after_sleep_;
+    }
+    if (after_sleep) after_sleep(primitive);
     if (stop.stop_requested() && waited < result.duration_s) {
       return PrimitiveResult{Outcome::kCanceled, waited, "stopped"};
     }
@@ -107,6 +123,7 @@ class FakeRobot : public Robot {
   std::map<std::string, double> durations_;
   std::map<std::string, std::optional<bool>> observations_;
   std::set<std::string> forbidden_;
+  std::function<void(const Signature&)> after_sleep_;
   Context context_;
   std::vector<std::string> calls_;
   std::vector<std::string> observed_;
