@@ -522,7 +522,8 @@ const GoalManager::Entry* GoalManager::RunningEntryFor(const Term& action) const
   return nullptr;
 }
 
-Result<PlanAssessment> GoalManager::AssessInSituLocked(const Entry& entry) const {
+Result<PlanAssessment> GoalManager::AssessInSituLocked(const Entry& entry,
+                                                      std::optional<double> level) const {
   const ExecutionTree& tree = entry.executor->tree();
   const ExecutionNode& root = tree.node(tree.root());
   std::vector<NodeId> steps = tree.StepChildren(root.id);
@@ -539,7 +540,10 @@ Result<PlanAssessment> GoalManager::AssessInSituLocked(const Entry& entry) const
     }
     break;
   }
-  return MakeAssessor(/*durations=*/true)
+  AssessorOptions options = options_.assessment;
+  options.durations = true;
+  if (level) options.success.level = *level;
+  return PlanAssessor(library_, model_, &beliefs_, options)
       .AssessInSitu(entry.goal->action, root.context, *entry.baseline, progress);
 }
 
@@ -558,8 +562,8 @@ Result<PlanAssessment> GoalManager::AssessInSitu(GoalId id) const {
 Result<SuccessEstimate> GoalManager::Assess(const Term& action, std::optional<Context> context,
                                             std::optional<double> level) const {
   std::lock_guard lock(mutex_);
-  if (const Entry* running = RunningEntryFor(action); running != nullptr && !context && !level) {
-    auto in_situ = AssessInSituLocked(*running);
+  if (const Entry* running = RunningEntryFor(action); running != nullptr && !context) {
+    auto in_situ = AssessInSituLocked(*running, level);
     if (!in_situ) return std::unexpected(in_situ.error());
     return in_situ->success;
   }

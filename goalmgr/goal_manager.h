@@ -153,13 +153,18 @@ class GoalManager {
   [[nodiscard]] Result<std::optional<StepInfo>> StepOf(StepLocation location, GoalId id) const;
 
   // The success estimate of `action` now: in situ while a goal for it runs or is
-  // suspended (conditioned on the steps done; estimators/plan_assessor.h gives the
-  // rule), else a priori for a new attempt, in `context` (default: the robot's).
+  // suspended (conditioned on the steps done, in the context the goal started in;
+  // estimators/plan_assessor.h gives the rule), else a priori for a new attempt in the
+  // robot's current context. `level` sets the credible interval's level either way
+  // (default: the estimator's). An explicit `context` always asks about a new attempt in
+  // that context: the answer is a priori even while a goal for `action` runs (its
+  // frozen baseline belongs to the context it started in), so Assess(action, Context())
+  // is the a priori estimate in the empty context whatever runs.
   [[nodiscard]] Result<SuccessEstimate> Assess(const Term& action,
                                                std::optional<Context> context = std::nullopt,
                                                std::optional<double> level = std::nullopt) const;
-  // The duration of `action`: while a goal for it runs, the remaining time; else a
-  // priori (successful runs).
+  // The duration of `action`: while a goal for it runs, the remaining time; else, or
+  // with an explicit `context` (as for Assess), a priori (successful runs).
   [[nodiscard]] Result<DurationEstimate> AssessDuration(
       const Term& action, std::optional<Context> context = std::nullopt) const;
   // The step of `action`'s plan most likely to fail, and the one whose improvement
@@ -189,7 +194,9 @@ class GoalManager {
   PlanAssessor MakeAssessor(bool durations) const;
   // The goal of `action` that has started and not ended, newest first; or nullptr.
   const Entry* RunningEntryFor(const Term& action) const;
-  Result<PlanAssessment> AssessInSituLocked(const Entry& entry) const;
+  // The in situ assessment of a started goal, at `level` (default: the estimator's).
+  Result<PlanAssessment> AssessInSituLocked(const Entry& entry,
+                                            std::optional<double> level = std::nullopt) const;
 
   Entry* FindEntry(GoalId id);
   const Entry* FindEntry(GoalId id) const;

@@ -280,6 +280,27 @@ TEST_F(GoalManagerTest, FindGoalPrefersAStartedGoalThenAPendingOneThenAPastOne) 
       << "the target or action must unify";
 }
 
+// While a goal runs, Assess() answers in situ, at the level asked for; an explicit
+// context asks about a new attempt in that context, a priori.
+TEST_F(GoalManagerTest, AssessHonoursTheLevelInSituAndAnExplicitContextAPriori) {
+  SubmitOrDie("dance");
+  ASSERT_TRUE(manager_.RunUntilFinished(T("look(left)")));
+  auto in_situ = manager_.Assess(T("dance"));
+  ASSERT_TRUE(in_situ) << in_situ.error().message;
+  EXPECT_THAT(in_situ->note, testing::HasSubstr("in situ"));
+  auto narrow = manager_.Assess(T("dance"), std::nullopt, 0.5);
+  ASSERT_TRUE(narrow) << narrow.error().message;
+  EXPECT_THAT(narrow->note, testing::HasSubstr("in situ")) << "a level alone stays in situ";
+  EXPECT_DOUBLE_EQ(narrow->mean, in_situ->mean);
+  EXPECT_DOUBLE_EQ(narrow->level, 0.5);
+  EXPECT_LT(narrow->interval.upper - narrow->interval.lower,
+            in_situ->interval.upper - in_situ->interval.lower);
+  auto a_priori = manager_.Assess(T("dance"), Context());
+  ASSERT_TRUE(a_priori) << a_priori.error().message;
+  EXPECT_THAT(a_priori->note, testing::Not(testing::HasSubstr("in situ")));
+  EXPECT_DOUBLE_EQ(a_priori->mean, 0.9) << "a new attempt: the dance's prior";
+}
+
 TEST_F(GoalManagerTest, CancelStopsTheGoalAndCancelsWhatIsLeft) {
   GoalId id = SubmitOrDie("dance");
   ASSERT_TRUE(manager_.RunUntilFinished(T("lower(arms)")));
