@@ -100,6 +100,7 @@ std::string Conversation::KnowHow(const Request& request) const {
 }
 
 std::string Conversation::Describe(const Request& request) const {
+  if (auto ask = AskForMissingArgument(manager_.library(), request.action)) return *ask;
   auto description = DescribeHow(manager_.library(), request.action);
   if (!description) return DoNotKnow(request);
   return *description;
@@ -108,6 +109,7 @@ std::string Conversation::Describe(const Request& request) const {
 std::string Conversation::Probability(const Request& request) const {
   const ActionLibrary& library = manager_.library();
   if (!library.Find(request.action)) return DoNotKnow(request);
+  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto estimate = manager_.Assess(request.action);
   if (!estimate) {
     if (estimate.error().code == ErrorCode::kNotFound) return DoNotKnow(request);
@@ -146,6 +148,7 @@ double QuantileOf(const DurationEstimate& estimate, double q, double otherwise) 
 std::string Conversation::Duration(const Request& request) const {
   const ActionLibrary& library = manager_.library();
   if (!library.Find(request.action)) return DoNotKnow(request);
+  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto estimate = manager_.AssessDuration(request.action);
   if (!estimate) return fmt::format("I cannot estimate that: {}.", estimate.error().message);
   if (estimate->median_s <= 0.0 && estimate->quantiles.empty()) {
@@ -160,6 +163,7 @@ std::string Conversation::Duration(const Request& request) const {
 std::string Conversation::Confidence(const Request& request) const {
   const ActionLibrary& library = manager_.library();
   if (!library.Find(request.action)) return DoNotKnow(request);
+  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto estimate = manager_.Assess(request.action);
   if (!estimate) return fmt::format("I cannot assess that: {}.", estimate.error().message);
   std::string basis =
@@ -176,6 +180,7 @@ std::string Conversation::Confidence(const Request& request) const {
 std::string Conversation::WeakestStep(const Request& request) const {
   const ActionLibrary& library = manager_.library();
   if (!library.Find(request.action)) return DoNotKnow(request);
+  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto explanation = manager_.Explain(request.action);
   if (!explanation) return fmt::format("I cannot assess that: {}.", explanation.error().message);
   if (!explanation->most_likely_to_fail) {
@@ -205,6 +210,8 @@ std::string Conversation::Compare(const Request& request) const {
     other.phrase = request.other_phrase;
     return DoNotKnow(other);
   }
+  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
+  if (auto ask = AskForMissingArgument(library, request.other_action)) return *ask;
   auto comparison = manager_.Compare(request.action, request.other_action,
                                      request.by_duration ? CompareBy::kDuration : CompareBy::kSuccess);
   if (!comparison) return fmt::format("I cannot compare them: {}.", comparison.error().message);
@@ -223,6 +230,7 @@ std::string Conversation::Compare(const Request& request) const {
 }
 
 std::string Conversation::Do(const Request& request) {
+  if (auto ask = AskForMissingArgument(manager_.library(), request.action)) return *ask;
   auto id = manager_.Submit(request.action);
   if (id) return "Okay.";
   if (id.error().code == ErrorCode::kNotFound) return DoNotKnow(request);

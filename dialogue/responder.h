@@ -42,6 +42,9 @@ class Conversation {
   //   stepOf       "The current step of dance is that I look right." /
   //                "I have not been asked to dance." / "Dance has no previous step yet."
   //   unknown      "Sorry, I did not understand that."
+  // An action named without an argument it needs ("Please raise.") gets the question
+  // for it instead (describe, probability, do, duration, confidence, weakest step,
+  // compare): "Should I raise my arms, my leftarm, or my rightarm?" (AskForMissingArgument).
   // Never throws and never crashes, whatever the input.
   std::string Respond(std::string_view utterance);
 

@@ -1,6 +1,7 @@
 #include "dialogue/say.h"
 
 #include <algorithm>
+#include <iterator>
 
 #include <fmt/format.h>
 
@@ -87,6 +88,84 @@ std::string JoinClauses(const std::vector<std::string>& clauses) {
 
 std::string JoinAlternatives(const std::vector<std::string>& clauses) {
   return JoinList(clauses, "either ", "or");
+}
+
+std::string JoinChoices(const std::vector<std::string>& clauses) {
+  return JoinList(clauses, "", "or");
+}
+
+std::optional<std::string> AskForMissingArgument(const ActionLibrary& library,
+                                                 const Term& action) {
+  if (action.IsGround()) return std::nullopt;
+  auto match = library.Find(action);
+  if (!match) return std::nullopt;
+  const ActionScript& script = *match->script;
+  const ArgumentSpec* missing = nullptr;
+  for (const ArgumentSpec& arg : script.args) {
+    if (!Substitute(Term::Variable(arg.variable), match->bindings).IsGround()) {
+      missing = &arg;
+      break;
+    }
+  }
+  if (missing == nullptr) return std::nullopt;
+  // Where the argument is first said: "raise my |?part".
+  const std::string placeholder = "?" + missing->variable;
+  auto find_placeholder = [&](const std::string& say) {
+    std::size_t at = std::string::npos;
+    for (std::size_t from = 0; (at = say.find(placeholder, from)) != std::string::npos;
+         from = at + 1) {
+      const std::size_t end = at + placeholder.size();
+      if (end >= say.size() || !IsNameChar(say[end])) break;
+    }
+    return at;
+  };
+  std::string say = script.say;
+  std::size_t at = find_placeholder(say);
+  if (at == std::string::npos) {
+    // The template does not say the argument: the words of the term instead.
+    say = Underscores(script.name);
+    for (const ArgumentSpec& arg : script.args) say += " ?" + arg.variable;
+    at = find_placeholder(say);
+  }
+  // The words before it are said once; a trailing determiner goes with each value.
+  std::vector<std::string> before;
+  {
+    std::string word;
+    for (char c : say.substr(0, at)) {
+      if (c == ' ') {
+        if (!word.empty()) before.push_back(std::move(word));
+        word.clear();
+      } else {
+        word.push_back(c);
+      }
+    }
+    if (!word.empty()) before.push_back(std::move(word));
+  }
+  std::string rest_template = say.substr(at);
+  static constexpr std::string_view kDeterminers[] = {"my", "the", "a", "an", "your"};
+  while (!before.empty() && std::find(std::begin(kDeterminers), std::end(kDeterminers),
+                                      before.back()) != std::end(kDeterminers)) {
+    rest_template = before.back() + " " + rest_template;
+    before.pop_back();
+  }
+  std::string lead_template;
+  for (const std::string& word : before) lead_template += (lead_template.empty() ? "" : " ") + word;
+  const std::string lead = FillSay(lead_template, match->bindings);
+
+  auto members = library.types().find(missing->type);
+  if (members == library.types().end() || members->second.empty()) {
+    const std::string which =
+        fmt::format("I need to know which {} you mean.", Underscores(missing->variable));
+    if (lead.empty()) return which;
+    return fmt::format("To {}, {}", lead, which);
+  }
+  std::vector<std::string> choices;
+  for (const Term& value : members->second) {
+    Bindings bindings = match->bindings;
+    bindings.insert_or_assign(missing->variable, value);
+    choices.push_back(FillSay(rest_template, bindings));
+  }
+  return fmt::format("Should I {}{}{}?", lead, lead.empty() ? "" : " ", JoinChoices(choices));
 }
 
 }  // namespace selfassess

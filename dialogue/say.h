@@ -1,9 +1,11 @@
 // Sentences from say templates (DESIGN.md section 6): an action's `say` template with
-// its arguments filled in ("raise my ?part" + {part: arms} -> "raise my arms"), and the
-// English list joins the answers use ("I A, I B, and I C").
+// its arguments filled in ("raise my ?part" + {part: arms} -> "raise my arms"), the
+// English list joins the answers use ("I A, I B, and I C"), and the question for an
+// argument left unsaid ("Should I raise my arms or my head?").
 #ifndef SELFASSESS_DIALOGUE_SAY_H_
 #define SELFASSESS_DIALOGUE_SAY_H_
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,6 +34,19 @@ std::string SayAction(const ActionLibrary& library, const Term& action);
 std::string JoinClauses(const std::vector<std::string>& clauses);
 // Alternatives: "a"; "either a or b"; "either a, b, or c".
 std::string JoinAlternatives(const std::vector<std::string>& clauses);
+// Choices offered in a question: "a"; "a or b"; "a, b, or c". Empty for none.
+std::string JoinChoices(const std::vector<std::string>& clauses);
+
+// When `action` is an action of the library with an argument left unbound (raise(?part),
+// from "raise" said alone), the question that asks for the first such argument, built
+// from the say template with each value of the argument's type: "Should I raise my arms,
+// my leftarm, or my rightarm?" (the words before the argument said once, a determiner
+// such as "my" kept with each value); for a type without listed values, "To raise, I
+// need to know which part you mean.". A say template that does not mention the argument
+// reads as the script's name followed by its arguments ("hold up ?part"). nullopt when
+// every argument is bound or the library has no script for `action`.
+std::optional<std::string> AskForMissingArgument(const ActionLibrary& library,
+                                                 const Term& action);
 
 }  // namespace selfassess
 

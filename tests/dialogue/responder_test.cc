@@ -67,8 +67,8 @@ TEST_F(ConversationTest, ProbabilityAPriori) {
   EXPECT_EQ(Say("How likely are you to raise your arms?"),
             "The probability that I raise my arms is 0.5.");
   EXPECT_EQ(Say("What is the probability that you can fly?"), "I do not know how to fly.");
-  EXPECT_EQ(Say("What is the probability that you can raise?").rfind("I cannot assess that: ", 0),
-            0u);
+  EXPECT_EQ(Say("What is the probability that you can raise?"),
+            "Should I raise my arms or my head?");
 }
 
 TEST_F(ConversationTest, DoSubmitsAGoal) {
@@ -80,7 +80,28 @@ TEST_F(ConversationTest, DoSubmitsAGoal) {
   // Without a directive nothing runs and the clock does not move.
   EXPECT_TRUE(world_->robot.calls().empty());
   EXPECT_EQ(world_->clock.NowS(), 0.0);
-  EXPECT_EQ(Say("Please raise.").rfind("I cannot do that: ", 0), 0u);
+  EXPECT_EQ(Say("Please raise."), "Should I raise my arms or my head?");
+  EXPECT_EQ(manager().ActiveGoals().size(), 1u) << "nothing submitted for raise";
+}
+
+// Regression: an action named without its argument ("raise" -> raise(?part)) was
+// described as "To raise my part, I just raise my part..." and submitted or assessed
+// into an internal error ("goal 'raise(?part)' leaves arguments unbound"). Every request
+// that needs the argument now asks for it, with the values of its type.
+TEST_F(ConversationTest, AnActionNamedWithoutItsArgumentGetsAQuestionForIt) {
+  const std::string question = "Should I raise my arms or my head?";
+  EXPECT_EQ(Say("Please raise."), question);
+  EXPECT_EQ(Say("Raise."), question);
+  EXPECT_EQ(Say("Describe how to raise."), question);
+  EXPECT_EQ(Say("What is the probability that you can raise?"), question);
+  EXPECT_EQ(Say("How long will it take you to raise?"), question);
+  EXPECT_EQ(Say("How sure are you that you can raise?"), question);
+  EXPECT_EQ(Say("Which step of raise is most likely to fail?"), question);
+  EXPECT_EQ(Say("Which is faster, dance or raise?"), question);
+  EXPECT_EQ(Say("Please look."), "Should I look left, right, or forward?");
+  EXPECT_TRUE(manager().ActiveGoals().empty());
+  EXPECT_EQ(Say("Do you know how to raise?"), "Yes.");
+  EXPECT_EQ(Say("Please raise your arms."), "Okay.");
 }
 
 TEST_F(ConversationTest, ControlWithNothingToControl) {

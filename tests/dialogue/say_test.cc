@@ -61,6 +61,45 @@ TEST(JoinClauses, EnglishLists) {
   EXPECT_EQ(JoinAlternatives({"I A"}), "I A");
   EXPECT_EQ(JoinAlternatives({"I A", "I B"}), "either I A or I B");
   EXPECT_EQ(JoinAlternatives({"I A", "I B", "I C"}), "either I A, I B, or I C");
+  EXPECT_EQ(JoinChoices({}), "");
+  EXPECT_EQ(JoinChoices({"a"}), "a");
+  EXPECT_EQ(JoinChoices({"a", "b"}), "a or b");
+  EXPECT_EQ(JoinChoices({"a", "b", "c"}), "a, b, or c");
+}
+
+TEST(AskForMissingArgument, ListsTheValuesOfTheArgumentsType) {
+  constexpr std::string_view kYaml = R"yaml(robot:
+  name: Dempster
+types:
+  bodypart: [arms, leftarm, rightarm]
+  colour: [red]
+  surface: []
+actions:
+  - name: raise
+    args: [?part:bodypart]
+    primitive: true
+    say: raise my ?part
+  - name: paint
+    args: [?thing:surface, ?shade:colour]
+    primitive: true
+    say: paint the ?thing ?shade
+  - name: hold_up
+    args: [?part:bodypart]
+    primitive: true
+)yaml";
+  auto library = ActionLibrary::LoadString(kYaml, "ask.yaml");
+  ASSERT_TRUE(library) << library.error().message;
+  auto ask = [&](std::string_view action) {
+    return AskForMissingArgument(*library, *Term::Parse(action));
+  };
+  EXPECT_EQ(ask("raise(?part)"), "Should I raise my arms, my leftarm, or my rightarm?");
+  EXPECT_EQ(ask("raise(arms)"), std::nullopt) << "nothing is missing";
+  EXPECT_EQ(ask("fly(?x)"), std::nullopt) << "not an action of the library";
+  EXPECT_EQ(ask("hold_up(?part)"), "Should I hold up arms, leftarm, or rightarm?")
+      << "a template without the argument: the script's name and arguments";
+  EXPECT_EQ(ask("paint(?thing, red)"), "To paint, I need to know which thing you mean.")
+      << "an open type has no values to list";
+  EXPECT_EQ(ask("paint(wall, ?shade)"), "Should I paint the wall red?");
 }
 
 TEST(SplitWords, StripsPunctuationButKeepsWrittenTerms) {
