@@ -298,7 +298,16 @@ TEST_F(GoalManagerTest, AssessHonoursTheLevelInSituAndAnExplicitContextAPriori) 
   auto a_priori = manager_.Assess(T("dance"), Context());
   ASSERT_TRUE(a_priori) << a_priori.error().message;
   EXPECT_THAT(a_priori->note, testing::Not(testing::HasSubstr("in situ")));
-  EXPECT_DOUBLE_EQ(a_priori->mean, 0.9) << "a new attempt: the dance's prior";
+  // A new attempt now, under the current beliefs (the head no longer looks forward).
+  GoalManagerOptions defaults;
+  AssessorOptions options = defaults.assessment;
+  options.success = defaults.estimator;
+  options.durations = false;
+  BeliefStore beliefs = manager_.Beliefs();
+  auto expected = PlanAssessor(library_, model_, &beliefs, options).Assess(T("dance"), Context());
+  ASSERT_TRUE(expected) << expected.error().message;
+  EXPECT_DOUBLE_EQ(a_priori->mean, expected->success.mean);
+  EXPECT_NE(a_priori->mean, in_situ->mean);
 }
 
 TEST_F(GoalManagerTest, CancelStopsTheGoalAndCancelsWhatIsLeft) {
