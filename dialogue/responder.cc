@@ -279,11 +279,13 @@ std::string Conversation::Resume() {
   // (GoalManager::Resume): say so rather than let "Okay." promise more.
   std::optional<Goal> resumed = manager_.GetGoal(chosen->id);
   std::optional<GoalId> current = manager_.CurrentGoal();
-  if (resumed && resumed->status == GoalStatus::kSuspended && current && *current != chosen->id) {
+  if (resumed && resumed->status == GoalStatus::kSuspended && current &&
+      *current != chosen->id) {
     if (std::optional<Goal> running = manager_.GetGoal(*current)) {
       const ActionLibrary& library = manager_.library();
       return fmt::format("Okay. I will continue to {} after I {}.",
-                         SayAction(library, resumed->action), SayAction(library, running->action));
+                         SayAction(library, resumed->action),
+                         SayAction(library, running->action));
     }
   }
   return "Okay.";

@@ -44,8 +44,8 @@ class Conversation {
   //   unknown      "Sorry, I did not understand that."
   // An action named without an argument it needs ("Please raise.") gets the question
   // for it instead (describe, probability, do, duration, confidence, weakest step,
-  // compare): "Should I raise my arms, my leftarm, or my rightarm?" (AskForMissingArgument).
-  // Never throws and never crashes, whatever the input.
+  // compare): "Should I raise my arms, my leftarm, or my rightarm?"
+  // (AskForMissingArgument). Never throws and never crashes, whatever the input.
   std::string Respond(std::string_view utterance);
 
   // The request the last utterance was parsed into (kUnknown before the first).

@@ -149,7 +149,8 @@ std::optional<std::string> AskForMissingArgument(const ActionLibrary& library,
     before.pop_back();
   }
   std::string lead_template;
-  for (const std::string& word : before) lead_template += (lead_template.empty() ? "" : " ") + word;
+  for (const std::string& word : before)
+    lead_template += (lead_template.empty() ? "" : " ") + word;
   const std::string lead = FillSay(lead_template, match->bindings);
 
   auto members = library.types().find(missing->type);
@@ -165,7 +166,8 @@ std::optional<std::string> AskForMissingArgument(const ActionLibrary& library,
     bindings.insert_or_assign(missing->variable, value);
     choices.push_back(FillSay(rest_template, bindings));
   }
-  return fmt::format("Should I {}{}{}?", lead, lead.empty() ? "" : " ", JoinChoices(choices));
+  return fmt::format("Should I {}{}{}?", lead, lead.empty() ? "" : " ",
+                     JoinChoices(choices));
 }
 
 }  // namespace selfassess

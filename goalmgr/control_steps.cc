@@ -94,7 +94,8 @@ void GoalExecutor::StartIf(NodeId id) {
   std::string why;
   std::optional<bool> held = DecideIf(id, why);
   if (!held) {
-    Finish(id, ActionStatus::kFailed, Because(Justification::Reason::kConditionError, why));
+    Finish(id, ActionStatus::kFailed,
+           Because(Justification::Reason::kConditionError, why));
     return;
   }
   const Step& step = *tree_.node(id).step;

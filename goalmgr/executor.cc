@@ -160,7 +160,8 @@ void GoalExecutor::Start(NodeId id, std::unique_lock<std::mutex>& lock) {
     RunPrimitive(id, lock);
     return;
   }
-  if (tree_.StepChildren(id).empty()) AddStepNodes(id, script->steps);  // the root's exist
+  if (tree_.StepChildren(id).empty())
+    AddStepNodes(id, script->steps);  // the root's exist
   tree_.node(id).status = ActionStatus::kRunning;
   tree_.node(id).ran = true;
   NotifyNode(id);
@@ -236,8 +237,9 @@ void GoalExecutor::CompleteScript() {
   for (const Term& post : script.post) {
     if (auto applied = env_.beliefs->Apply({post}, arguments); !applied) {
       Finish(id, ActionStatus::kFailed,
-             Because(Justification::Reason::kPostconditionFailed,
-                     "its post-conditions could not be applied: " + applied.error().message));
+             Because(
+                 Justification::Reason::kPostconditionFailed,
+                 "its post-conditions could not be applied: " + applied.error().message));
       return;
     }
     if (!failing || failing->has_value()) continue;  // the first failure is kept
@@ -245,10 +247,11 @@ void GoalExecutor::CompleteScript() {
   }
   if (!script.post.empty()) {
     if (auto failed = SettleCheck(AddCheck(id, "post", script.post), "post", failing)) {
-      Finish(id, ActionStatus::kFailed,
-             Because(Justification::Reason::kPostconditionFailed,
-                     fmt::format("the post-condition {} did not hold", failed->ToString()),
-                     *failed));
+      Finish(
+          id, ActionStatus::kFailed,
+          Because(Justification::Reason::kPostconditionFailed,
+                  fmt::format("the post-condition {} did not hold", failed->ToString()),
+                  *failed));
       return;
     }
   }
@@ -386,16 +389,17 @@ NodeId GoalExecutor::AddCheck(NodeId parent, const std::string& label,
   return tree_.Add(std::move(check), parent);
 }
 
-std::optional<Term> GoalExecutor::SettleCheck(NodeId check_id, const std::string& label,
-                                              const Result<std::optional<Term>>& failing) {
+std::optional<Term> GoalExecutor::SettleCheck(
+    NodeId check_id, const std::string& label,
+    const Result<std::optional<Term>>& failing) {
   ExecutionNode& node = tree_.node(check_id);
   std::optional<Term> result;
   if (!failing) {
     result = node.conditions.front();
     node.status = ActionStatus::kFailed;
-    node.justification = Because(Justification::Reason::kConditionError,
-                                 "the check could not be evaluated: " + failing.error().message,
-                                 result);
+    node.justification =
+        Because(Justification::Reason::kConditionError,
+                "the check could not be evaluated: " + failing.error().message, result);
   } else if (failing->has_value()) {
     result = **failing;
     node.status = ActionStatus::kFailed;
@@ -417,14 +421,16 @@ std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::stri
                                                   const std::vector<Term>& conditions) {
   if (conditions.empty()) return std::nullopt;
   const NodeId id = AddCheck(parent, label, conditions);
-  return SettleCheck(id, label, env_.beliefs->FirstFailing(conditions, tree_.node(id).arguments));
+  return SettleCheck(id, label,
+                     env_.beliefs->FirstFailing(conditions, tree_.node(id).arguments));
 }
 
 void GoalExecutor::ApplyFailurePostConditions(NodeId id) {
   ExecutionNode& node = tree_.node(id);
   if (node.script == nullptr) return;
   // A failure to apply them is noted in the justification, never fatal.
-  if (auto applied = env_.beliefs->Apply(node.script->fail_post, node.arguments); !applied) {
+  if (auto applied = env_.beliefs->Apply(node.script->fail_post, node.arguments);
+      !applied) {
     node.justification.text +=
         "; its failure post-conditions could not be applied: " + applied.error().message;
   }

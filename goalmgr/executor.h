@@ -183,7 +183,8 @@ class GoalExecutor {
   // The two halves of CheckConditions: adds the (not yet settled) check node for
   // `conditions` under `parent`; then settles it from `failing` (the first condition
   // that did not hold, or the belief-store error) and returns the failing condition.
-  NodeId AddCheck(NodeId parent, const std::string& label, const std::vector<Term>& conditions);
+  NodeId AddCheck(NodeId parent, const std::string& label,
+                  const std::vector<Term>& conditions);
   std::optional<Term> SettleCheck(NodeId check_id, const std::string& label,
                                   const Result<std::optional<Term>>& failing);
   // Applies the failure post-conditions of the script node `id` (none for a node without

@@ -160,8 +160,8 @@ Result<void> GoalManager::Resume(GoalId id) {
     Goal& preempted = *running->goal;
     preempted.status = GoalStatus::kSuspended;
     preempted.suspended_by_request = false;
-    preempted.justification =
-        fmt::format("preempted by goal {} ({}), resumed", goal.id, goal.target.ToString());
+    preempted.justification = fmt::format("preempted by goal {} ({}), resumed", goal.id,
+                                          goal.target.ToString());
     if (!running->executor->in_primitive()) running->executor->MarkPaused();
     NotifyGoal(preempted);
     goal.status = GoalStatus::kActive;
@@ -522,8 +522,8 @@ const GoalManager::Entry* GoalManager::RunningEntryFor(const Term& action) const
   return nullptr;
 }
 
-Result<PlanAssessment> GoalManager::AssessInSituLocked(const Entry& entry,
-                                                      std::optional<double> level) const {
+Result<PlanAssessment> GoalManager::AssessInSituLocked(
+    const Entry& entry, std::optional<double> level) const {
   const ExecutionTree& tree = entry.executor->tree();
   const ExecutionNode& root = tree.node(tree.root());
   std::vector<NodeId> steps = tree.StepChildren(root.id);

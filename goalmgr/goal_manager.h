@@ -195,8 +195,8 @@ class GoalManager {
   // The goal of `action` that has started and not ended, newest first; or nullptr.
   const Entry* RunningEntryFor(const Term& action) const;
   // The in situ assessment of a started goal, at `level` (default: the estimator's).
-  Result<PlanAssessment> AssessInSituLocked(const Entry& entry,
-                                            std::optional<double> level = std::nullopt) const;
+  Result<PlanAssessment> AssessInSituLocked(
+      const Entry& entry, std::optional<double> level = std::nullopt) const;
 
   Entry* FindEntry(GoalId id);
   const Entry* FindEntry(GoalId id) const;

@@ -200,7 +200,8 @@ TEST(ConversationResume, AResumedGoalBehindAMoreImportantOneSaysWhenItWillGoOn) 
   ASSERT_EQ(conversation.Respond("Pause."), "Okay.");
   ASSERT_TRUE(world->manager->Submit(*Term::Parse("exercise"), /*priority=*/5));
   ASSERT_TRUE(world->manager->Step());
-  EXPECT_EQ(conversation.Respond("Resume."), "Okay. I will continue to dance after I exercise.");
+  EXPECT_EQ(conversation.Respond("Resume."),
+            "Okay. I will continue to dance after I exercise.");
   EXPECT_EQ(conversation.Respond("What are you doing?"),
             "I am doing exercise: the current step is that I raise my arms.");
 }

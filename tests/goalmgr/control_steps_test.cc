@@ -745,8 +745,11 @@ TEST_F(ControlStepsTest, OperatingConditionsAreWatchedInsideControlSteps) {
 // look(left) steps: its tree has looks + 7 nodes when the condition is checked.
 std::string SlumpLibraryYaml(int looks) {
   std::string yaml(kControlLibraryYaml);
-  yaml += "  - name: slump\n    operating: [standing(?actor)]\n    fail_post: [slumped(?actor)]\n"
-          "    steps:\n";
+  yaml +=
+      "  - name: slump\n"
+      "    operating: [standing(?actor)]\n"
+      "    fail_post: [slumped(?actor)]\n"
+      "    steps:\n";
   for (int i = 0; i < looks; ++i) yaml += "      - look(left)\n";
   yaml += "      - repeat: [fall]\n        times: 2\n    say: slump\n";
   return yaml;
@@ -754,7 +757,7 @@ std::string SlumpLibraryYaml(int looks) {
 
 // Regression: the check of a violated operating condition adds a node, which can move
 // the tree's nodes; the justification of the inner frames used to read the outer
-// script's name from the old storage ("the operating condition standing(self) of 
+// script's name from the old storage ("the operating condition standing(self) of
 // stopped holding"). The prefix lengths put the new node on several growth boundaries
 // of the node vector (8 and 16 nodes).
 TEST(ControlStepsOperating, TheJustificationSurvivesTheTreeGrowingDuringTheCheck) {
@@ -797,10 +800,15 @@ TEST(ControlStepsOperating, TheJustificationSurvivesTheTreeGrowingDuringTheCheck
 TEST(ControlStepsOperating, InterruptedInnerScriptsGetTheirFailurePostConditions) {
   std::string yaml(kControlLibraryYaml);
   yaml +=
-      "  - name: slouch\n    fail_post: [slouched(?actor)]\n"
-      "    steps: [wave, fall, wave]\n    say: slouch\n"
-      "  - name: stand_guard\n    operating: [standing(?actor)]\n"
-      "    fail_post: [off_guard(?actor)]\n    steps: [slouch, wave]\n    say: stand guard\n";
+      "  - name: slouch\n"
+      "    fail_post: [slouched(?actor)]\n"
+      "    steps: [wave, fall, wave]\n"
+      "    say: slouch\n"
+      "  - name: stand_guard\n"
+      "    operating: [standing(?actor)]\n"
+      "    fail_post: [off_guard(?actor)]\n"
+      "    steps: [slouch, wave]\n"
+      "    say: stand guard\n";
   auto library = ActionLibrary::LoadString(yaml, "guard.yaml");
   ASSERT_TRUE(library) << library.error().message;
   VirtualClock clock;
@@ -813,7 +821,8 @@ TEST(ControlStepsOperating, InterruptedInnerScriptsGetTheirFailurePostConditions
   EXPECT_THAT(robot.calls(), ElementsAre("wave", "fall"));
   BeliefStore beliefs = manager.Beliefs();
   EXPECT_TRUE(*beliefs.Holds(T("off_guard(self)")));
-  EXPECT_TRUE(*beliefs.Holds(T("slouched(self)"))) << "the interrupted inner script's fail_post";
+  EXPECT_TRUE(*beliefs.Holds(T("slouched(self)")))
+      << "the interrupted inner script's fail_post";
   auto tree = manager.TreeOf(id);
   ASSERT_TRUE(tree);
   const NodeId slouch = tree->StepChildren(tree->root()).front();

@@ -196,7 +196,8 @@ class SequentialPostConditionsTest : public testing::Test {
   // The script's "post" check node.
   static const ExecutionNode* PostCheck(const ExecutionTree& tree) {
     for (const ExecutionNode& node : tree.nodes()) {
-      if (node.kind == ExecutionNode::Kind::kCondition && node.label == "post") return &node;
+      if (node.kind == ExecutionNode::Kind::kCondition && node.label == "post")
+        return &node;
     }
     return nullptr;
   }
@@ -210,7 +211,8 @@ class SequentialPostConditionsTest : public testing::Test {
 
 // Regression: all post-conditions used to be applied first and checked afterwards, so
 // not(looking(?any)) failed once looking(left) had been asserted after it.
-TEST_F(SequentialPostConditionsTest, ALaterPostConditionMayAssertWhatAnEarlierOneRetracted) {
+TEST_F(SequentialPostConditionsTest,
+       ALaterPostConditionMayAssertWhatAnEarlierOneRetracted) {
   GoalId id = *manager_.Submit(T("face_left"));
   manager_.RunUntilIdle();
   auto goal = manager_.GetGoal(id);
@@ -227,7 +229,8 @@ TEST_F(SequentialPostConditionsTest, ALaterPostConditionMayAssertWhatAnEarlierOn
   const ExecutionNode* check = PostCheck(*tree);
   ASSERT_NE(check, nullptr);
   EXPECT_EQ(check->status, ActionStatus::kSucceeded);
-  EXPECT_THAT(check->conditions, testing::ElementsAre(T("not(looking(?any))"), T("looking(left)")));
+  EXPECT_THAT(check->conditions,
+              testing::ElementsAre(T("not(looking(?any))"), T("looking(left)")));
 }
 
 TEST_F(SequentialPostConditionsTest, ALaterRetractionWinsOverAnEarlierAssertion) {
@@ -255,13 +258,15 @@ TEST_F(SequentialPostConditionsTest, APostConditionThatDoesNotHoldStillFailsTheS
 }
 
 // Regression: FindGoal returned the newest active goal even when it had not started, so
-// "What is the current step of dance?" described a queued dance instead of the paused one.
+// "What is the current step of dance?" described a queued dance instead of the paused
+// one.
 TEST_F(GoalManagerTest, FindGoalPrefersAStartedGoalThenAPendingOneThenAPastOne) {
   EXPECT_FALSE(manager_.FindGoal(T("dance")));
   GoalId first = SubmitOrDie("dance");
   GoalId second = SubmitOrDie("dance");
   GoalId third = SubmitOrDie("dance");
-  EXPECT_EQ(manager_.FindGoal(T("dance")), third) << "nothing started: the newest pending";
+  EXPECT_EQ(manager_.FindGoal(T("dance")), third)
+      << "nothing started: the newest pending";
   ASSERT_TRUE(manager_.RunUntilFinished(T("look(left)")));
   ASSERT_TRUE(manager_.Suspend(first));
   EXPECT_EQ(manager_.FindGoal(T("dance")), first) << "the started (paused) one";
@@ -290,7 +295,8 @@ TEST_F(GoalManagerTest, AssessHonoursTheLevelInSituAndAnExplicitContextAPriori) 
   EXPECT_THAT(in_situ->note, testing::HasSubstr("in situ"));
   auto narrow = manager_.Assess(T("dance"), std::nullopt, 0.5);
   ASSERT_TRUE(narrow) << narrow.error().message;
-  EXPECT_THAT(narrow->note, testing::HasSubstr("in situ")) << "a level alone stays in situ";
+  EXPECT_THAT(narrow->note, testing::HasSubstr("in situ"))
+      << "a level alone stays in situ";
   EXPECT_DOUBLE_EQ(narrow->mean, in_situ->mean);
   EXPECT_DOUBLE_EQ(narrow->level, 0.5);
   EXPECT_LT(narrow->interval.upper - narrow->interval.lower,
@@ -304,7 +310,8 @@ TEST_F(GoalManagerTest, AssessHonoursTheLevelInSituAndAnExplicitContextAPriori) 
   options.success = defaults.estimator;
   options.durations = false;
   BeliefStore beliefs = manager_.Beliefs();
-  auto expected = PlanAssessor(library_, model_, &beliefs, options).Assess(T("dance"), Context());
+  auto expected =
+      PlanAssessor(library_, model_, &beliefs, options).Assess(T("dance"), Context());
   ASSERT_TRUE(expected) << expected.error().message;
   EXPECT_DOUBLE_EQ(a_priori->mean, expected->success.mean);
   EXPECT_NE(a_priori->mean, in_situ->mean);
@@ -399,8 +406,10 @@ TEST_F(GoalManagerTest, AResumedGoalTakesOverFromAGoalOfEqualPriority) {
   EXPECT_EQ(manager_.GetGoal(dance)->status, GoalStatus::kActive);
   EXPECT_EQ(manager_.GetGoal(wave)->status, GoalStatus::kSuspended);
   EXPECT_FALSE(manager_.GetGoal(wave)->suspended_by_request);
-  EXPECT_THAT(manager_.GetGoal(wave)->justification, testing::HasSubstr("preempted by goal"));
-  EXPECT_EQ(manager_.CurrentGoal(), dance) << "the running goal, not the later-started one";
+  EXPECT_THAT(manager_.GetGoal(wave)->justification,
+              testing::HasSubstr("preempted by goal"));
+  EXPECT_EQ(manager_.CurrentGoal(), dance)
+      << "the running goal, not the later-started one";
   manager_.RunUntilIdle();
   EXPECT_EQ(manager_.GetGoal(dance)->status, GoalStatus::kSatisfied);
   EXPECT_EQ(manager_.GetGoal(wave)->status, GoalStatus::kSatisfied);
@@ -429,11 +438,11 @@ TEST_F(GoalManagerTest, AResumedGoalOfLowerPriorityWaitsForTheRunningOne) {
   manager_.RunUntilIdle();
   EXPECT_EQ(manager_.GetGoal(dance)->status, GoalStatus::kSatisfied);
   EXPECT_EQ(manager_.GetGoal(wave)->status, GoalStatus::kSatisfied);
-  EXPECT_THAT(robot_.calls(),
-              testing::ElementsAre("raise(arms)", "lower(arms)", "look(left)", "raise(arms)",
-                                   "lower(arms)",  // the wave ends first
-                                   "look(right)", "look(forward)", "raise(arms)",
-                                   "lower(arms)"));
+  EXPECT_THAT(
+      robot_.calls(),
+      testing::ElementsAre("raise(arms)", "lower(arms)", "look(left)", "raise(arms)",
+                           "lower(arms)",  // the wave ends first
+                           "look(right)", "look(forward)", "raise(arms)", "lower(arms)"));
 }
 
 TEST(GoalManagerResume, WithoutPreemptionAResumedGoalWaitsForTheRunningOne) {
@@ -443,7 +452,8 @@ TEST(GoalManagerResume, WithoutPreemptionAResumedGoalWaitsForTheRunningOne) {
   PerformanceModel model;
   GoalManagerOptions options;
   options.preempt = false;
-  GoalManager manager(library, *library.MakeInitialBeliefs(), model, robot, clock, options);
+  GoalManager manager(library, *library.MakeInitialBeliefs(), model, robot, clock,
+                      options);
   GoalId dance = *manager.Submit(T("dance"), 5);
   ASSERT_TRUE(manager.RunUntilFinished(T("look(left)")));
   ASSERT_TRUE(manager.Suspend(dance));
@@ -455,9 +465,9 @@ TEST(GoalManagerResume, WithoutPreemptionAResumedGoalWaitsForTheRunningOne) {
   manager.RunUntilIdle();
   EXPECT_EQ(manager.GetGoal(dance)->status, GoalStatus::kSatisfied);
   EXPECT_THAT(robot.calls(),
-              testing::ElementsAre("raise(arms)", "lower(arms)", "look(left)", "raise(arms)",
-                                   "lower(arms)", "look(right)", "look(forward)",
-                                   "raise(arms)", "lower(arms)"));
+              testing::ElementsAre("raise(arms)", "lower(arms)", "look(left)",
+                                   "raise(arms)", "lower(arms)", "look(right)",
+                                   "look(forward)", "raise(arms)", "lower(arms)"));
 }
 
 TEST_F(GoalManagerTest, EqualPriorityGoalsRunInArrivalOrder) {
