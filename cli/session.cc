@@ -10,6 +10,31 @@
 #include "notebooks-free-reports/mission_report.h"
 
 namespace selfassess::cli {
+namespace {
+
+// The model's estimates of `signatures`, a priori under the library's initial beliefs
+// and without deciding the actions' own conditions: before and after a mission are
+// then the same question put to two models, whatever posture the robot ended in.
+Result<std::vector<ModelSnapshotRow>> Snapshot(const ActionLibrary& library,
+                                               const PerformanceModel& model,
+                                               const std::vector<Signature>& signatures,
+                                               int64_t mission_id, const std::string& phase) {
+  auto beliefs = library.MakeInitialBeliefs();
+  if (!beliefs) return std::unexpected(beliefs.error());
+  AssessorOptions options;
+  options.durations = false;
+  options.check_conditions = false;
+  const PlanAssessor assessor(library, model, &*beliefs, options);
+  return SnapshotRows(
+      [&](const Term& action) -> Result<SuccessEstimate> {
+        auto assessed = assessor.Assess(action, Context());
+        if (!assessed) return std::unexpected(assessed.error());
+        return assessed->success;
+      },
+      signatures, mission_id, phase);
+}
+
+}  // namespace
 
 Result<std::unique_ptr<Session>> Session::Open(const SessionOptions& options) {
   if (auto valid = GroundTruth::ValidateContext(options.context); !valid) {
@@ -39,21 +64,12 @@ Result<std::unique_ptr<Session>> Session::Open(const SessionOptions& options) {
   auto mission_id = session->store_->BeginMission(mission);
   if (!mission_id) return std::unexpected(mission_id.error());
   session->mission_id_ = *mission_id;
-  {
-    // A priori, under the initial beliefs (which the goal manager takes over below).
-    AssessorOptions assessment;
-    assessment.durations = false;
-    const PlanAssessor assessor(session->library_, session->model_, &*beliefs, assessment);
-    auto before = SnapshotRows(
-        [&](const Term& action) -> Result<SuccessEstimate> {
-          auto assessed = assessor.Assess(action, Context());
-          if (!assessed) return std::unexpected(assessed.error());
-          return assessed->success;
-        },
-        KnownSignatures(session->library_, session->model_), session->mission_id_, "before");
-    if (auto saved = session->store_->SaveModelSnapshot(before); !saved) {
-      return std::unexpected(saved.error());
-    }
+  auto before = Snapshot(session->library_, session->model_,
+                         KnownSignatures(session->library_, session->model_),
+                         session->mission_id_, "before");
+  if (!before) return std::unexpected(before.error());
+  if (auto saved = session->store_->SaveModelSnapshot(*before); !saved) {
+    return std::unexpected(saved.error());
   }
 
   if (options.real_time) {
@@ -91,11 +107,10 @@ Result<std::string> Session::Finish(const std::string& report_dir) {
   if (!executions) return std::unexpected(executions.error());
   std::set<Signature> executed;
   for (const ExecutionRecord& record : *executions) executed.insert(record.observation.signature);
-  // Nothing runs any more: the manager's answers are a priori, for a new attempt.
-  auto after = SnapshotRows(
-      [&](const Term& action) { return manager_->Assess(action, Context()); },
-      {executed.begin(), executed.end()}, mission_id_, "after");
-  if (auto saved = store_->SaveModelSnapshot(after); !saved) return std::unexpected(saved.error());
+  auto after =
+      Snapshot(library_, model_, {executed.begin(), executed.end()}, mission_id_, "after");
+  if (!after) return std::unexpected(after.error());
+  if (auto saved = store_->SaveModelSnapshot(*after); !saved) return std::unexpected(saved.error());
   if (auto ended = store_->EndMission(mission_id_); !ended) return std::unexpected(ended.error());
 
   std::vector<std::string> errors = observer_->errors();

@@ -273,6 +273,7 @@ Result<RootConditions> PlanAssessor::CheckRootConditions(const Term& action,
 Result<PlanAssessment> PlanAssessor::Assess(const Term& action, const Context& context,
                                             const Hypotheses& hypotheses) const {
   if (auto valid = options_.Validate(); !valid) return std::unexpected(valid.error());
+  if (!options_.check_conditions) return AssessIgnoringConditions(action, context, hypotheses);
   auto conditions = CheckRootConditions(action, hypotheses);
   if (!conditions) return std::unexpected(conditions.error());
   if (conditions->failed) {

@@ -41,6 +41,11 @@ struct AssessorOptions {
   // Default true. False: success only; a plan is simulated only when its success has
   // no exact answer (predictions made before every step need no durations).
   bool durations = true;
+  // Default true: the asked action's pre- and operating conditions are decided against
+  // the beliefs, and one that does not hold makes its success 0 (what it can do now).
+  // False: they are not checked (what it knows: model snapshots, which compare one
+  // model with another, not the moment's posture).
+  bool check_conditions = true;
 
   [[nodiscard]] Result<void> Validate() const;
 };

@@ -231,6 +231,13 @@ TEST_F(PlanTest, APreOrOperatingConditionThatDoesNotHoldMeansNoSuccess) {
   ASSERT_TRUE(undecided) << undecided.error().message;
   EXPECT_NEAR(undecided->success.mean, 0.5, 1e-12);
   EXPECT_THAT(undecided->success.note, testing::HasSubstr("not checked (no beliefs)"));
+  // check_conditions off (model snapshots): what it knows, whatever holds now.
+  AssessorOptions knows;
+  knows.check_conditions = false;
+  auto known = PlanAssessor(library_, model_, &beliefs_, knows).Assess(T("stretch"), Context());
+  ASSERT_TRUE(known) << known.error().message;
+  EXPECT_NEAR(known->success.mean, 0.5, 1e-12);
+  EXPECT_NE(known->method, "condition not met");
 }
 
 TEST(PlanConditions, ExerciseWithArmsUpCannotSucceed) {
