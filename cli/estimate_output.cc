@@ -45,6 +45,7 @@ nlohmann::ordered_json EstimateObject(const SuccessEstimate& estimate,
     json["p_above"] = estimate.probability_above.value_or(0.0);
   }
   if (!estimate.note.empty()) json["note"] = estimate.note;
+  if (estimate.unmet_condition) json["unmet_condition"] = *estimate.unmet_condition;
   if (duration != nullptr) {
     nlohmann::ordered_json time;
     time["mean_s"] = duration->mean_s;

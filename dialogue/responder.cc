@@ -115,6 +115,10 @@ std::string Conversation::Probability(const Request& request) const {
     if (estimate.error().code == ErrorCode::kNotFound) return DoNotKnow(request);
     return fmt::format("I cannot assess that: {}.", estimate.error().message);
   }
+  if (estimate->unmet_condition) {
+    return fmt::format("I cannot {} now: {} does not hold, so the probability is 0.",
+                       SayAction(library, request.action), *estimate->unmet_condition);
+  }
   return fmt::format("The probability that I {} is {}.", SayAction(library, request.action),
                      FormatNumber(estimate->mean));
 }
@@ -151,6 +155,10 @@ std::string Conversation::Duration(const Request& request) const {
   if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto estimate = manager_.AssessDuration(request.action);
   if (!estimate) return fmt::format("I cannot estimate that: {}.", estimate.error().message);
+  if (estimate->unmet_condition) {
+    return fmt::format("I cannot {} now: {} does not hold.", SayAction(library, request.action),
+                       *estimate->unmet_condition);
+  }
   if (estimate->median_s <= 0.0 && estimate->quantiles.empty()) {
     return fmt::format("I have finished: nothing is left to {}.", SayAction(library, request.action));
   }

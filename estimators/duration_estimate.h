@@ -47,6 +47,9 @@ struct DurationEstimate {
   // Anything the user should know: "censored likelihood fitted: 3 censored runs ...",
   // or why the fit failed and that the closed form without the censored runs answered.
   std::string note;
+  // Set when a pre- or operating condition of the action does not hold now: it cannot
+  // succeed, so there is no duration (quantiles empty).
+  std::optional<std::string> unmet_condition;
   // The Normal–Inverse-Gamma over (mu, sigma^2) of log duration behind the estimate,
   // for Monte Carlo over plans: the posterior in closed form; for a censored fit, the
   // NIG matching its posterior mean of mu, E[sigma^2] and Var[mu] (shape a = 2 + n/2

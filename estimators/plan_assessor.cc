@@ -301,6 +301,8 @@ Result<PlanAssessment> PlanAssessor::Assess(const Term& action, const Context& c
     assessment.duration.action = action.ToString();
     assessment.duration.context = context;
     assessment.duration.note = "no duration: it cannot succeed now";
+    success.unmet_condition = conditions->failed->ToString();
+    assessment.duration.unmet_condition = success.unmet_condition;
     assessment.method = "condition not met";
     return assessment;
   }

@@ -42,6 +42,9 @@ struct SuccessEstimate {
   double n = 0.0;             // observations (trials) behind it
   std::string prior;          // where the prior came from: "library prior mean 0.9, strength 5"
   std::string note;           // anything the user should know (a fallback, an approximation)
+  // Set when a pre- or operating condition of the action does not hold now (the
+  // condition, "down(arms)"): the success is then certainly 0.
+  std::optional<std::string> unmet_condition;
   std::optional<double> threshold;           // when asked: P(p > threshold)
   std::optional<double> probability_above;
 

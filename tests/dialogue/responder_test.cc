@@ -71,6 +71,18 @@ TEST_F(ConversationTest, ProbabilityAPriori) {
             "Should I raise my arms or my head?");
 }
 
+// With the arms up the dance cannot start (pre-condition down(arms)): the answers say
+// so instead of "0" and "nothing is left".
+TEST_F(ConversationTest, AnActionWhoseConditionDoesNotHoldCannotBeDoneNow) {
+  ASSERT_EQ(Say("Please raise your arms."), "Okay.");
+  manager().RunUntilIdle();
+  EXPECT_EQ(Say("What is the probability that you can dance?"),
+            "I cannot dance now: down(arms) does not hold, so the probability is 0.");
+  EXPECT_EQ(Say("How long will it take you to dance?"),
+            "I cannot dance now: down(arms) does not hold.");
+  EXPECT_EQ(Say("Can you dance?"), "Yes.") << "it still knows how";
+}
+
 TEST_F(ConversationTest, DoSubmitsAGoal) {
   EXPECT_EQ(Say("Please fly."), "I do not know how to fly.");
   EXPECT_TRUE(manager().ActiveGoals().empty());

@@ -209,6 +209,8 @@ TEST_F(PlanTest, APreOrOperatingConditionThatDoesNotHoldMeansNoSuccess) {
   // The beliefs hold blocked(door) only: stretch's pre-condition down(arms) fails.
   PlanAssessment refused = AssessOrDie("stretch");
   EXPECT_EQ(refused.method, "condition not met");
+  EXPECT_EQ(refused.success.unmet_condition, "down(arms)");
+  EXPECT_EQ(refused.duration.unmet_condition, "down(arms)");
   EXPECT_EQ(refused.success.mean, 0.0);
   EXPECT_EQ(refused.success.sd, 0.0);
   EXPECT_EQ(refused.success.interval.upper, 0.0);
