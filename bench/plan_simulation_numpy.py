@@ -12,7 +12,8 @@ failure ends the innermost retry attempt or the plan; P(success | parameters) is
 computed exactly per sample (sequence: product, retry k: 1 - (1 - x)^k, repeat k: x^k,
 if: q t + (1 - q) e) for Var[P(success | parameters)]. Then the same summaries:
 success, its variance, mean and quantiles of the duration (with the order-statistic
-SE), P(done within T), P(succeeded and done within T), failure shares.
+SE), the mean and quantiles of the duration given success, P(done within T),
+P(succeeded and done within T), failure shares.
 
 The walk is vectorized over index sets: run(node, idx) returns the samples among idx
 that succeed and those that fail. Run with Debian's /usr/bin/python3 (python3-numpy),
@@ -151,6 +152,21 @@ def concat(arrays):
     return arrays[0] if len(arrays) == 1 else np.concatenate(arrays)
 
 
+def quantiles_with_se(times, quantiles):
+    """Quantiles (numpy's linear interpolation) and the order-statistic SE."""
+    n = times.size
+    ranks = []
+    for q in quantiles:
+        j = int(round((n - 1) * q))
+        k = math.ceil(math.sqrt(n * q * (1 - q)))
+        ranks += [max(0, j - k), min(n - 1, j + k)]
+    values = np.quantile(times, quantiles)
+    part = np.partition(times, ranks)
+    return {
+        str(q): [float(values[i]), float(part[ranks[2 * i + 1]] - part[ranks[2 * i]]) / 2]
+        for i, q in enumerate(quantiles)}
+
+
 def simulate(plan, samples, seed, chunk, quantiles, deadline):
     rng = np.random.default_rng(seed)
     times = np.empty(samples)
@@ -183,17 +199,13 @@ def simulate(plan, samples, seed, chunk, quantiles, deadline):
         within = times <= deadline
         result["within_deadline"] = float(within.mean())
         result["success_within_deadline"] = float((within & success).mean())
-    # Quantiles (numpy's linear interpolation) and the order-statistic SE.
-    ranks = []
-    for q in quantiles:
-        j = int(round((n - 1) * q))
-        k = math.ceil(math.sqrt(n * q * (1 - q)))
-        ranks += [max(0, j - k), min(n - 1, j + k)]
-    values = np.quantile(times, quantiles)
-    part = np.partition(times, ranks)
-    result["quantiles"] = {
-        str(q): [float(values[i]), float(part[ranks[2 * i + 1]] - part[ranks[2 * i]]) / 2]
-        for i, q in enumerate(quantiles)}
+    # Quantiles of every run and of the runs that succeeded (the time given success,
+    # what SimulatePlan also reports), each with the order-statistic SE.
+    result["quantiles"] = quantiles_with_se(times, quantiles)
+    successful = times[success]
+    result["success_duration_mean_s"] = float(successful.mean()) if successful.size else 0.0
+    if successful.size:
+        result["success_quantiles"] = quantiles_with_se(successful, quantiles)
     return result
 
 
