@@ -14,6 +14,8 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include "model/golden_section.h"
+
 namespace selfassess {
 namespace {
 
@@ -465,29 +467,8 @@ Interval LogitNormalHighestDensity(double m, double s, double level) {
     }
   }
   // Golden-section search in the grid cells either side of the best point.
-  double a = low + std::max(best - 1, 0) * step;
-  double b = low + std::min(best + 1, kGrid) * step;
-  const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
-  double c = b - ratio * (b - a);
-  double d = a + ratio * (b - a);
-  double wc = width(c);
-  double wd = width(d);
-  for (int iteration = 0; iteration < 40; ++iteration) {
-    if (wc < wd) {
-      b = d;
-      d = c;
-      wd = wc;
-      c = b - ratio * (b - a);
-      wc = width(c);
-    } else {
-      a = c;
-      c = d;
-      wc = wd;
-      d = a + ratio * (b - a);
-      wd = width(d);
-    }
-  }
-  const double u = 0.5 * (a + b);
+  const double u = GoldenSectionMinimum(width, low + std::max(best - 1, 0) * step,
+                                        low + std::min(best + 1, kGrid) * step, 40, 0.0);
   Interval interval = width(u) <= best_width ? at(u) : at(low + best * step);
   interval.lower = std::clamp(interval.lower, 0.0, 1.0);
   interval.upper = std::clamp(interval.upper, 0.0, 1.0);

@@ -22,6 +22,7 @@ add_library(selfassess_model
   duration_model.h
   error.cc
   error.h
+  golden_section.h
   performance_model.cc
   performance_model.h
   signature.cc

@@ -6,6 +6,8 @@
 #include <boost/math/distributions/beta.hpp>
 #include <fmt/format.h>
 
+#include "model/golden_section.h"
+
 namespace selfassess {
 namespace {
 
@@ -112,29 +114,7 @@ Interval BetaBernoulli::HighestDensityInterval(double level) const {
   // by golden-section search (convex in t for a unimodal density). The two end
   // positions are also tried, which are the answer for monotone and U-shaped ones.
   auto width = [&](double t) { return Quantile(t + level) - Quantile(t); };
-  const double golden = (std::sqrt(5.0) - 1.0) / 2.0;
-  double lo = 0.0;
-  double hi = 1.0 - level;
-  double x1 = hi - golden * (hi - lo);
-  double x2 = lo + golden * (hi - lo);
-  double w1 = width(x1);
-  double w2 = width(x2);
-  for (int i = 0; i < 80 && hi - lo > 1e-12; ++i) {
-    if (w1 < w2) {
-      hi = x2;
-      x2 = x1;
-      w2 = w1;
-      x1 = hi - golden * (hi - lo);
-      w1 = width(x1);
-    } else {
-      lo = x1;
-      x1 = x2;
-      w1 = w2;
-      x2 = lo + golden * (hi - lo);
-      w2 = width(x2);
-    }
-  }
-  double best_t = (lo + hi) / 2.0;
+  double best_t = GoldenSectionMinimum(width, 0.0, 1.0 - level, 80, 1e-12);
   double best_width = width(best_t);
   for (double t : {0.0, 1.0 - level}) {
     if (double w = width(t); w < best_width) {

@@ -4,36 +4,6 @@
 #include <vector>
 
 namespace selfassess {
-namespace {
-
-// Appends segments to a plan, tracking the joint state each one starts from.
-class SegmentAppender {
- public:
-  SegmentAppender(const JointState& from, const SimulatedNaoOptions& options)
-      : state_(from), options_(options) {}
-
-  // A segment moving `targets` from the current state, then held `settle_s`.
-  [[nodiscard]] Result<void> Move(std::vector<JointTarget> targets,
-                                  double settle_s = 0.0) {
-    auto segment = MakeSegment(std::move(targets), state_, options_, settle_s);
-    if (!segment) return std::unexpected(segment.error());
-    ApplyTargets(segment->targets, state_);
-    plan_.segments.push_back(std::move(*segment));
-    return Ok();
-  }
-
-  // A segment in which no joint moves, lasting `duration_s`.
-  void Wait(double duration_s) { plan_.segments.push_back(MotionSegment{{}, duration_s, 0.0}); }
-
-  MotionPlan Finish() { return std::move(plan_); }
-
- private:
-  JointState state_;
-  const SimulatedNaoOptions& options_;
-  MotionPlan plan_;
-};
-
-}  // namespace
 
 double GripOpeningOf(std::string_view object) {
   if (object == "cup") return 0.35;
@@ -45,7 +15,7 @@ double GripOpeningOf(std::string_view object) {
 Result<MotionPlan> PlanGrasp(std::string_view object, const JointState& from,
                              const SimulatedNaoOptions& options) {
   const double settle_s = options.settle_s;
-  SegmentAppender plan(from, options);
+  MotionPlanBuilder plan(from, options);
   if (auto ok = plan.Move({{Joint::kHeadYaw, 0.0},
                            {Joint::kHeadPitch, options.targets.look_down_pitch_rad}});
       !ok) {
@@ -67,14 +37,14 @@ Result<MotionPlan> PlanGrasp(std::string_view object, const JointState& from,
   for (std::size_t i = 0; i < std::size(steps); ++i) {
     if (auto ok = plan.Move(steps[i], settles[i]); !ok) return std::unexpected(ok.error());
   }
-  return plan.Finish();
+  return plan.Finish(/*settle_last=*/false);
 }
 
 Result<MotionPlan> PlanRelease(std::string_view /*object*/, const JointState& from,
                                const SimulatedNaoOptions& options) {
   const double settle_s = options.settle_s;
   const JointState rest = RestPosture(options.targets, /*standing=*/true);
-  SegmentAppender plan(from, options);
+  MotionPlanBuilder plan(from, options);
   const std::vector<JointTarget> steps[] = {
       {{Joint::kRShoulderPitch, kGraspReachShoulderPitchRad}},
       {{Joint::kRHand, kHandOpen}},
@@ -88,7 +58,7 @@ Result<MotionPlan> PlanRelease(std::string_view /*object*/, const JointState& fr
   for (std::size_t i = 0; i < std::size(steps); ++i) {
     if (auto ok = plan.Move(steps[i], settles[i]); !ok) return std::unexpected(ok.error());
   }
-  return plan.Finish();
+  return plan.Finish(/*settle_last=*/false);
 }
 
 JointState ClosedOnNothing(JointState reached) {

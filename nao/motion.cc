@@ -90,6 +90,25 @@ void ApplyTargets(const std::vector<JointTarget>& targets, JointState& state) {
   }
 }
 
+Result<void> MotionPlanBuilder::Move(std::vector<JointTarget> targets, double settle_s) {
+  auto segment = MakeSegment(std::move(targets), state_, options_, settle_s);
+  if (!segment) return std::unexpected(segment.error());
+  ApplyTargets(segment->targets, state_);
+  plan_.segments.push_back(std::move(*segment));
+  return Ok();
+}
+
+void MotionPlanBuilder::Wait(double duration_s) {
+  plan_.segments.push_back(MotionSegment{{}, duration_s, 0.0});
+}
+
+MotionPlan MotionPlanBuilder::Finish(bool settle_last) {
+  if (settle_last && !plan_.segments.empty()) {
+    plan_.segments.back().settle_s = options_.settle_s;
+  }
+  return std::move(plan_);
+}
+
 Result<MotionSegment> MakeSegment(std::vector<JointTarget> targets,
                                   const JointState& start,
                                   const SimulatedNaoOptions& options, double settle_s) {

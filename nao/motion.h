@@ -158,6 +158,30 @@ struct MotionPlan {
                                                 const SimulatedNaoOptions& options,
                                                 double settle_s);
 
+// Builds a MotionPlan segment by segment, tracking the joint state each one starts
+// from (the planners of nao/whole_body_motion.h and nao/manipulation.h).
+class MotionPlanBuilder {
+ public:
+  // `options` must outlive the builder.
+  MotionPlanBuilder(const JointState& from, const SimulatedNaoOptions& options)
+      : state_(from), options_(options) {}
+
+  // Appends a segment moving `targets` from the current state, held `settle_s`.
+  // Errors as MakeSegment.
+  [[nodiscard]] Result<void> Move(std::vector<JointTarget> targets, double settle_s = 0.0);
+  // Appends a segment in which no joint moves, lasting `duration_s`.
+  void Wait(double duration_s);
+  // The plan; with `settle_last`, its last segment then settles for options.settle_s.
+  MotionPlan Finish(bool settle_last);
+
+  const JointState& state() const { return state_; }
+
+ private:
+  JointState state_;
+  const SimulatedNaoOptions& options_;
+  MotionPlan plan_;
+};
+
 // The motion of `primitive` from `from` with the speeds and targets of `options`.
 // Errors: kInvalidArgument (from CheckWithinLimits) when a target is outside its
 // joint's limits, naming the joint and the limit; nothing is clamped.

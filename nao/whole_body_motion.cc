@@ -6,38 +6,8 @@
 namespace selfassess {
 namespace {
 
-// Builds a plan segment by segment, tracking the joint state each one starts from.
-class PlanBuilder {
- public:
-  PlanBuilder(const JointState& from, const SimulatedNaoOptions& options)
-      : state_(from), options_(options) {}
-
-  // Appends a segment moving `targets` from the current state, held `settle_s`.
-  [[nodiscard]] Result<void> Move(std::vector<JointTarget> targets,
-                                  double settle_s = 0.0) {
-    auto segment = MakeSegment(std::move(targets), state_, options_, settle_s);
-    if (!segment) return std::unexpected(segment.error());
-    ApplyTargets(segment->targets, state_);
-    plan_.segments.push_back(std::move(*segment));
-    return Ok();
-  }
-
-  // The plan, its last segment settling for options.settle_s.
-  MotionPlan Finish() {
-    if (!plan_.segments.empty()) plan_.segments.back().settle_s = options_.settle_s;
-    return std::move(plan_);
-  }
-
-  const JointState& state() const { return state_; }
-
- private:
-  JointState state_;
-  const SimulatedNaoOptions& options_;
-  MotionPlan plan_;
-};
-
 // One gait step swinging the left (swing_left) or right leg.
-Result<void> GaitStep(PlanBuilder& builder, bool swing_left, bool turning) {
+Result<void> GaitStep(MotionPlanBuilder& builder, bool swing_left, bool turning) {
   const bool support_left = !swing_left;
   if (auto ok = builder.Move(WeightShiftTargets(support_left, kGaitShiftRollRad)); !ok)
     return ok;
@@ -54,13 +24,13 @@ Result<void> GaitStep(PlanBuilder& builder, bool swing_left, bool turning) {
 
 Result<MotionPlan> Gait(int steps, bool left_first, bool turning, const JointState& from,
                         const SimulatedNaoOptions& options) {
-  PlanBuilder builder(from, options);
+  MotionPlanBuilder builder(from, options);
   for (int step = 0; step < steps; ++step) {
     const bool swing_left = (step % 2 == 0) == left_first;
     if (auto ok = GaitStep(builder, swing_left, turning); !ok)
       return std::unexpected(ok.error());
   }
-  return builder.Finish();
+  return builder.Finish(/*settle_last=*/true);
 }
 
 }  // namespace
@@ -84,7 +54,7 @@ Result<MotionPlan> PlanWalk(std::string_view /*heading*/, const JointState& from
 }
 
 Result<MotionPlan> PlanKick(const JointState& from, const SimulatedNaoOptions& options) {
-  PlanBuilder builder(from, options);
+  MotionPlanBuilder builder(from, options);
   constexpr bool kKickWithLeftLeg = false;  // the left leg supports, the right kicks
   if (auto ok = builder.Move(WeightShiftTargets(/*support_left=*/true, kKickShiftRollRad),
                              options.settle_s);
@@ -97,7 +67,7 @@ Result<MotionPlan> PlanKick(const JointState& from, const SimulatedNaoOptions& o
   }
   if (auto ok = builder.Move(WeightShiftTargets(true, 0.0)); !ok)
     return std::unexpected(ok.error());
-  return builder.Finish();
+  return builder.Finish(/*settle_last=*/true);
 }
 
 Result<MotionPlan> PlanWave(std::string_view arm, const JointState& from,
@@ -108,7 +78,7 @@ Result<MotionPlan> PlanWave(std::string_view arm, const JointState& from,
   const Joint roll = left ? Joint::kLShoulderRoll : Joint::kRShoulderRoll;
   const Joint elbow_yaw = left ? Joint::kLElbowYaw : Joint::kRElbowYaw;
   const Joint elbow_roll = left ? Joint::kLElbowRoll : Joint::kRElbowRoll;
-  PlanBuilder builder(from, options);
+  MotionPlanBuilder builder(from, options);
   const std::vector<JointTarget> raise = {
       {pitch, kWaveShoulderPitchRad},
       {roll, -mirror * kWaveShoulderRollRad},
@@ -127,7 +97,7 @@ Result<MotionPlan> PlanWave(std::string_view arm, const JointState& from,
     if (auto ok = builder.Move(std::move(targets)); !ok)
       return std::unexpected(ok.error());
   }
-  return builder.Finish();
+  return builder.Finish(/*settle_last=*/true);
 }
 
 }  // namespace selfassess
