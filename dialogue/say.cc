@@ -108,24 +108,24 @@ std::optional<std::string> AskForMissingArgument(const ActionLibrary& library,
     }
   }
   if (missing == nullptr) return std::nullopt;
-  // Where the argument is first said: "raise my |?part".
-  const std::string placeholder = "?" + missing->variable;
-  auto find_placeholder = [&](const std::string& say) {
+  // Where the template first names the argument's variable: "raise my |?part".
+  const std::string reference = "?" + missing->variable;
+  auto find_reference = [&](const std::string& say) {
     std::size_t at = std::string::npos;
-    for (std::size_t from = 0; (at = say.find(placeholder, from)) != std::string::npos;
+    for (std::size_t from = 0; (at = say.find(reference, from)) != std::string::npos;
          from = at + 1) {
-      const std::size_t end = at + placeholder.size();
+      const std::size_t end = at + reference.size();
       if (end >= say.size() || !IsNameChar(say[end])) break;
     }
     return at;
   };
   std::string say = script.say;
-  std::size_t at = find_placeholder(say);
+  std::size_t at = find_reference(say);
   if (at == std::string::npos) {
     // The template does not say the argument: the words of the term instead.
     say = Underscores(script.name);
     for (const ArgumentSpec& arg : script.args) say += " ?" + arg.variable;
-    at = find_placeholder(say);
+    at = find_reference(say);
   }
   // The words before it are said once; a trailing determiner goes with each value.
   std::vector<std::string> before;

@@ -404,7 +404,9 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
   }
   for (std::size_t v = 0; v < plan.variables.size(); ++v) {
     const PlanVariable& variable = plan.variables[v];
-    NormalInverseGamma success_nig;  // placeholders for variables no leaf times
+    // A variable no leaf times (a condition's q) never draws a duration; its samplers
+    // hold the default NIG only so that the table stays indexed by variable.
+    NormalInverseGamma success_nig;
     NormalInverseGamma failure_nig;
     if (timed[v]) {
       for (const auto& [nig, which] :

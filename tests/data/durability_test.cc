@@ -52,9 +52,9 @@ TEST_F(DurabilityTest, ASecondStoreSeesAnExecutionRightAfterTheCall) {
 }
 
 TEST_F(DurabilityTest, TheSqliteProgramSeesAnExecutionRightAfterTheCall) {
-  if (std::system("command -v sqlite3 > /dev/null 2>&1") != 0) {
-    GTEST_SKIP() << "the sqlite3 command-line program is not installed";
-  }
+  // scripts/install-deps installs it (package sqlite3): its absence is a setup error.
+  ASSERT_EQ(std::system("command -v sqlite3 > /dev/null 2>&1"), 0)
+      << "the sqlite3 command-line program is not installed (run scripts/install-deps)";
   auto store = OpenOrDie(Path());
   ASSERT_NE(store, nullptr);
   ASSERT_OK(store->RecordExecution(

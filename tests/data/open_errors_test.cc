@@ -219,7 +219,8 @@ TEST(OpenErrors, OpenWhileAnotherConnectionHoldsAnExclusiveLock) {
   const std::string path = dir.File("exclusive.db");
   RawDb holder(path);
   // A plain (rollback-journal) database: its exclusive lock blocks readers too.
-  ASSERT_EQ(holder.Exec("CREATE TABLE placeholder (x); DROP TABLE placeholder; "
+  // Writing a table first makes the empty file a database, so the lock is a real one.
+  ASSERT_EQ(holder.Exec("CREATE TABLE lock_probe (x); DROP TABLE lock_probe; "
                         "BEGIN EXCLUSIVE"),
             SQLITE_OK)
       << holder.last_error();
