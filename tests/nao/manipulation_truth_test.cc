@@ -11,17 +11,13 @@
 #include "nao/ground_truth.h"
 #include "nao/manipulation.h"
 #include "nao/sim_nao.h"
+#include "tests/nao/nao_test_support.h"
 
 namespace selfassess {
 namespace {
 
-Signature Sig(const char* text) { return *Signature::Parse(text); }
-
-Context Ctx(std::vector<std::string> features) {
-  auto context = Context::Parse(features);
-  EXPECT_TRUE(context);
-  return *context;
-}
+using nao_test_support::Sig;
+using nao_test_support::Ctx;
 
 class ManipulationTruthTest : public testing::Test {
  protected:

@@ -5,14 +5,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tests/nao/nao_test_support.h"
+
 namespace selfassess {
 namespace {
 
-Signature Sig(const char* text) {
-  auto signature = Signature::Parse(text);
-  EXPECT_TRUE(signature) << text;
-  return *signature;
-}
+using nao_test_support::Sig;
 
 Primitive Parse(const char* text) {
   auto primitive = ParsePrimitive(Sig(text));

@@ -12,30 +12,16 @@
 
 #include "nao/sim_nao.h"
 #include "nao/whole_body_motion.h"
+#include "tests/nao/nao_test_support.h"
 
 namespace selfassess {
 namespace {
 
-Signature Sig(const char* text) {
-  auto signature = Signature::Parse(text);
-  EXPECT_TRUE(signature) << text;
-  return *signature;
-}
-
-Term T(const char* text) { return *Term::Parse(text); }
-
-Context Ctx(std::vector<std::string> features) {
-  auto context = Context::Parse(features);
-  EXPECT_TRUE(context);
-  return *context;
-}
-
-SimulatedNao::Options Exact(std::uint64_t seed = 1) {
-  SimulatedNao::Options options;
-  options.seed = seed;
-  options.duration_log_sd = 0.0;
-  return options;
-}
+using nao_test_support::Sig;
+using nao_test_support::T;
+using nao_test_support::Ctx;
+using nao_test_support::Exact;
+using nao_test_support::ExpectSuccessRateMatchesTruth;
 
 constexpr const char* kNewPrimitives[] = {
     "turn(left)",    "turn(right)",    "walk(forward)",   "walk(closer)", "kick(ball)",
@@ -256,26 +242,6 @@ TEST(SimulatedNaoPrimitives, SameSeedReproducesEveryResultExactly) {
   for (std::size_t i = 0; i < first.size(); ++i)
     different += first[i].duration_s != other[i].duration_s;
   EXPECT_GT(different, 400);
-}
-
-// 20,000 seeded executions per case; the empirical rate must lie within 4 binomial
-// standard deviations of the ground truth (false alarm about 6e-5 per case).
-void ExpectSuccessRateMatchesTruth(const char* primitive, const Context& context,
-                                   std::uint64_t seed) {
-  VirtualClock clock;
-  SimulatedNao::Options options;
-  options.seed = seed;
-  SimulatedNao nao(clock, options, context);
-  const Signature signature = Sig(primitive);
-  const double p = nao.ground_truth().SuccessProbability(signature, context);
-  constexpr int kRuns = 20000;
-  int successes = 0;
-  for (int i = 0; i < kRuns; ++i) {
-    successes += nao.Execute(signature, {}).outcome == Outcome::kSuccess;
-  }
-  const double sd = std::sqrt(p * (1 - p) / kRuns);
-  EXPECT_NEAR(static_cast<double>(successes) / kRuns, p, 4 * sd)
-      << primitive << " in " << context.ToString() << ": p = " << p;
 }
 
 TEST(SimulatedNaoPrimitives, EmpiricalSuccessRatesMatchGroundTruth) {

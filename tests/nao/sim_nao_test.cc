@@ -10,30 +10,16 @@
 #include <thread>
 #include <vector>
 
+#include "tests/nao/nao_test_support.h"
+
 namespace selfassess {
 namespace {
 
-Signature Sig(const char* text) {
-  auto signature = Signature::Parse(text);
-  EXPECT_TRUE(signature) << text;
-  return *signature;
-}
-
-Term T(const char* text) { return *Term::Parse(text); }
-
-Context Ctx(std::vector<std::string> features) {
-  auto context = Context::Parse(features);
-  EXPECT_TRUE(context);
-  return *context;
-}
-
-// Durations exactly kinematic: no noise.
-SimulatedNao::Options Exact(std::uint64_t seed = 1) {
-  SimulatedNao::Options options;
-  options.seed = seed;
-  options.duration_log_sd = 0.0;
-  return options;
-}
+using nao_test_support::Sig;
+using nao_test_support::T;
+using nao_test_support::Ctx;
+using nao_test_support::Exact;
+using nao_test_support::ExpectSuccessRateMatchesTruth;
 
 TEST(SimulatedNao, StartsAtRestAsTheDanceNeeds) {
   VirtualClock clock;
@@ -188,28 +174,6 @@ TEST(SimulatedNao, DifferentSeedsGiveDifferentDurations) {
   for (std::size_t i = 0; i < a.size(); ++i)
     different += a[i].duration_s != b[i].duration_s;
   EXPECT_GT(different, 390);  // continuous noise: every duration differs
-}
-
-// The empirical success rate of 20,000 seeded executions must match the ground truth
-// within 4 binomial standard deviations, sqrt(p (1 - p) / n): a false alarm has
-// probability about 6e-5 for a correct simulator, while a bias of a few percentage
-// points (0.0033 is one sd at p = 0.7) is caught.
-void ExpectSuccessRateMatchesTruth(const char* primitive, const Context& context,
-                                   std::uint64_t seed) {
-  VirtualClock clock;
-  SimulatedNao::Options options;
-  options.seed = seed;
-  SimulatedNao nao(clock, options, context);
-  const Signature signature = Sig(primitive);
-  const double p = nao.ground_truth().SuccessProbability(signature, context);
-  constexpr int kRuns = 20000;
-  int successes = 0;
-  for (int i = 0; i < kRuns; ++i) {
-    successes += nao.Execute(signature, {}).outcome == Outcome::kSuccess;
-  }
-  const double sd = std::sqrt(p * (1 - p) / kRuns);
-  EXPECT_NEAR(static_cast<double>(successes) / kRuns, p, 4 * sd)
-      << primitive << " in " << context.ToString() << ": p = " << p;
 }
 
 TEST(SimulatedNao, EmpiricalSuccessRateMatchesGroundTruth) {
