@@ -39,3 +39,6 @@ target_link_libraries(selfassess_estimators
   PUBLIC selfassess::model
   PRIVATE Boost::headers Ceres::ceres Eigen3::Eigen
 )
+# The Monte Carlo sampler's hot loop: std::sqrt without the errno branch (a libm call
+# on a negative argument, which would spill every live floating-point value around it).
+set_source_files_properties(plan_monte_carlo.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

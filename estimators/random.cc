@@ -16,12 +16,6 @@ constexpr std::array<uint64_t, 4> kLongJump = {
     0x39109bb02acbe635ULL};
 constexpr uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
 
-// Marsaglia & Tsang's (2000) constants for 256 layers: R is the start of the tail and V
-// the common area of every layer (for the density f(x) = exp(-x^2 / 2), unnormalised).
-constexpr int kLayers = 256;
-constexpr double kTailStart = 3.6541528853610088;
-constexpr double kLayerArea = 4.92867323399e-3;
-
 }  // namespace
 
 Xoshiro256PlusPlus::Xoshiro256PlusPlus(uint64_t seed) {
@@ -59,54 +53,8 @@ Xoshiro256PlusPlus StreamFor(uint64_t seed, uint64_t block) {
 
 namespace internal {
 
-LogTable MakeLogTable() {
-  LogTable table{};
-  for (int j = 0; j < 128; ++j) {
-    const double centre = 1.0 + (j + 0.5) / 128.0;
-    table.inverse_centre[j] = 1.0 / centre;
-    table.log_centre[j] = std::log(centre);
-  }
-  return table;
-}
-
-ExpTable MakeExpTable() {
-  ExpTable table{};
-  for (int j = 0; j < 64; ++j) table.powers[j] = std::exp2(j / 64.0);
-  return table;
-}
-
-NormalZigguratTable MakeNormalZigguratTable() {
-  NormalZigguratTable table{};
-  double f = std::exp(-0.5 * kTailStart * kTailStart);
-  table.x[0] = kLayerArea / f;
-  table.x[1] = kTailStart;
-  table.x[kLayers] = 0.0;
-  for (int i = 2; i < kLayers; ++i) {
-    table.x[i] = std::sqrt(-2.0 * std::log(kLayerArea / table.x[i - 1] + f));
-    f = std::exp(-0.5 * table.x[i] * table.x[i]);
-  }
-  for (int i = 0; i < kLayers; ++i) table.ratio[i] = table.x[i + 1] / table.x[i];
-  for (int i = 0; i <= kLayers; ++i)
-    table.density[i] = std::exp(-0.5 * table.x[i] * table.x[i]);
-  return table;
-}
-
-ExponentialZigguratTable MakeExponentialZigguratTable() {
-  constexpr double kR = 7.697117470131487;
-  constexpr double kV = 3.949659822581572e-3;
-  ExponentialZigguratTable table{};
-  table.x[0] = kV / std::exp(-kR);
-  table.x[1] = kR;
-  table.x[256] = 0.0;
-  for (int i = 2; i < 256; ++i) {
-    table.x[i] = -std::log(kV / table.x[i - 1] + std::exp(-table.x[i - 1]));
-  }
-  for (int i = 0; i < 256; ++i) table.ratio[i] = table.x[i + 1] / table.x[i];
-  return table;
-}
-
 double StandardExponentialSlowPath(Xoshiro256PlusPlus& rng, double u, unsigned layer) {
-  constexpr double kR = 7.697117470131487;
+  constexpr double kR = kExponentialTailStart;
   const ExponentialZigguratTable& table = ExponentialZiggurat();
   double offset = 0.0;  // R for every pass through the tail
   for (;;) {
@@ -136,10 +84,10 @@ double StandardNormalSlowPath(Xoshiro256PlusPlus& rng, double u, unsigned layer)
       double x;
       double y;
       do {
-        x = std::log(rng.OpenUniform()) / kTailStart;
+        x = std::log(rng.OpenUniform()) / kNormalTailStart;
         y = std::log(rng.OpenUniform());
       } while (-2.0 * y < x * x);
-      return u < 0.0 ? x - kTailStart : kTailStart - x;
+      return u < 0.0 ? x - kNormalTailStart : kNormalTailStart - x;
     }
     // A wedge of layer i: x is uniform on the layer's width; accept when a uniform
     // height between f(x[i]) and f(x[i+1]) lies below f(x).
@@ -168,14 +116,19 @@ GammaDistribution::GammaDistribution(double shape) : shape_(shape) {
 }
 
 BetaDistribution::BetaDistribution(double a, double b) : x_(a), y_(b) {
+  const auto small_integer = [](double shape) {
+    return shape == std::floor(shape) && shape <= kMaxPowerFactors;
+  };
   if (a == 1.0 && b == 1.0) {
     method_ = Method::kUniform;
-  } else if (b == 1.0) {
-    method_ = Method::kPowerOfUniform;
-    inverse_shape_ = 1.0 / a;
-  } else if (a == 1.0) {
-    method_ = Method::kOneMinusPower;
-    inverse_shape_ = 1.0 / b;
+  } else if (small_integer(b) && (!small_integer(a) || b <= a)) {
+    method_ = Method::kPowers;  // Beta(a, n)
+    factors_ = static_cast<int>(b);
+    for (int k = 0; k < factors_; ++k) inverse_[k] = 1.0 / (a + k);
+  } else if (small_integer(a)) {
+    method_ = Method::kOneMinusPowers;  // 1 - Beta(b, n)
+    factors_ = static_cast<int>(a);
+    for (int k = 0; k < factors_; ++k) inverse_[k] = 1.0 / (b + k);
   } else if (a < 0.1 || b < 0.1) {
     method_ = Method::kLogDomain;
   }

@@ -107,23 +107,42 @@ Xoshiro256PlusPlus StreamFor(uint64_t seed, uint64_t block);
 
 namespace internal {
 
+// The tables below are computed at compile time (GCC evaluates <cmath>'s functions in
+// constant expressions), so the samplers read them with no initialisation guard: a
+// guard is a possible call in the middle of a hot loop, and every floating-point value
+// live across a call must be spilled to memory, since no xmm register survives one.
+
 // The 256-layer ziggurat of the standard normal density f(x) = exp(-x^2 / 2) (Marsaglia
 // & Tsang 2000, "The ziggurat method for generating random variables": R =
 // 3.6541528853610088, layer area V = 4.92867323399e-3), laid out as in Doornik (2005),
 // "An improved ziggurat method to generate normal random samples": x[0] = V / f(R) is
 // the base layer's width (the tail beyond R folded in), x[1] = R, x[256] = 0;
 // ratio[i] = x[i + 1] / x[i]; density[i] = f(x[i]).
+inline constexpr int kZigguratLayers = 256;
+inline constexpr double kNormalTailStart = 3.6541528853610088;  // R
 struct NormalZigguratTable {
   std::array<double, 257> x;
   std::array<double, 256> ratio;
   std::array<double, 257> density;
 };
-NormalZigguratTable MakeNormalZigguratTable();
-// Computed once, on first use (a thread-safe function-local static; no mutable state).
-inline const NormalZigguratTable& NormalZiggurat() {
-  static const NormalZigguratTable table = MakeNormalZigguratTable();
+constexpr NormalZigguratTable MakeNormalZigguratTable() {
+  constexpr double kLayerArea = 4.92867323399e-3;  // V
+  NormalZigguratTable table{};
+  double f = std::exp(-0.5 * kNormalTailStart * kNormalTailStart);
+  table.x[0] = kLayerArea / f;
+  table.x[1] = kNormalTailStart;
+  table.x[kZigguratLayers] = 0.0;
+  for (int i = 2; i < kZigguratLayers; ++i) {
+    table.x[i] = std::sqrt(-2.0 * std::log(kLayerArea / table.x[i - 1] + f));
+    f = std::exp(-0.5 * table.x[i] * table.x[i]);
+  }
+  for (int i = 0; i < kZigguratLayers; ++i) table.ratio[i] = table.x[i + 1] / table.x[i];
+  for (int i = 0; i <= kZigguratLayers; ++i)
+    table.density[i] = std::exp(-0.5 * table.x[i] * table.x[i]);
   return table;
 }
+inline constexpr NormalZigguratTable kNormalZiggurat = MakeNormalZigguratTable();
+inline const NormalZigguratTable& NormalZiggurat() { return kNormalZiggurat; }
 // The rare paths of StandardNormal (the tail beyond R and the wedges), for layer `layer`
 // and the signed uniform u of the rejected first try. Loops until it accepts.
 double StandardNormalSlowPath(Xoshiro256PlusPlus& rng, double u, unsigned layer);
@@ -131,14 +150,27 @@ double StandardNormalSlowPath(Xoshiro256PlusPlus& rng, double u, unsigned layer)
 // The 256-layer ziggurat of the exponential density e^-x (Marsaglia & Tsang 2000, "The
 // ziggurat method for generating random variables", with R = 7.697117470131487 and
 // V = 3.949659822581572e-3): the same layout as the normal table.
+inline constexpr double kExponentialTailStart = 7.697117470131487;  // R
 struct ExponentialZigguratTable {
   std::array<double, 257> x;
   std::array<double, 256> ratio;
 };
-ExponentialZigguratTable MakeExponentialZigguratTable();
-inline const ExponentialZigguratTable& ExponentialZiggurat() {
-  static const ExponentialZigguratTable table = MakeExponentialZigguratTable();
+constexpr ExponentialZigguratTable MakeExponentialZigguratTable() {
+  constexpr double kLayerArea = 3.949659822581572e-3;  // V
+  ExponentialZigguratTable table{};
+  table.x[0] = kLayerArea / std::exp(-kExponentialTailStart);
+  table.x[1] = kExponentialTailStart;
+  table.x[kZigguratLayers] = 0.0;
+  for (int i = 2; i < kZigguratLayers; ++i) {
+    table.x[i] = -std::log(kLayerArea / table.x[i - 1] + std::exp(-table.x[i - 1]));
+  }
+  for (int i = 0; i < kZigguratLayers; ++i) table.ratio[i] = table.x[i + 1] / table.x[i];
   return table;
+}
+inline constexpr ExponentialZigguratTable kExponentialZiggurat =
+    MakeExponentialZigguratTable();
+inline const ExponentialZigguratTable& ExponentialZiggurat() {
+  return kExponentialZiggurat;
 }
 double StandardExponentialSlowPath(Xoshiro256PlusPlus& rng, double u, unsigned layer);
 
@@ -156,26 +188,39 @@ SELFASSESS_HOT_INLINE double OnCopy(Xoshiro256PlusPlus& rng, Slow slow) {
 // c the centre of m's 1/128-wide cell, log x = e ln 2 + log c + log1p(m / c - 1), with
 // |m / c - 1| <= 1/256 and the degree-6 series of log1p (truncation below 2e-18). The
 // absolute error is below 1e-15 (1 + |log x|) -- what a comparison with log u needs --
-// for normal positive x; std::log for zero, subnormal, negative, infinite or NaN x.
+// for positive finite x (a subnormal x is first scaled by 2^54); -infinity for 0,
+// +infinity for +infinity, NaN for negative or NaN x. No libm call (see the tables).
 struct LogTable {
   std::array<double, 128> inverse_centre;  // 1 / (1 + (j + 1/2) / 128)
   std::array<double, 128> log_centre;      // log(1 + (j + 1/2) / 128)
 };
-LogTable MakeLogTable();
-inline const LogTable& LogTableInstance() {
-  static const LogTable table = MakeLogTable();
+constexpr LogTable MakeLogTable() {
+  LogTable table{};
+  for (int j = 0; j < 128; ++j) {
+    const double centre = 1.0 + (j + 0.5) / 128.0;
+    table.inverse_centre[j] = 1.0 / centre;
+    table.log_centre[j] = std::log(centre);
+  }
   return table;
 }
+inline constexpr LogTable kLogTable = MakeLogTable();
 SELFASSESS_HOT_INLINE double FastLog(double x) {
-  if (!(x >= 0x1p-1022 && x < HUGE_VAL)) return std::log(x);
+  double twos = 0.0;                                     // x = the argument * 2^-twos
+  if (!(x >= 0x1p-1022 && x < HUGE_VAL)) [[unlikely]] {  // no call: see the tables
+    if (!(x > 0.0))
+      return x == 0.0 ? -HUGE_VAL : std::numeric_limits<double>::quiet_NaN();
+    if (x == HUGE_VAL) return HUGE_VAL;
+    x *= 0x1p54;  // subnormal: scaled into the normal range
+    twos = 54.0;
+  }
   constexpr double kLn2High = 6.93147180369123816490e-01;  // 21 trailing zero bits
   constexpr double kLn2Low = 1.90821492927058770002e-10;
   const auto bits = std::bit_cast<uint64_t>(x);
-  const double e = static_cast<double>(static_cast<int64_t>(bits >> 52) - 1023);
+  const double e = static_cast<double>(static_cast<int64_t>(bits >> 52) - 1023) - twos;
   const std::size_t cell = (bits >> 45) & 127;
   const uint64_t mantissa_bits = (bits & 0xFFFFFFFFFFFFFULL) | 0x3FF0000000000000ULL;
   const auto m = std::bit_cast<double>(mantissa_bits);
-  const LogTable& table = LogTableInstance();
+  const LogTable& table = kLogTable;
   const double r = m * table.inverse_centre[cell] - 1.0;
   const double r2 = r * r;
   const double series = r + r2 * (-0.5 + r * (1.0 / 3.0)) +
@@ -183,22 +228,37 @@ SELFASSESS_HOT_INLINE double FastLog(double x) {
   return (e * kLn2High + table.log_centre[cell]) + (e * kLn2Low + series);
 }
 
-// exp(x) to a few ulp for |x| < 700 (std::exp beyond), inline: exp(x) = 2^(k / 64)
-// exp(r) with k = round(64 x / ln 2), r = x - k ln 2 / 64 by Cody & Waite's two-part
-// ln 2 (|r| <= ln 2 / 128), the degree-5 Taylor polynomial of exp(r) (truncation below
-// 4e-17) and a table of 2^(j / 64). For the variates and the samplers' hot loops, where
-// a libm call would make the generator's state spill to memory.
+// exp(x) to a few ulp, inline: exp(x) = 2^(k / 64) exp(r) with k = round(64 x / ln 2),
+// r = x - k ln 2 / 64 by Cody & Waite's two-part ln 2 (|r| <= ln 2 / 128), the degree-5
+// Taylor polynomial of exp(r) (truncation below 4e-17) and a table of 2^(j / 64).
+// Beyond |x| = 700, exp(x -+ 700) e^+-700: +infinity above 709.8, 0 below -745.2,
+// subnormal results rounded twice; NaN stays NaN. For the variates and the samplers'
+// hot loops, where a libm call would make the generator's state spill to memory.
 struct ExpTable {
   std::array<double, 64> powers;  // 2^(j / 64)
 };
-ExpTable MakeExpTable();
-inline const ExpTable& ExpTableInstance() {
-  static const ExpTable table = MakeExpTable();
+constexpr ExpTable MakeExpTable() {
+  ExpTable table{};
+  for (int j = 0; j < 64; ++j) table.powers[j] = std::exp2(j / 64.0);
   return table;
 }
+inline constexpr ExpTable kExpTable = MakeExpTable();
 SELFASSESS_HOT_INLINE double FastExp(double x) {
-  if (!(std::fabs(x) < 700.0)) return std::exp(x);          // overflow, underflow, NaN
-  constexpr double kScale = 64.0 / 0.69314718055994530942;  // 64 / ln 2
+  constexpr double kExp700 = std::exp(700.0), kExpMinus700 = std::exp(-700.0);
+  double factor = 1.0;                         // exp(the argument) = exp(x) * factor
+  if (!(std::fabs(x) < 700.0)) [[unlikely]] {  // no call: see the tables
+    if (std::isnan(x)) return x;
+    if (x > 0.0) {
+      if (x > 709.8) return HUGE_VAL;  // exp(709.79) overflows
+      x -= 700.0;
+      factor = kExp700;
+    } else {
+      if (x < -745.2) return 0.0;  // below half the smallest subnormal
+      x += 700.0;
+      factor = kExpMinus700;  // the product may be subnormal (rounded twice)
+    }
+  }
+  constexpr double kScale = 64.0 / 0.69314718055994530942;        // 64 / ln 2
   constexpr double kLn2High = 6.93147180369123816490e-01 / 64.0;  // 21 trailing zero bits
   constexpr double kLn2Low = 1.90821492927058770002e-10 / 64.0;
   constexpr double kShifter = 0x1.8p52;  // adding it rounds 64 x / ln 2 to an integer k
@@ -213,7 +273,21 @@ SELFASSESS_HOT_INLINE double FastExp(double x) {
   const auto n = static_cast<int64_t>(bits & 0xFFFFFFFFFFFFFULL) - (int64_t{1} << 51);
   const uint64_t exponent_bits = static_cast<uint64_t>((n >> 6) + 1023) << 52;
   const auto scale = std::bit_cast<double>(exponent_bits);
-  return ExpTableInstance().powers[static_cast<std::size_t>(n & 63)] * (poly * scale);
+  return kExpTable.powers[static_cast<std::size_t>(n & 63)] * (poly * scale) * factor;
+}
+
+// 1 - exp(-s) = -expm1(-s) for s >= 0, inline, to a relative error below 2e-14: the
+// Taylor series s - s^2/2! + ... - s^9/9! (truncation below 2e-17 relative) for
+// s < 1/16, else 1 - FastExp(-s), whose absolute error of a few ulp of 1 is a relative
+// error below 2e-14 of a result above 1 - e^-1/16 = 0.06.
+SELFASSESS_HOT_INLINE double OneMinusExpNegative(double s) {
+  if (!(s < 0.0625)) return 1.0 - FastExp(-s);  // NaN stays NaN; +infinity gives 1
+  // Horner, innermost first: s (1 - s/2 (1 - s/3 (1 - ... (1 - s/9)))).
+  constexpr std::array<double, 8> kInverses = {1.0 / 9, 1.0 / 8, 1.0 / 7, 1.0 / 6,
+                                               1.0 / 5, 1.0 / 4, 1.0 / 3, 1.0 / 2};
+  double factor = 1.0;
+  for (double inverse : kInverses) factor = 1.0 - s * inverse * factor;
+  return s * factor;
 }
 
 }  // namespace internal
@@ -276,8 +350,8 @@ class GammaDistribution {
   }
   // The log of one Gamma(shape, 1) variate, finite for every shape (no underflow).
   SELFASSESS_HOT_INLINE double LogSample(Xoshiro256PlusPlus& rng) const {
-    if (exponential_) return std::log(StandardExponential(rng));
-    const double log_draw = std::log(MarsagliaTsang(rng));
+    if (exponential_) return internal::FastLog(StandardExponential(rng));
+    const double log_draw = internal::FastLog(MarsagliaTsang(rng));
     if (!boosted_) return log_draw;
     return log_draw - StandardExponential(rng) * inverse_shape_;
   }
@@ -314,9 +388,15 @@ class GammaDistribution {
 // E exceeds about 708 s, a chance of e^-70 or less for s >= 0.1, so 0/0 (both
 // underflowing) does not happen there. Below 0.1 it could (NaN): the draw is then made
 // in the log domain, 1 / (1 + exp(log Y - log X)), exact and finite for every positive
-// a and b (values within 2^-53 of 0 or 1 round to 0 or 1). A shape of exactly 1 (a
-// posterior with no failures, or no successes, on a uniform prior) inverts the CDF:
-// Beta(a, 1) is U^(1/a), Beta(1, b) is 1 - U^(1/b), Beta(1, 1) is U. An immutable value.
+// a and b (values within 2^-53 of 0 or 1 round to 0 or 1).
+//
+// A shape that is a small integer n <= kMaxPowerFactors (a posterior with few failures,
+// or few successes, on a uniform prior: the common case for a robot's primitives) uses
+// products of powers of uniforms instead, cheaper than two gamma draws: if X ~ Beta(a, b)
+// and Y ~ Beta(a + b, c) are independent, X Y ~ Beta(a, b + c), and Beta(c, 1) is
+// U^(1/c) = exp(-E / c) with E exponential, so Beta(a, n) = exp(-sum_{k<n} E_k / (a + k))
+// (Beta(a, 1) is the inverse CDF) and Beta(n, b) = 1 - Beta(b, n). Beta(1, 1) is U.
+// An immutable value.
 class BetaDistribution {
  public:
   // REQUIRES: a > 0, b > 0, both finite.
@@ -332,12 +412,12 @@ class BetaDistribution {
       case Method::kLogDomain: {
         const double log_x = x_.LogSample(rng);
         const double log_y = y_.LogSample(rng);
-        return 1.0 / (1.0 + std::exp(log_y - log_x));
+        return 1.0 / (1.0 + internal::FastExp(log_y - log_x));
       }
-      case Method::kPowerOfUniform:  // b = 1: P(p <= t) = t^a; U^(1/a) = exp(-E / a)
-        return internal::FastExp(-StandardExponential(rng) * inverse_shape_);
-      case Method::kOneMinusPower:  // a = 1: P(p > t) = (1 - t)^b
-        return -std::expm1(-StandardExponential(rng) * inverse_shape_);
+      case Method::kPowers:  // b = n: exp(-sum_k E_k / (a + k))
+        return internal::FastExp(-PowerSum(rng));
+      case Method::kOneMinusPowers:  // a = n: 1 - exp(-sum_k E_k / (b + k))
+        return internal::OneMinusExpNegative(PowerSum(rng));
       case Method::kUniform:
         return rng.Uniform();
     }
@@ -348,14 +428,30 @@ class BetaDistribution {
   enum class Method : uint8_t {
     kGammaRatio,
     kLogDomain,
-    kPowerOfUniform,
-    kOneMinusPower,
+    kPowers,
+    kOneMinusPowers,
     kUniform
   };
+  // sum_{k < factors_} E_k inverse_[k], the E_k standard exponentials.
+  SELFASSESS_HOT_INLINE double PowerSum(Xoshiro256PlusPlus& rng) const {
+    double sum = 0.0;
+    for (int k = 0; k < factors_; ++k) sum += StandardExponential(rng) * inverse_[k];
+    return sum;
+  }
+
+ public:
+  // The largest integer shape drawn as a product of powers of uniforms: each factor
+  // costs one exponential draw, and beyond three the two gamma draws are cheaper
+  // (bench_plan_monte_carlo).
+  static constexpr int kMaxPowerFactors = 3;
+
+ private:
   GammaDistribution x_;
   GammaDistribution y_;
   Method method_ = Method::kGammaRatio;
-  double inverse_shape_ = 1.0;  // 1 / a for kPowerOfUniform, 1 / b for kOneMinusPower
+  int factors_ = 0;  // kPowers, kOneMinusPowers: the integer shape n
+  // 1 / (c + k), k < n, c the other shape.
+  std::array<double, kMaxPowerFactors> inverse_ = {};
 };
 
 // Z ~ N(0, 1) conditional on Z > z0 (for the remaining time of a step in progress): the

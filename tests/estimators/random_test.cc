@@ -260,7 +260,8 @@ TEST(RandomGamma, LogSampleAgreesAndNeverUnderflows) {
 TEST(RandomBeta, MeansMatchAcrossShapes) {
   // Beta(a, b): mean a / (a + b), SE sqrt(a b / ((a + b)^2 (a + b + 1)) / n). The
   // shapes cover every method: gamma ratio, boosted gammas, the log domain (a shape
-  // below 0.1), the inverse CDF for a shape of 1, the uniform.
+  // below 0.1), products of powers of uniforms for a small integer shape (b or a = 1,
+  // 2, 3; both small: the smaller taken; 4 is beyond kMaxPowerFactors), the uniform.
   constexpr int n = 200000;
   for (const auto& [a, b] : std::vector<std::pair<double, double>>{{2.0, 3.0},
                                                                    {0.5, 0.5},
@@ -271,7 +272,14 @@ TEST(RandomBeta, MeansMatchAcrossShapes) {
                                                                    {9.0, 1.0},
                                                                    {1.0, 3.0},
                                                                    {0.05, 1.0},
-                                                                   {1.0, 0.05}}) {
+                                                                   {1.0, 0.05},
+                                                                   {12.0, 2.0},
+                                                                   {6.5, 3.0},
+                                                                   {3.0, 7.0},
+                                                                   {2.0, 0.3},
+                                                                   {3.0, 2.0},
+                                                                   {5.0, 4.0},
+                                                                   {2e4, 3.0}}) {
     Xoshiro256PlusPlus rng(17);
     const BetaDistribution beta(a, b);
     bool in_range = true;
@@ -294,8 +302,16 @@ TEST(RandomBeta, ChiSquareAgainstBoostCdf) {
   // reject above the 0.999 quantile of chi-square(49).
   const double critical =
       boost::math::quantile(boost::math::chi_squared_distribution<double>(49), 0.999);
-  for (const auto& [a, b] : std::vector<std::pair<double, double>>{
-           {2.0, 3.0}, {9.5, 0.5}, {0.05, 0.3}, {9.0, 1.0}, {1.0, 3.0}}) {
+  for (const auto& [a, b] : std::vector<std::pair<double, double>>{{2.5, 3.5},
+                                                                   {9.5, 0.5},
+                                                                   {0.05, 0.3},
+                                                                   {9.0, 1.0},
+                                                                   {1.0, 3.0},
+                                                                   {12.0, 2.0},
+                                                                   {6.5, 3.0},
+                                                                   {3.0, 7.0},
+                                                                   {0.4, 2.0},
+                                                                   {2.0, 2.0}}) {
     Xoshiro256PlusPlus rng(19);
     const BetaDistribution beta(a, b);
     const boost::math::beta_distribution<double> reference(a, b);
@@ -347,28 +363,62 @@ TEST(RandomTruncatedNormal, MeanIsTheInverseMillsRatio) {
 }
 
 TEST(RandomFastExp, AgreesWithStdExp) {
-  // Relative error within 1e-15 (a few ulp of 2.2e-16) on |x| < 700; std::exp beyond.
+  // Relative error within 1e-15 (a few ulp of 2.2e-16) wherever the result is a normal
+  // double, |x| up to 708 and the overflow edge (the range beyond 700 is computed as
+  // exp(x -+ 700) e^+-700); 2e-15 more for the second rounding there.
   Xoshiro256PlusPlus rng(21);
   double worst = 0.0;
   for (int i = 0; i < 200000; ++i) {
-    const double x = (rng.Uniform() * 2 - 1) * (i % 2 == 0 ? 700.0 : 3.0);
+    const double x = (rng.Uniform() * 2 - 1) * (i % 3 == 0   ? 708.0
+                                                : i % 3 == 1 ? 3.0
+                                                             : 709.7);
+    if (x < -708.0) continue;  // subnormal results: fewer bits, checked below
     worst = std::max(worst, std::fabs(internal::FastExp(x) / std::exp(x) - 1));
   }
-  EXPECT_LT(worst, 1e-15);
+  EXPECT_LT(worst, 3e-15);
   EXPECT_EQ(internal::FastExp(0.0), 1.0);
+  EXPECT_EQ(internal::FastExp(709.9), HUGE_VAL);
   EXPECT_EQ(internal::FastExp(800.0), HUGE_VAL);
+  EXPECT_EQ(internal::FastExp(HUGE_VAL), HUGE_VAL);
+  EXPECT_EQ(internal::FastExp(-746.0), 0.0);
   EXPECT_EQ(internal::FastExp(-800.0), 0.0);
+  EXPECT_EQ(internal::FastExp(-HUGE_VAL), 0.0);
   EXPECT_TRUE(std::isnan(internal::FastExp(std::nan(""))));
+  // Subnormal results, within a few of their ulps (4.9e-324) of std::exp.
+  for (double x : {-709.0, -720.0, -740.0, -745.0}) {
+    EXPECT_NEAR(internal::FastExp(x), std::exp(x), 4 * 4.9e-324 + 1e-15 * std::exp(x))
+        << x;
+  }
+}
+
+TEST(RandomOneMinusExpNegative, AgreesWithExpm1) {
+  // 1 - e^-s to a relative error within 2e-14 (the bound written at the function) over
+  // many decades of s, the series branch (s < 1/16) and the FastExp branch both.
+  Xoshiro256PlusPlus rng(22);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double s = std::exp((rng.Uniform() * 2 - 1) * 25.0);  // e^-25 .. e^25
+    const double expected = -std::expm1(-s);
+    worst = std::max(worst, std::fabs(internal::OneMinusExpNegative(s) / expected - 1));
+  }
+  EXPECT_LT(worst, 2e-14);
+  EXPECT_EQ(internal::OneMinusExpNegative(0.0), 0.0);
+  EXPECT_EQ(internal::OneMinusExpNegative(HUGE_VAL), 1.0);
+  EXPECT_EQ(internal::OneMinusExpNegative(1e-300), 1e-300);
+  EXPECT_TRUE(std::isnan(internal::OneMinusExpNegative(std::nan(""))));
 }
 
 TEST(RandomFastLog, AgreesWithStdLog) {
-  // Absolute error within 1e-15 (1 + |log x|) over uniforms (the variates' use) and
-  // over the whole exponent range; std::log for zero, negatives, infinity, NaN.
+  // Absolute error within 1e-15 (1 + |log x|) over uniforms (the variates' use), over
+  // the whole exponent range and over subnormals (scaled by 2^54 first); the edge
+  // values of std::log for zero, negatives, infinity and NaN.
   Xoshiro256PlusPlus rng(23);
   double worst = 0.0;
   for (int i = 0; i < 200000; ++i) {
-    const double x =
-        i % 2 == 0 ? rng.OpenUniform() : std::exp((rng.Uniform() * 2 - 1) * 700);
+    const double x = i % 3 == 0   ? rng.OpenUniform()
+                     : i % 3 == 1 ? std::exp((rng.Uniform() * 2 - 1) * 700)
+                                  : rng.OpenUniform() * 0x1p-1022;  // subnormal
+    if (x == 0.0) continue;
     worst = std::max(worst, std::fabs(internal::FastLog(x) - std::log(x)) /
                                 (1.0 + std::fabs(std::log(x))));
   }
@@ -377,6 +427,9 @@ TEST(RandomFastLog, AgreesWithStdLog) {
   EXPECT_EQ(internal::FastLog(0.0), -HUGE_VAL);
   EXPECT_TRUE(std::isnan(internal::FastLog(-1.0)));
   EXPECT_EQ(internal::FastLog(HUGE_VAL), HUGE_VAL);
+  EXPECT_TRUE(std::isnan(internal::FastLog(-HUGE_VAL)));
+  EXPECT_TRUE(std::isnan(internal::FastLog(std::nan(""))));
+  EXPECT_NEAR(internal::FastLog(4.9e-324), std::log(4.9e-324), 1e-12);
 }
 
 TEST(RandomStreamFor, StreamsDifferAndAreReproducible) {
