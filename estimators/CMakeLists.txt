@@ -27,6 +27,7 @@ add_library(selfassess_estimators
   plan_program.h
   positive_polynomial.cc
   positive_polynomial.h
+  small_pod_vector.h
   random.cc
   random.h
   success_estimate.cc

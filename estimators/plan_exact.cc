@@ -1,5 +1,7 @@
 #include "estimators/plan_exact.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -7,19 +9,11 @@
 #include <utility>
 #include <vector>
 
-// GCC 12 reports a false -Wstringop-overread inside small_vector's inlined copies.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wstringop-overread"
-#include <boost/container/small_vector.hpp>
-#pragma GCC diagnostic pop
-#include <fmt/format.h>
-
 #include "estimators/positive_polynomial.h"
 
 namespace selfassess {
 namespace {
 
-using boost::container::small_vector;
 using internal::Constant;
 using internal::DropUnusedVariables;
 using internal::Exponent;
@@ -31,14 +25,15 @@ using internal::Poly;
 using internal::PolyArithmetic;
 using internal::PolyMoments;
 using internal::Power;
+using internal::SmallPodVector;
 
 // A node's success S = coefficient * prod(monomial) * prod(factors), the factors over
 // pairwise disjoint variables, none in `monomial`; and its failure F when a retry
 // above needs it (else zero).
 struct Value {
   double coefficient = 1.0;
-  small_vector<Power, 2> monomial;  // sorted by var
-  std::vector<Poly> factors;        // each with two or more terms
+  SmallPodVector<Power, 2> monomial;  // sorted by var
+  std::vector<Poly> factors;          // each with two or more terms
   Poly failure;
 };
 
@@ -112,6 +107,8 @@ class Engine {
   std::vector<Exponent> up_, down_;
   std::vector<int> union_find_, group_, touched_;
   std::vector<Poly> pending_;
+  std::vector<Poly> products_;  // a sequence's prefix products S1 ... S_{i-1} F_i
+  std::vector<Piece> pieces_;
 };
 
 std::string Engine::reason() const {
@@ -240,18 +237,22 @@ bool Engine::Complete(PlanNodeId id, bool need_failure, std::size_t value_base,
     case PlanNode::Kind::kSequence: {
       Poly failure;  // F = F1 + S1 F2 + S1 S2 F3 + ...
       if (need_failure) {
-        std::vector<Poly> products;
-        products.reserve(values_.end() - children);
-        std::vector<Piece> pieces;
+        // Scratch kept between calls (Complete does not nest): no allocation per node.
+        std::vector<Poly>& products = products_;
+        std::vector<Piece>& pieces = pieces_;
+        const auto count = static_cast<std::size_t>(values_.end() - children);
+        if (products.size() < count) products.resize(count);
+        pieces.clear();
         Poly prefix = Constant(1.0), success;
         for (auto child = children; child != values_.end(); ++child) {
-          if (!arithmetic_.Multiply(prefix, child->failure, products.emplace_back()) ||
+          Poly& product = products[pieces.size()];
+          if (!arithmetic_.Multiply(prefix, child->failure, product) ||
               (child + 1 != values_.end() &&
                (!Expand(*child, success) ||
                 !arithmetic_.Multiply(prefix, success, prefix)))) {
             return false;
           }
-          pieces.push_back(Piece{&products.back(), {}, 1.0});
+          pieces.push_back(Piece{&product, {}, 1.0});
         }
         if (!arithmetic_.Sum(pieces, failure)) return false;
       }
@@ -337,6 +338,8 @@ bool Engine::Evaluate(ExactSuccess& result) {
   };
   std::vector<Frame> frames = {
       {plan_.root, Running(plan_.nodes[plan_.root]).first, false, 0, 0}};
+  values_.reserve(plan_.nodes.size());
+  leaf_vars_.reserve(plan_.nodes.size());
   while (!frames.empty()) {
     Frame& frame = frames.back();
     const PlanNode& node = plan_.nodes[frame.id];

@@ -47,7 +47,7 @@ void Lift(const Poly& poly, const Vars& vars, Out& lifted) {
 }  // namespace
 
 void DropUnusedVariables(Poly& poly) {
-  boost::container::small_vector<std::size_t, 4> kept;
+  SmallPodVector<std::size_t, 4> kept;
   for (std::size_t l = 0; l < poly.vars.size(); ++l) {
     for (std::size_t t = 0; t < poly.terms(); ++t) {
       if (poly.row(t)[2 * l] != 0 || poly.row(t)[2 * l + 1] != 0) {
@@ -205,7 +205,7 @@ bool PolyArithmetic::Multiply(const Poly& a, const Poly& b, Poly& out) {
   return true;
 }
 
-bool PolyArithmetic::Sum(const std::vector<Piece>& pieces, Poly& out) {
+bool PolyArithmetic::Sum(std::span<const Piece> pieces, Poly& out) {
   Vars vars;
   std::size_t terms = 0;
   for (const Piece& piece : pieces) {
@@ -250,8 +250,9 @@ bool PolyArithmetic::Sum(const std::vector<Piece>& pieces, Poly& out) {
 
 bool PolyArithmetic::Geometric(const Poly& x, int n, const Poly& y, Poly& out,
                                Poly* x_to_n) {
+  std::vector<Piece>& pieces = pieces_;
+  pieces.clear();
   if (x.terms() <= 1) {  // x = c m: the pieces c^j m^j y, in one pass
-    std::vector<Piece> pieces;
     double scale = 1.0;
     for (int j = 0; j < n && (j == 0 || x.terms() == 1);
          ++j, scale *= x.terms() == 1 ? x.coefs[0] : 0.0) {
@@ -267,13 +268,15 @@ bool PolyArithmetic::Geometric(const Poly& x, int n, const Poly& y, Poly& out,
     }
     return (x_to_n == nullptr || PowerOf(x, n, *x_to_n)) && Sum(pieces, out);
   }
-  std::vector<Poly> powers(1, Constant(1.0));
-  powers.reserve(n + 1);
-  for (int j = 1; j < n + (x_to_n != nullptr ? 1 : 0); ++j) {
-    powers.emplace_back();
+  std::vector<Poly>& powers = powers_;
+  const std::size_t count = static_cast<std::size_t>(n) + (x_to_n != nullptr ? 1 : 0);
+  // Kept between calls: no reallocation. n >= 1 (a retry or a repeat count).
+  if (powers.size() < std::max<std::size_t>(count, 1))
+    powers.resize(std::max<std::size_t>(count, 1));
+  powers[0] = Constant(1.0);
+  for (std::size_t j = 1; j < count; ++j) {
     if (!Multiply(powers[j - 1], x, powers[j])) return false;
   }
-  std::vector<Piece> pieces;
   for (int j = 0; j < n; ++j) pieces.push_back(Piece{&powers[j], {}, 1.0});
   Poly sum;
   if (!Sum(pieces, sum) || !Multiply(y, sum, out)) return false;
@@ -376,6 +379,20 @@ double PolyMoments::LogExpectation(const Poly& poly) {
     }
     return LogSum();
   }
+  // Small exponents: plain doubles and the cached moments, when nothing is near
+  // underflow (see SmallMoment); else the scaled domain.
+  double sum = 0.0;
+  bool plain = true;
+  for (std::size_t t = 0; t < poly.terms() && plain; ++t) {
+    double term = poly.coefs[t];
+    for (std::size_t k = 0; k < poly.width() && plain; k += 2) {
+      const Exponent up = poly.row(t)[k], down = poly.row(t)[k + 1];
+      if (up != 0 || down != 0)
+        plain = MultiplySmallMoment(term, poly.vars[k / 2], up, down);
+    }
+    sum += term;
+  }
+  if (plain && sum >= kPlainFloor && sum < HUGE_VAL) return std::log(sum);
   for (std::size_t t = 0; t < poly.terms(); ++t) {
     Scaled term{poly.coefs[t], 0};
     for (std::size_t k = 0; k < poly.width(); k += 2) {
@@ -385,6 +402,20 @@ double PolyMoments::LogExpectation(const Poly& poly) {
     scaled_.push_back(term);
   }
   return LogSum();
+}
+
+// x *= E[p^up (1 - p)^down] by the ratios of MultiplyMoment in plain doubles, for
+// up + down <= kSmallMoment and var not pinned (else false). A product that underflows
+// only makes a term 0: a term below 1e-308 changes a sum above kPlainFloor by less than
+// 1e-58 relatively, so the callers keep the plain sum only from there up.
+bool PolyMoments::MultiplySmallMoment(double& x, int var, Exponent up,
+                                      Exponent down) const {
+  if (var == pinned_ || up + down > kSmallMoment) return false;
+  const BetaBernoulli& beta = betas_[var];
+  const double a = beta.alpha(), b = beta.beta(), s = beta.strength();
+  for (Exponent l = 0; l < up; ++l) x *= (a + l) / (s + l);
+  for (Exponent l = 0; l < down; ++l) x *= (b + l) / (s + up + l);
+  return true;
 }
 
 // log E[poly^2]: small polynomials pair by pair, without forming the square.
@@ -398,6 +429,24 @@ bool PolyMoments::LogSquareExpectation(const Poly& poly, PolyArithmetic& arithme
   }
   if (!arithmetic.Spend(poly.terms() * (poly.terms() + 1) / 2)) return false;
   scaled_.clear();
+  double sum = 0.0;  // as in LogExpectation: plain doubles first
+  bool plain = true;
+  for (std::size_t i = 0; i < poly.terms() && plain; ++i) {
+    for (std::size_t j = i; j < poly.terms() && plain; ++j) {
+      double term = poly.coefs[i] * poly.coefs[j] * (i == j ? 1.0 : 2.0);
+      for (std::size_t k = 0; k < poly.width() && plain; k += 2) {
+        const Exponent up = poly.row(i)[k] + poly.row(j)[k];
+        const Exponent down = poly.row(i)[k + 1] + poly.row(j)[k + 1];
+        if (up != 0 || down != 0)
+          plain = MultiplySmallMoment(term, poly.vars[k / 2], up, down);
+      }
+      sum += term;
+    }
+  }
+  if (plain && sum >= kPlainFloor && sum < HUGE_VAL) {
+    log_second = std::log(sum);
+    return true;
+  }
   for (std::size_t i = 0; i < poly.terms(); ++i) {
     for (std::size_t j = i; j < poly.terms(); ++j) {
       Scaled term{poly.coefs[i] * poly.coefs[j] * (i == j ? 1.0 : 2.0), 0};
@@ -422,8 +471,10 @@ double PolyMoments::LogSum() const {
     return -std::numeric_limits<double>::infinity();
   double sum = 0.0;
   for (const Scaled& term : scaled_) {
-    sum += std::ldexp(term.mantissa,
-                      static_cast<int>(std::max(term.exponent - largest, -2000L)));
+    sum += term.exponent == largest  // the common case: no ldexp call
+               ? term.mantissa
+               : std::ldexp(term.mantissa,
+                            static_cast<int>(std::max(term.exponent - largest, -2000L)));
   }
   return std::log(sum) + static_cast<double>(largest) * Scaled::kLn2;
 }

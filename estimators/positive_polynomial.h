@@ -6,17 +6,14 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <utility>
 #include <vector>
 
-// GCC 12 reports a false -Wstringop-overread inside small_vector's inlined copies.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wstringop-overread"
-#include <boost/container/small_vector.hpp>
-#pragma GCC diagnostic pop
-
+#include "estimators/small_pod_vector.h"
 #include "model/beta_bernoulli.h"
 
 // Internal to estimators/: included by plan_exact.cc only; the model and the precision
@@ -27,7 +24,7 @@
 namespace selfassess::internal {
 
 using Exponent = std::uint32_t;
-using Vars = boost::container::small_vector<int, 4>;
+using Vars = SmallPodVector<int, 4>;
 
 // Degree bound (checked on the plan before expanding): exponents, and sums of two,
 // fit an Exponent.
@@ -38,8 +35,8 @@ inline constexpr double kMaxDegree = 1073741824.0;
 // terms: zero. Inline storage keeps the many tiny polynomials off the heap.
 struct Poly {
   Vars vars;
-  boost::container::small_vector<Exponent, 16> exps;
-  boost::container::small_vector<double, 4> coefs;
+  SmallPodVector<Exponent, 16> exps;
+  SmallPodVector<double, 4> coefs;
   std::size_t terms() const { return coefs.size(); }
   std::size_t width() const { return 2 * vars.size(); }
   const Exponent* row(std::size_t t) const { return exps.data() + t * width(); }
@@ -71,7 +68,7 @@ struct Power {
 // scale * prod(shift) * poly (poly null: 1), one summand of PolyArithmetic::Sum.
 struct Piece {
   const Poly* poly = nullptr;
-  boost::container::small_vector<Power, 4> shift;
+  SmallPodVector<Power, 4> shift;
   double scale = 1.0;
 };
 
@@ -148,7 +145,10 @@ class PolyArithmetic {
   bool Multiply(const Poly& a, const Poly& b, Poly& out);
   // out = the sum of the pieces, in one pass, then compacted towards canonical (see
   // Compact in the .cc); out may alias a piece's poly.
-  bool Sum(const std::vector<Piece>& pieces, Poly& out);
+  bool Sum(std::span<const Piece> pieces, Poly& out);
+  bool Sum(std::initializer_list<Piece> pieces, Poly& out) {
+    return Sum(std::span<const Piece>(pieces.begin(), pieces.size()), out);
+  }
   // out = y sum_{j<n} x^j and, when x_to_n is not null, *x_to_n = x^n.
   bool Geometric(const Poly& x, int n, const Poly& y, Poly& out, Poly* x_to_n);
   // out = a^n (n <= 0: 1), by repeated squaring.
@@ -173,6 +173,8 @@ class PolyArithmetic {
   std::vector<Exponent> lifted_a_, lifted_b_, row_;
   std::vector<double> dense_;
   Poly compacted_;
+  std::vector<Poly> powers_;   // Geometric's x^j
+  std::vector<Piece> pieces_;  // Geometric's summands
 };
 
 // Expectations of positive polynomials when the p_v are independent, p_v ~ betas[v],
@@ -195,8 +197,14 @@ class PolyMoments {
 
  private:
   void MultiplyMoment(Scaled& x, int var, Exponent up, Exponent down) const;
+  // x *= E[p_var^up (1 - p_var)^down] in plain doubles for small exponents (see the
+  // .cc); false, x unchanged, when the scaled domain is needed.
+  bool MultiplySmallMoment(double& x, int var, Exponent up, Exponent down) const;
   double LogSum() const;
 
+  // The plain-double sums of LogExpectation and LogSquareExpectation are kept from here
+  // up; below, the scaled domain recomputes them.
+  static constexpr double kPlainFloor = 1e-250;
   const std::vector<BetaBernoulli> betas_;
   const int pinned_;
   const double pinned_p_;
