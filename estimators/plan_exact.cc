@@ -107,7 +107,10 @@ class Engine {
   std::vector<Exponent> up_, down_;
   std::vector<int> union_find_, group_, touched_;
   std::vector<Poly> pending_;
-  std::vector<Poly> products_;  // a sequence's prefix products S1 ... S_{i-1} F_i
+  std::vector<int> group_of_;  // CombineProduct: each pending factor's group
+  std::vector<std::size_t> offsets_, cursor_;
+  std::vector<const Poly*> members_;  // the pending factors, grouped
+  std::vector<Poly> products_;        // a sequence's prefix products S1 ... S_{i-1} F_i
   std::vector<Piece> pieces_;
 };
 
@@ -197,15 +200,43 @@ bool Engine::CombineProduct(std::vector<Value>::iterator begin,
       pending_.push_back(std::move(factor));
     }
   }
+  // Each group (factors linked by shared variables) becomes one factor, the groups in
+  // the order of their first factor: members_ lists each group's factors in order.
   std::vector<Poly>& groups = out.factors;
-  groups.reserve(pending_.size());
+  group_of_.clear();
+  int group_count = 0;
   for (Poly& factor : pending_) {
     int& group = group_[Find(factor.vars.front())];
-    if (group < 0) {
-      group = static_cast<int>(groups.size());
-      groups.push_back(std::move(factor));
-    } else if (!arithmetic_.Multiply(groups[group], factor, groups[group])) {
-      return false;
+    if (group < 0) group = group_count++;
+    group_of_.push_back(group);
+  }
+  offsets_.assign(group_count + 1, 0);
+  for (int group : group_of_) ++offsets_[group + 1];
+  for (int g = 0; g < group_count; ++g) offsets_[g + 1] += offsets_[g];
+  members_.resize(pending_.size());
+  cursor_.assign(offsets_.begin(), offsets_.end() - 1);
+  for (std::size_t f = 0; f < pending_.size(); ++f)
+    members_[cursor_[group_of_[f]]++] = &pending_[f];
+  groups.resize(group_count);
+  for (int g = 0; g < group_count; ++g) {
+    const std::span<const Poly* const> members(members_.data() + offsets_[g],
+                                               offsets_[g + 1] - offsets_[g]);
+    const auto take = [&](std::size_t m) -> Poly&& {  // members[m] is pending_'s
+      return std::move(pending_[static_cast<std::size_t>(members[m] - pending_.data())]);
+    };
+    if (members.size() == 1) {
+      groups[g] = take(0);
+      continue;
+    }
+    // Shared signatures (retries of one action, say) give factors in one variable:
+    // multiplied in one dense pass instead of one polynomial product each.
+    if (PolyArithmetic::CanMultiplyUnivariate(members)) {
+      if (!arithmetic_.MultiplyUnivariate(members, groups[g])) return false;
+      continue;
+    }
+    groups[g] = take(0);
+    for (std::size_t m = 1; m < members.size(); ++m) {
+      if (!arithmetic_.Multiply(groups[g], *members[m], groups[g])) return false;
     }
   }
   std::sort(touched_.begin(), touched_.end());
@@ -378,13 +409,29 @@ bool Engine::Evaluate(ExactSuccess& result) {
   }
   result.factors = root.monomial.size() + root.factors.size();
   result.terms = root.monomial.size();
+  // Small factors multiply into scaled products (no log each); the rest add logs.
+  internal::Scaled mean_product, second_product;
   for (const Poly& factor : root.factors) {
+    result.terms += factor.terms();
+    double mean = 0.0, second = 0.0;
+    if (moments_.PlainExpectation(factor, mean) &&
+        moments_.PlainSquareExpectation(factor, second)) {
+      if (!arithmetic_.Spend(PolyMoments::Pairs(factor))) return false;
+      mean_product.Multiply(mean);
+      second_product.Multiply(second);
+      continue;
+    }
     double log_square = 0.0;
     if (!moments_.LogSquareExpectation(factor, arithmetic_, log_square)) return false;
-    result.terms += factor.terms();
     log_mean += moments_.LogExpectation(factor);
     log_second += log_square;
   }
+  const auto log_of = [](const internal::Scaled& x) {
+    return std::log(x.mantissa) +
+           static_cast<double>(x.exponent) * internal::Scaled::kLn2;
+  };
+  log_mean += log_of(mean_product);
+  log_second += log_of(second_product);
   result.mean = std::exp(log_mean);
   result.second_moment = std::exp(log_second);
   return true;

@@ -17,6 +17,9 @@ namespace {
 // log(i+j)); in polynomials, up to kSmallMoment it is multiplied in without a log.
 constexpr Exponent kDirectMoment = 2048;
 constexpr Exponent kSmallMoment = 32;
+// The convolution paths hold a dense array of degree + 1 coefficients; beyond this
+// degree (a few sparse terms of a huge degree) the hashed builder is used instead.
+constexpr Exponent kMaxDenseDegree = Exponent{1} << 22;
 
 // True when each variable has one degree in all terms (in one variable: a Bernstein
 // basis, so the terms differ in their up-exponents).
@@ -166,7 +169,8 @@ bool PolyArithmetic::Multiply(const Poly& a, const Poly& b, Poly& out) {
     result.coefs = many.coefs;
     for (double& coefficient : result.coefs) coefficient *= one.coefs[0];
     result.vars = vars;
-  } else if (width == 2 && a.vars == b.vars && Canonical(a) && Canonical(b)) {
+  } else if (width == 2 && a.vars == b.vars && Canonical(a) && Canonical(b) &&
+             a.exps[0] + a.exps[1] + b.exps[0] + b.exps[1] < kMaxDenseDegree) {
     // One variable, one degree each: the product is a convolution.
     const Exponent degree = a.exps[0] + a.exps[1] + b.exps[0] + b.exps[1];
     dense_.assign(degree + 1, 0.0);
@@ -202,6 +206,61 @@ bool PolyArithmetic::Multiply(const Poly& a, const Poly& b, Poly& out) {
     }
   }
   if (&result != &out) out = std::move(result);
+  return true;
+}
+
+bool PolyArithmetic::CanMultiplyUnivariate(std::span<const Poly* const> factors) {
+  if (factors.empty()) return false;
+  std::uint64_t degree = 0;
+  for (const Poly* factor : factors) {
+    if (factor->vars.size() != 1 || factor->vars[0] != factors[0]->vars[0] ||
+        factor->terms() == 0 || !Canonical(*factor)) {
+      return false;
+    }
+    degree += factor->exps[0] + factor->exps[1];
+  }
+  return degree < kMaxDenseDegree;
+}
+
+bool PolyArithmetic::MultiplyUnivariate(std::span<const Poly* const> factors, Poly& out) {
+  Exponent degree = 0;
+  for (const Poly* factor : factors) degree += factor->exps[0] + factor->exps[1];
+  // The partial products' supports only grow, so the limit on terms is checked once,
+  // on the last; the work is charged pair by pair as in Multiply.
+  dense_.assign(degree + 1, 0.0);
+  next_.assign(degree + 1, 0.0);
+  Exponent current = factors[0]->exps[0] + factors[0]->exps[1];
+  for (std::size_t t = 0; t < factors[0]->terms(); ++t)
+    dense_[factors[0]->exps[2 * t]] = factors[0]->coefs[t];
+  std::size_t support = factors[0]->terms();
+  for (std::size_t f = 1; f < factors.size(); ++f) {
+    const Poly& b = *factors[f];
+    if (!Spend(support * b.terms())) return false;
+    const Exponent added = b.exps[0] + b.exps[1];
+    std::fill(next_.begin(), next_.begin() + current + added + 1, 0.0);
+    for (Exponent up = 0; up <= current; ++up) {
+      const double x = dense_[up];
+      if (x == 0.0) continue;
+      for (std::size_t j = 0; j < b.terms(); ++j)
+        next_[up + b.exps[2 * j]] += x * b.coefs[j];
+    }
+    current += added;
+    std::swap(dense_, next_);
+    support = 0;
+    for (Exponent up = 0; up <= current; ++up) support += dense_[up] != 0.0;
+  }
+  if (support > max_terms_) return TooManyTerms();
+  out.vars = factors[0]->vars;
+  out.exps.clear();
+  out.coefs.clear();
+  out.exps.reserve(2 * support);
+  out.coefs.reserve(support);
+  for (Exponent up = 0; up <= degree; ++up) {
+    if (dense_[up] == 0.0) continue;
+    out.exps.push_back(up);
+    out.exps.push_back(degree - up);
+    out.coefs.push_back(dense_[up]);
+  }
   return true;
 }
 
@@ -379,20 +438,7 @@ double PolyMoments::LogExpectation(const Poly& poly) {
     }
     return LogSum();
   }
-  // Small exponents: plain doubles and the cached moments, when nothing is near
-  // underflow (see SmallMoment); else the scaled domain.
-  double sum = 0.0;
-  bool plain = true;
-  for (std::size_t t = 0; t < poly.terms() && plain; ++t) {
-    double term = poly.coefs[t];
-    for (std::size_t k = 0; k < poly.width() && plain; k += 2) {
-      const Exponent up = poly.row(t)[k], down = poly.row(t)[k + 1];
-      if (up != 0 || down != 0)
-        plain = MultiplySmallMoment(term, poly.vars[k / 2], up, down);
-    }
-    sum += term;
-  }
-  if (plain && sum >= kPlainFloor && sum < HUGE_VAL) return std::log(sum);
+  if (double sum = 0.0; PlainExpectation(poly, sum)) return std::log(sum);
   for (std::size_t t = 0; t < poly.terms(); ++t) {
     Scaled term{poly.coefs[t], 0};
     for (std::size_t k = 0; k < poly.width(); k += 2) {
@@ -402,6 +448,52 @@ double PolyMoments::LogExpectation(const Poly& poly) {
     scaled_.push_back(term);
   }
   return LogSum();
+}
+
+bool PolyMoments::PlainExpectation(const Poly& poly, double& mean) const {
+  double sum = 0.0;
+  for (std::size_t t = 0; t < poly.terms(); ++t) {
+    double term = poly.coefs[t];
+    for (std::size_t k = 0; k < poly.width(); k += 2) {
+      const Exponent up = poly.row(t)[k], down = poly.row(t)[k + 1];
+      if ((up != 0 || down != 0) &&
+          !MultiplySmallMoment(term, poly.vars[k / 2], up, down))
+        return false;
+    }
+    sum += term;
+  }
+  if (!(sum >= kPlainFloor && sum < HUGE_VAL)) return false;
+  mean = sum;
+  return true;
+}
+
+bool PolyMoments::PlainSquareExpectation(const Poly& poly, double& second) const {
+  if (!Pairwise(poly)) return false;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < poly.terms(); ++i) {
+    for (std::size_t j = i; j < poly.terms(); ++j) {
+      double term = poly.coefs[i] * poly.coefs[j] * (i == j ? 1.0 : 2.0);
+      for (std::size_t k = 0; k < poly.width(); k += 2) {
+        const Exponent up = poly.row(i)[k] + poly.row(j)[k];
+        const Exponent down = poly.row(i)[k + 1] + poly.row(j)[k + 1];
+        if ((up != 0 || down != 0) &&
+            !MultiplySmallMoment(term, poly.vars[k / 2], up, down))
+          return false;
+      }
+      sum += term;
+    }
+  }
+  if (!(sum >= kPlainFloor && sum < HUGE_VAL)) return false;
+  second = sum;
+  return true;
+}
+
+bool PolyMoments::Pairwise(const Poly& poly) {
+  return poly.terms() <= 64 && !(poly.vars.size() == 1 && Canonical(poly));
+}
+
+std::size_t PolyMoments::Pairs(const Poly& poly) {
+  return poly.terms() * (poly.terms() + 1) / 2;
 }
 
 // x *= E[p^up (1 - p)^down] by the ratios of MultiplyMoment in plain doubles, for
@@ -421,32 +513,18 @@ bool PolyMoments::MultiplySmallMoment(double& x, int var, Exponent up,
 // log E[poly^2]: small polynomials pair by pair, without forming the square.
 bool PolyMoments::LogSquareExpectation(const Poly& poly, PolyArithmetic& arithmetic,
                                        double& log_second) {
-  if (poly.terms() > 64 || (poly.vars.size() == 1 && Canonical(poly))) {
+  if (!Pairwise(poly)) {
     Poly square;
     if (!arithmetic.Multiply(poly, poly, square)) return false;
     log_second = LogExpectation(square);
     return true;
   }
-  if (!arithmetic.Spend(poly.terms() * (poly.terms() + 1) / 2)) return false;
-  scaled_.clear();
-  double sum = 0.0;  // as in LogExpectation: plain doubles first
-  bool plain = true;
-  for (std::size_t i = 0; i < poly.terms() && plain; ++i) {
-    for (std::size_t j = i; j < poly.terms() && plain; ++j) {
-      double term = poly.coefs[i] * poly.coefs[j] * (i == j ? 1.0 : 2.0);
-      for (std::size_t k = 0; k < poly.width() && plain; k += 2) {
-        const Exponent up = poly.row(i)[k] + poly.row(j)[k];
-        const Exponent down = poly.row(i)[k + 1] + poly.row(j)[k + 1];
-        if (up != 0 || down != 0)
-          plain = MultiplySmallMoment(term, poly.vars[k / 2], up, down);
-      }
-      sum += term;
-    }
-  }
-  if (plain && sum >= kPlainFloor && sum < HUGE_VAL) {
+  if (!arithmetic.Spend(Pairs(poly))) return false;
+  if (double sum = 0.0; PlainSquareExpectation(poly, sum)) {
     log_second = std::log(sum);
     return true;
   }
+  scaled_.clear();
   for (std::size_t i = 0; i < poly.terms(); ++i) {
     for (std::size_t j = i; j < poly.terms(); ++j) {
       Scaled term{poly.coefs[i] * poly.coefs[j] * (i == j ? 1.0 : 2.0), 0};

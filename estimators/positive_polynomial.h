@@ -143,6 +143,12 @@ class PolyArithmetic {
   // out = a * b; out may alias a or b. Products of canonical polynomials stay
   // canonical, so only sums are compacted.
   bool Multiply(const Poly& a, const Poly& b, Poly& out);
+  // out = the product of `factors` (at least one), canonical polynomials in one and
+  // the same variable with a total degree below 2^22 (CanMultiplyUnivariate), as
+  // repeated Multiply would give it but in one dense buffer, without forming the
+  // partial products as polynomials. out must not alias a factor.
+  bool MultiplyUnivariate(std::span<const Poly* const> factors, Poly& out);
+  static bool CanMultiplyUnivariate(std::span<const Poly* const> factors);
   // out = the sum of the pieces, in one pass, then compacted towards canonical (see
   // Compact in the .cc); out may alias a piece's poly.
   bool Sum(std::span<const Piece> pieces, Poly& out);
@@ -171,7 +177,7 @@ class PolyArithmetic {
   Failure failure_ = Failure::kNone;
   PolyBuilder builder_;
   std::vector<Exponent> lifted_a_, lifted_b_, row_;
-  std::vector<double> dense_;
+  std::vector<double> dense_, next_;
   Poly compacted_;
   std::vector<Poly> powers_;   // Geometric's x^j
   std::vector<Piece> pieces_;  // Geometric's summands
@@ -194,6 +200,17 @@ class PolyMoments {
   // pair by pair, without forming the square). False when `arithmetic` gives up.
   bool LogSquareExpectation(const Poly& poly, PolyArithmetic& arithmetic,
                             double& log_second);
+  // E[poly] and E[poly^2] in plain doubles, the fast path of the two above: false when
+  // an exponent is large, the pinned variable occurs, the result is near underflow
+  // (below kPlainFloor) or, for the square, poly is not taken pair by pair; the output
+  // is then unchanged. PlainSquareExpectation charges no budget: Pairs(poly) is its
+  // work.
+  bool PlainExpectation(const Poly& poly, double& mean) const;
+  bool PlainSquareExpectation(const Poly& poly, double& second) const;
+  // True when E[poly^2] is summed pair by pair (at most 64 terms, and not a canonical
+  // one-variable polynomial, whose square is a cheaper convolution); its pair count.
+  static bool Pairwise(const Poly& poly);
+  static std::size_t Pairs(const Poly& poly);
 
  private:
   void MultiplyMoment(Scaled& x, int var, Exponent up, Exponent down) const;

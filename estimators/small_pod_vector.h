@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstring>
 #include <initializer_list>
+#include <iterator>
 #include <new>
 #include <type_traits>
 
@@ -82,7 +83,7 @@ class SmallPodVector {
     size_ = 0;
     resize(size, value);
   }
-  template <typename It>
+  template <std::input_iterator It>
   void assign(It first, It last) {
     size_ = 0;
     insert(end(), first, last);
@@ -97,7 +98,7 @@ class SmallPodVector {
     data_[size_++] = value;
   }
   // Inserts [first, last) before `position`. REQUIRES: the range is not in this vector.
-  template <typename It>
+  template <std::input_iterator It>
   iterator insert(const_iterator position, It first, It last) {
     const auto offset = static_cast<size_type>(position - data_);
     const auto count = static_cast<size_type>(std::distance(first, last));

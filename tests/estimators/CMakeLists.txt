@@ -9,6 +9,7 @@ selfassess_test(estimators_test
     plan_monte_carlo_test.cc
     positive_polynomial_test.cc
     random_test.cc
+    small_pod_vector_test.cc
     success_estimator_test.cc
   LIBS selfassess::estimators
 )
