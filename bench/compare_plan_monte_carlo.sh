@@ -19,6 +19,14 @@ bench="$build/bench/bench_plan_monte_carlo"
 python=/usr/bin/python3
 repetitions=${REPETITIONS:-7}
 
+# glibc's malloc: allocations above its mmap threshold are fresh mappings, zero-filled
+# by page faults on first touch, and the threshold adapts as large blocks are freed.
+# NumPy's per-chunk temporaries sit right at that edge, which made its rate swing by
+# 25% between runs (1.15e6 to 1.57e6 samples/s on retry_if). A fixed 32 MiB threshold
+# (glibc's maximum) and trim threshold keep them in the heap: NumPy at its best,
+# every run. Set for both sides; the C++ engine's rate does not change with it.
+export MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456
+
 [[ -x $bench ]] || { echo "no $bench: build the bench_plan_monte_carlo target" >&2; exit 1; }
 "$python" -c 'import numpy' 2>/dev/null ||
   { echo "$python has no NumPy: apt-get install python3-numpy" >&2; exit 1; }

@@ -197,8 +197,8 @@ struct Sampler {
             // The first run of the sample has been running elapsed_s: its outcome is
             // drawn with P(success | still running), then its duration given the
             // outcome and D > elapsed_s; only the remaining time counts.
-            const double p = InProgress(rng, epoch, instruction.slot, instruction.variable,
-                                        instruction.log_elapsed);
+            const double p = InProgress(rng, epoch, instruction.slot,
+                                        instruction.variable, instruction.log_elapsed);
             const VariableState& state = variables[instruction.variable];
             double mu;
             double sigma;
@@ -273,43 +273,49 @@ struct Sampler {
     }
   }
 
-  SELFASSESS_HOT_INLINE double SuccessProbability(Xoshiro256PlusPlus& rng, uint64_t epoch) {
+  // The stack program with its top cached in a register (`top`; the stack holds the
+  // values below it): a chain of multiplications then waits on the multiplier alone,
+  // not on a store and a reload of the stack slot at every step.
+  SELFASSESS_HOT_INLINE double SuccessProbability(Xoshiro256PlusPlus& rng,
+                                                  uint64_t epoch) {
     const VariableState* variables = worker.variables.data();
-    double* top = worker.stack.data() - 1;
+    double* below = worker.stack.data() - 1;  // the last value under the top
+    double top = 0.0;
     for (const ProbabilityInstruction& instruction : program.probability) {
       switch (instruction.op) {
         case ProbabilityOp::kPush:
-          *++top = variables[instruction.variable].p;
+          *++below = top;
+          top = variables[instruction.variable].p;
           break;
         case ProbabilityOp::kPushInProgress:
-          *++top = InProgress(rng, epoch, instruction.slot, instruction.variable,
-                              instruction.log_elapsed);
+          *++below = top;
+          top = InProgress(rng, epoch, instruction.slot, instruction.variable,
+                           instruction.log_elapsed);
           break;
         case ProbabilityOp::kMultiplyBy:
-          *top *= variables[instruction.variable].p;
+          top *= variables[instruction.variable].p;
           break;
         case ProbabilityOp::kOne:
-          *++top = 1.0;
+          *++below = top;
+          top = 1.0;
           break;
         case ProbabilityOp::kMultiply:
-          top[-1] *= top[0];
-          --top;
+          top *= *below--;
           break;
         case ProbabilityOp::kRetry:
-          *top = 1.0 - IntegerPower(1.0 - *top, instruction.count);
+          top = 1.0 - IntegerPower(1.0 - top, instruction.count);
           break;
         case ProbabilityOp::kPower:
-          *top = IntegerPower(*top, instruction.count);
+          top = IntegerPower(top, instruction.count);
           break;
         case ProbabilityOp::kMix: {
           const double q = variables[instruction.variable].p;
-          top[-1] = q * top[-1] + (1.0 - q) * top[0];
-          --top;
+          top = q * *below-- + (1.0 - q) * top;
           break;
         }
       }
     }
-    return *top;
+    return top;
   }
 };
 
@@ -383,10 +389,11 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
   Result<internal::PlanProgram> compiled = internal::CompilePlan(plan);
   if (!compiled) return std::unexpected(compiled.error());
   if (compiled->max_leaf_runs > options.max_leaf_runs) {
-    return MakeError(ErrorCode::kLimitExceeded,
-                     fmt::format("one simulated execution of the plan may run {} steps, more "
-                                 "than max_leaf_runs {} (retries and repeats multiply)",
-                                 compiled->max_leaf_runs, options.max_leaf_runs));
+    return MakeError(
+        ErrorCode::kLimitExceeded,
+        fmt::format("one simulated execution of the plan may run {} steps, more "
+                    "than max_leaf_runs {} (retries and repeats multiply)",
+                    compiled->max_leaf_runs, options.max_leaf_runs));
   }
 
   Program program{.code = std::move(compiled->code),
@@ -500,19 +507,25 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
     result.success_within_deadline = Proportion(success_within, options.samples);
   }
   if (durations) {
-    std::vector<double> successful;
+    std::unique_ptr<double[]> successful;  // successes + 1 slots: see the loop
     try {
-      successful.reserve(successes);
+      successful.reset(new double[successes + 1]);
     } catch (const std::bad_alloc&) {
-      return MakeError(ErrorCode::kLimitExceeded,
-                       fmt::format("cannot allocate the durations of {} successful samples",
-                                   successes));
+      return MakeError(
+          ErrorCode::kLimitExceeded,
+          fmt::format("cannot allocate the durations of {} successful samples",
+                      successes));
     }
+    // Branch-free: every duration is written at the next free slot, which only a
+    // success claims (the outcomes are coin flips to a branch predictor).
+    std::size_t kept = 0;
     for (std::size_t i = 0; i < options.samples; ++i) {
-      if (outcomes[i] != 0) successful.push_back(durations[i]);
+      successful[kept] = durations[i];
+      kept += outcomes[i];
     }
-    if (!successful.empty()) {
-      result.success_duration_quantiles_s = Quantiles(successful, options.quantiles);
+    if (kept > 0) {
+      result.success_duration_quantiles_s =
+          Quantiles(std::span<double>(successful.get(), kept), options.quantiles);
     }
     result.duration_quantiles_s =
         Quantiles(std::span<double>(durations.get(), options.samples), options.quantiles);
