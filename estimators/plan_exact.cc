@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -369,7 +370,6 @@ bool Engine::Evaluate(ExactSuccess& result) {
   };
   std::vector<Frame> frames = {
       {plan_.root, Running(plan_.nodes[plan_.root]).first, false, 0, 0}};
-  values_.reserve(plan_.nodes.size());
   leaf_vars_.reserve(plan_.nodes.size());
   while (!frames.empty()) {
     Frame& frame = frames.back();

@@ -450,16 +450,24 @@ double PolyMoments::LogExpectation(const Poly& poly) {
   return LogSum();
 }
 
+// x *= E[the monomial of row a (times that of row b, when not null)] in plain doubles;
+// false when MultiplySmallMoment refuses a variable's moment.
+bool PolyMoments::MultiplyPlainTerm(const Poly& poly, const Exponent* a,
+                                    const Exponent* b, double& x) const {
+  for (std::size_t k = 0; k < poly.width(); k += 2) {
+    const Exponent up = a[k] + (b != nullptr ? b[k] : 0);
+    const Exponent down = a[k + 1] + (b != nullptr ? b[k + 1] : 0);
+    if ((up != 0 || down != 0) && !MultiplySmallMoment(x, poly.vars[k / 2], up, down))
+      return false;
+  }
+  return true;
+}
+
 bool PolyMoments::PlainExpectation(const Poly& poly, double& mean) const {
   double sum = 0.0;
   for (std::size_t t = 0; t < poly.terms(); ++t) {
     double term = poly.coefs[t];
-    for (std::size_t k = 0; k < poly.width(); k += 2) {
-      const Exponent up = poly.row(t)[k], down = poly.row(t)[k + 1];
-      if ((up != 0 || down != 0) &&
-          !MultiplySmallMoment(term, poly.vars[k / 2], up, down))
-        return false;
-    }
+    if (!MultiplyPlainTerm(poly, poly.row(t), nullptr, term)) return false;
     sum += term;
   }
   if (!(sum >= kPlainFloor && sum < HUGE_VAL)) return false;
@@ -473,13 +481,7 @@ bool PolyMoments::PlainSquareExpectation(const Poly& poly, double& second) const
   for (std::size_t i = 0; i < poly.terms(); ++i) {
     for (std::size_t j = i; j < poly.terms(); ++j) {
       double term = poly.coefs[i] * poly.coefs[j] * (i == j ? 1.0 : 2.0);
-      for (std::size_t k = 0; k < poly.width(); k += 2) {
-        const Exponent up = poly.row(i)[k] + poly.row(j)[k];
-        const Exponent down = poly.row(i)[k + 1] + poly.row(j)[k + 1];
-        if ((up != 0 || down != 0) &&
-            !MultiplySmallMoment(term, poly.vars[k / 2], up, down))
-          return false;
-      }
+      if (!MultiplyPlainTerm(poly, poly.row(i), poly.row(j), term)) return false;
       sum += term;
     }
   }

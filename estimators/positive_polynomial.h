@@ -217,6 +217,8 @@ class PolyMoments {
   // x *= E[p_var^up (1 - p_var)^down] in plain doubles for small exponents (see the
   // .cc); false, x unchanged, when the scaled domain is needed.
   bool MultiplySmallMoment(double& x, int var, Exponent up, Exponent down) const;
+  bool MultiplyPlainTerm(const Poly& poly, const Exponent* a, const Exponent* b,
+                         double& x) const;
   double LogSum() const;
 
   // The plain-double sums of LogExpectation and LogSquareExpectation are kept from here
