@@ -83,7 +83,8 @@ class SmallPodVector {
     size_ = 0;
     resize(size, value);
   }
-  template <std::input_iterator It>
+  // REQUIRES: the range is not in this vector (as for insert).
+  template <std::forward_iterator It>
   void assign(It first, It last) {
     size_ = 0;
     insert(end(), first, last);
@@ -98,7 +99,7 @@ class SmallPodVector {
     data_[size_++] = value;
   }
   // Inserts [first, last) before `position`. REQUIRES: the range is not in this vector.
-  template <std::input_iterator It>
+  template <std::forward_iterator It>
   iterator insert(const_iterator position, It first, It last) {
     const auto offset = static_cast<size_type>(position - data_);
     const auto count = static_cast<size_type>(std::distance(first, last));
