@@ -208,8 +208,7 @@ TEST_F(CliTest, AMalformedLibraryIsRejectedWholeWithItsPlace) {
             "robot:\n  name: R\nactions:\n  - name: dance\n    steps: [look(left)]\n"
             "    prior: {mean: 1.5, strength: 5}\n  - name: look\n    args: [?dir]\n"
             "    primitive: true\n");
-  CommandResult query = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(db_) +
-                                   " --library " + ShellQuote(library) + " query dance");
+  CommandResult query = Run("--library " + ShellQuote(library) + " query dance");
   EXPECT_EQ(query.exit_code, 2);
   ExpectOneLineError(query);
   EXPECT_THAT(query.err, HasSubstr("bad.yaml:6:"));
@@ -236,8 +235,7 @@ TEST_F(CliTest, AMalformedControlStepIsRejectedWithItsPlace) {
                                    "    args: [?dir]\n    primitive: true\n"
                                    "  - name: plan\n    steps:\n") +
                            c.step);
-    CommandResult query = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(db_) +
-                                     " --library " + ShellQuote(library) + " query plan");
+    CommandResult query = Run("--library " + ShellQuote(library) + " query plan");
     EXPECT_EQ(query.exit_code, 2) << c.step;
     ExpectOneLineError(query);
     EXPECT_THAT(query.err, HasSubstr("control.yaml:")) << c.step;
@@ -252,8 +250,7 @@ TEST_F(CliTest, AScriptThatIncludesItselfIsBadInput) {
   WriteFile(library,
             "robot:\n  name: R\nactions:\n  - name: look\n    args: [?dir]\n"
             "    primitive: true\n  - name: loop\n    steps: [look(left), loop]\n");
-  CommandResult query = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(db_) +
-                                   " --library " + ShellQuote(library) + " query loop");
+  CommandResult query = Run("--library " + ShellQuote(library) + " query loop");
   EXPECT_EQ(query.exit_code, 2);
   ExpectOneLineError(query);
   EXPECT_THAT(query.err, HasSubstr("loop"));

@@ -4,6 +4,7 @@
 #include "estimators/plan_assessor.h"
 
 #include <cmath>
+#include <optional>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -242,19 +243,35 @@ TEST_F(PlanTest, APreOrOperatingConditionThatDoesNotHoldMeansNoSuccess) {
   EXPECT_NE(known->method, "condition not met");
 }
 
-TEST(PlanConditions, ExerciseWithArmsUpCannotSucceed) {
-  auto library = ActionLibrary::LoadFile(std::string(SELFASSESS_SOURCE_DIR) +
-                                         "/nao/library/nao.yaml");
-  ASSERT_TRUE(library) << library.error().message;
-  BeliefStore beliefs = *library->MakeInitialBeliefs();
-  PerformanceModel model;
-  AssessorOptions options;
-  options.monte_carlo.samples = 5000;
-  PlanAssessor assessor(*library, model, &beliefs, options);
+// The Nao library (nao/library/nao.yaml) with its initial beliefs and no experience.
+class PlanConditions : public testing::Test {
+ protected:
+  void SetUp() override {
+    auto library = ActionLibrary::LoadFile(std::string(SELFASSESS_SOURCE_DIR) +
+                                           "/nao/library/nao.yaml");
+    ASSERT_TRUE(library) << library.error().message;
+    library_ = std::move(*library);
+    beliefs_ = *library_->MakeInitialBeliefs();
+  }
+  // An assessor over the library and beliefs_ (which the test may change), its Monte
+  // Carlo with `samples` samples.
+  PlanAssessor Assessor(std::size_t samples) {
+    AssessorOptions options;
+    options.monte_carlo.samples = samples;
+    return PlanAssessor(*library_, model_, &beliefs_, options);
+  }
+
+  std::optional<ActionLibrary> library_;
+  BeliefStore beliefs_;
+  PerformanceModel model_;
+};
+
+TEST_F(PlanConditions, ExerciseWithArmsUpCannotSucceed) {
+  PlanAssessor assessor = Assessor(5000);
   auto arms_down = assessor.Assess(T("exercise"), Context());
   ASSERT_TRUE(arms_down) << arms_down.error().message;
   EXPECT_GT(arms_down->success.mean, 0.0);
-  beliefs.Retract(T("down(arms)"));
+  beliefs_.Retract(T("down(arms)"));
   auto arms_up = assessor.Assess(T("exercise"), Context());
   ASSERT_TRUE(arms_up) << arms_up.error().message;
   EXPECT_EQ(arms_up->success.mean, 0.0);
@@ -267,18 +284,11 @@ TEST(PlanConditions, ExerciseWithArmsUpCannotSucceed) {
   EXPECT_EQ(kick->success.mean, 0.0);
 }
 
-TEST(PlanConditions, CompletedStepsAgreeWithInSitu) {
+TEST_F(PlanConditions, CompletedStepsAgreeWithInSitu) {
   // dance (its own prior 0.9) over seven steps on Beta(1, 1)s, raise(arms) and
   // lower(arms) twice each: "--completed 3" and in situ after three steps must both
   // scale by C_7 / C_3 (the steps done share unknowns with the rest).
-  auto library = ActionLibrary::LoadFile(std::string(SELFASSESS_SOURCE_DIR) +
-                                         "/nao/library/nao.yaml");
-  ASSERT_TRUE(library) << library.error().message;
-  BeliefStore beliefs = *library->MakeInitialBeliefs();
-  PerformanceModel model;
-  AssessorOptions options;
-  options.monte_carlo.samples = 2000;
-  PlanAssessor assessor(*library, model, &beliefs, options);
+  PlanAssessor assessor = Assessor(2000);
   auto baseline = assessor.Baseline(T("dance"), Context());
   ASSERT_TRUE(baseline) << baseline.error().message;
   for (int done : {1, 3, 6}) {

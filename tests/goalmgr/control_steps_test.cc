@@ -159,6 +159,31 @@ ActionLibrary LoadControlLibrary() {
   return std::move(*library);
 }
 
+// One goal run to the end over a library of the test's own (`yaml`, reported as
+// `name`), with its initial beliefs, a fresh robot (1 s per primitive) and no
+// experience.
+struct OwnLibraryRun {
+  OwnLibraryRun(std::string_view yaml, std::string_view name, std::string_view target)
+      : library(Load(yaml, name)),
+        manager(library, *library.MakeInitialBeliefs(), model, robot, clock),
+        id(*manager.Submit(T(target))) {
+    manager.RunUntilIdle();
+  }
+  static ActionLibrary Load(std::string_view yaml, std::string_view name) {
+    auto library = ActionLibrary::LoadString(yaml, name);
+    EXPECT_TRUE(library.has_value()) << library.error().message;
+    SELFASSESS_CHECK(library.has_value());
+    return std::move(*library);
+  }
+
+  ActionLibrary library;
+  VirtualClock clock;
+  FakeRobot robot{clock, 1.0};
+  PerformanceModel model;
+  GoalManager manager;
+  GoalId id;
+};
+
 class ControlStepsTest : public testing::Test {
  protected:
   ControlStepsTest() : library_(LoadControlLibrary()), robot_(clock_, 1.0) {}
@@ -429,14 +454,10 @@ actions:
     steps: [wave]
     say: wave when the door is endless
 )yaml";
-  auto library = ActionLibrary::LoadString(kYaml, "endless.yaml");
-  ASSERT_TRUE(library) << library.error().message;
-  VirtualClock clock;
-  FakeRobot robot(clock, 1.0);
-  PerformanceModel model;
-  GoalManager manager(*library, *library->MakeInitialBeliefs(), model, robot, clock);
-  GoalId id = *manager.Submit(T("wave_if_endless"));
-  manager.RunUntilIdle();
+  OwnLibraryRun run(kYaml, "endless.yaml", "wave_if_endless");
+  GoalManager& manager = run.manager;
+  const FakeRobot& robot = run.robot;
+  const GoalId id = run.id;
   EXPECT_EQ(manager.GetGoal(id)->status, GoalStatus::kFailed);
   EXPECT_TRUE(robot.calls().empty());
   auto tree = manager.TreeOf(id);
@@ -764,14 +785,9 @@ TEST(ControlStepsOperating, TheJustificationSurvivesTheTreeGrowingDuringTheCheck
   bool crossed_a_boundary = false;
   for (int looks = 0; looks <= 10; ++looks) {
     SCOPED_TRACE(testing::Message() << looks << " look(left) steps first");
-    auto library = ActionLibrary::LoadString(SlumpLibraryYaml(looks), "slump.yaml");
-    ASSERT_TRUE(library) << library.error().message;
-    VirtualClock clock;
-    FakeRobot robot(clock, 1.0);
-    PerformanceModel model;
-    GoalManager manager(*library, *library->MakeInitialBeliefs(), model, robot, clock);
-    GoalId id = *manager.Submit(T("slump"));
-    manager.RunUntilIdle();
+    OwnLibraryRun run(SlumpLibraryYaml(looks), "slump.yaml", "slump");
+    GoalManager& manager = run.manager;
+    const GoalId id = run.id;
     EXPECT_EQ(manager.GetGoal(id)->status, GoalStatus::kFailed);
     auto tree = manager.TreeOf(id);
     ASSERT_TRUE(tree);
@@ -809,14 +825,10 @@ TEST(ControlStepsOperating, InterruptedInnerScriptsGetTheirFailurePostConditions
       "    fail_post: [off_guard(?actor)]\n"
       "    steps: [slouch, wave]\n"
       "    say: stand guard\n";
-  auto library = ActionLibrary::LoadString(yaml, "guard.yaml");
-  ASSERT_TRUE(library) << library.error().message;
-  VirtualClock clock;
-  FakeRobot robot(clock, 1.0);
-  PerformanceModel model;
-  GoalManager manager(*library, *library->MakeInitialBeliefs(), model, robot, clock);
-  GoalId id = *manager.Submit(T("stand_guard"));
-  manager.RunUntilIdle();
+  OwnLibraryRun run(yaml, "guard.yaml", "stand_guard");
+  GoalManager& manager = run.manager;
+  const FakeRobot& robot = run.robot;
+  const GoalId id = run.id;
   EXPECT_EQ(manager.GetGoal(id)->status, GoalStatus::kFailed);
   EXPECT_THAT(robot.calls(), ElementsAre("wave", "fall"));
   BeliefStore beliefs = manager.Beliefs();
