@@ -16,8 +16,9 @@ Result<MotionPlan> PlanGrasp(std::string_view object, const JointState& from,
                              const SimulatedNaoOptions& options) {
   const double settle_s = options.settle_s;
   MotionPlanBuilder plan(from, options);
-  if (auto ok = plan.Move({{Joint::kHeadYaw, 0.0},
-                           {Joint::kHeadPitch, options.targets.look_down_pitch_rad}});
+  const HeadAngles down = HeadTargetsOf("down", options.targets);  // as look(down)
+  if (auto ok = plan.Move({{Joint::kHeadYaw, down.yaw_rad},
+                           {Joint::kHeadPitch, down.pitch_rad}});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -37,7 +38,7 @@ Result<MotionPlan> PlanGrasp(std::string_view object, const JointState& from,
   for (std::size_t i = 0; i < std::size(steps); ++i) {
     if (auto ok = plan.Move(steps[i], settles[i]); !ok) return std::unexpected(ok.error());
   }
-  return plan.Finish(/*settle_last=*/false);
+  return plan.Finish();
 }
 
 Result<MotionPlan> PlanRelease(std::string_view /*object*/, const JointState& from,
@@ -58,7 +59,7 @@ Result<MotionPlan> PlanRelease(std::string_view /*object*/, const JointState& fr
   for (std::size_t i = 0; i < std::size(steps); ++i) {
     if (auto ok = plan.Move(steps[i], settles[i]); !ok) return std::unexpected(ok.error());
   }
-  return plan.Finish(/*settle_last=*/false);
+  return plan.Finish();
 }
 
 JointState ClosedOnNothing(JointState reached) {

@@ -102,8 +102,8 @@ void MotionPlanBuilder::Wait(double duration_s) {
   plan_.segments.push_back(MotionSegment{{}, duration_s, 0.0});
 }
 
-MotionPlan MotionPlanBuilder::Finish(bool settle_last) {
-  if (settle_last && !plan_.segments.empty()) {
+MotionPlan MotionPlanBuilder::Finish() {
+  if (!plan_.segments.empty()) {
     plan_.segments.back().settle_s = options_.settle_s;
   }
   return std::move(plan_);

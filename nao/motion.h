@@ -171,8 +171,8 @@ class MotionPlanBuilder {
   [[nodiscard]] Result<void> Move(std::vector<JointTarget> targets, double settle_s = 0.0);
   // Appends a segment in which no joint moves, lasting `duration_s`.
   void Wait(double duration_s);
-  // The plan; with `settle_last`, its last segment then settles for options.settle_s.
-  MotionPlan Finish(bool settle_last);
+  // The plan, its last segment settling for options.settle_s.
+  MotionPlan Finish();
 
   const JointState& state() const { return state_; }
 

@@ -30,7 +30,7 @@ Result<MotionPlan> Gait(int steps, bool left_first, bool turning, const JointSta
     if (auto ok = GaitStep(builder, swing_left, turning); !ok)
       return std::unexpected(ok.error());
   }
-  return builder.Finish(/*settle_last=*/true);
+  return builder.Finish();
 }
 
 }  // namespace
@@ -67,7 +67,7 @@ Result<MotionPlan> PlanKick(const JointState& from, const SimulatedNaoOptions& o
   }
   if (auto ok = builder.Move(WeightShiftTargets(true, 0.0)); !ok)
     return std::unexpected(ok.error());
-  return builder.Finish(/*settle_last=*/true);
+  return builder.Finish();
 }
 
 Result<MotionPlan> PlanWave(std::string_view arm, const JointState& from,
@@ -97,7 +97,7 @@ Result<MotionPlan> PlanWave(std::string_view arm, const JointState& from,
     if (auto ok = builder.Move(std::move(targets)); !ok)
       return std::unexpected(ok.error());
   }
-  return builder.Finish(/*settle_last=*/true);
+  return builder.Finish();
 }
 
 }  // namespace selfassess
