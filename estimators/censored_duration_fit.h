@@ -86,7 +86,8 @@ double CensoredLogPosterior(const NormalInverseGamma& prior,
                             double log_sigma, double* gradient,
                             double* hessian = nullptr);
 
-// log Q(z) = log(1 - Phi(z)), finite for every finite z. Exposed for tests.
+// log Q(z) = log(1 - Phi(z)), finite for every finite z (the Monte Carlo engine's
+// in-progress steps use it too).
 double LogNormalSurvival(double z);
 
 // The fitted posterior: an immutable value, thread-compatible.

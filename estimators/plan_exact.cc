@@ -414,8 +414,9 @@ bool Engine::Evaluate(ExactSuccess& result) {
   for (const Poly& factor : root.factors) {
     result.terms += factor.terms();
     double mean = 0.0, second = 0.0;
-    if (moments_.PlainExpectation(factor, mean) &&
-        moments_.PlainSquareExpectation(factor, second)) {
+    // The square first: it refuses a factor not summed pair by pair without a pass.
+    if (moments_.PlainSquareExpectation(factor, second) &&
+        moments_.PlainExpectation(factor, mean)) {
       if (!arithmetic_.Spend(PolyMoments::Pairs(factor))) return false;
       mean_product.Multiply(mean);
       second_product.Multiply(second);
@@ -426,12 +427,8 @@ bool Engine::Evaluate(ExactSuccess& result) {
     log_mean += moments_.LogExpectation(factor);
     log_second += log_square;
   }
-  const auto log_of = [](const internal::Scaled& x) {
-    return std::log(x.mantissa) +
-           static_cast<double>(x.exponent) * internal::Scaled::kLn2;
-  };
-  log_mean += log_of(mean_product);
-  log_second += log_of(second_product);
+  log_mean += mean_product.Log();
+  log_second += second_product.Log();
   result.mean = std::exp(log_mean);
   result.second_moment = std::exp(log_second);
   return true;

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <memory>
 #include <new>
-#include <numbers>
 #include <span>
 #include <system_error>
 #include <thread>
 
+#include "estimators/censored_duration_fit.h"  // LogNormalSurvival
 #include "estimators/monte_carlo_summary.h"
 #include "estimators/plan_program.h"
 #include "estimators/random.h"
@@ -62,12 +62,10 @@ struct VariableState {
   uint64_t success_epoch = 0, failure_epoch = 0;
 };
 
-struct Program {
-  std::vector<Instruction> code = {};
-  std::vector<ProbabilityInstruction> probability = {};
+// The compiled plan with its variables' samplers.
+struct Program : internal::PlanProgram {
   std::vector<VariableSampler> samplers = {};
   std::vector<int> drawn = {};  // the variables the compiled plan uses, in index order
-  int counter_slots = 0, in_progress_slots = 0, stack_depth = 0;
 };
 
 // A buffer with a cache line of padding on either side, so that two workers' buffers
@@ -106,16 +104,6 @@ struct BlockStats {
   ShiftedSums time, success_time, probability;
 };
 
-// log Q(z), Q the standard normal upper tail, accurate far into the tail: erfc while
-// it is representable, else the asymptotic series
-// Q(z) = phi(z) / z (1 - 1/z^2 + 3/z^4 - ...) (Abramowitz & Stegun 26.2.12).
-double LogUpperTail(double z) {
-  if (z < 30.0) return std::log(0.5 * std::erfc(z / std::sqrt(2.0)));
-  const double inverse_square = 1.0 / (z * z);
-  return -0.5 * z * z - std::log(z * std::sqrt(2.0 * std::numbers::pi)) +
-         std::log1p(-inverse_square + 3.0 * inverse_square * inverse_square);
-}
-
 // P(success | the attempt has already run e seconds and the parameters):
 // p Q_s / (p Q_s + (1 - p) Q_f), Q_o = Q((log e - mu_o) / sigma_o) the survival of the
 // success and the failure durations at e (Bayes: the attempt is still running).
@@ -123,9 +111,9 @@ double InProgressSuccess(double p, double log_elapsed, double success_mu,
                          double success_sigma, double failure_mu, double failure_sigma) {
   if (p <= 0.0 || p >= 1.0) return p;
   const double log_success =
-      std::log(p) + LogUpperTail((log_elapsed - success_mu) / success_sigma);
+      std::log(p) + LogNormalSurvival((log_elapsed - success_mu) / success_sigma);
   const double log_failure =
-      std::log1p(-p) + LogUpperTail((log_elapsed - failure_mu) / failure_sigma);
+      std::log1p(-p) + LogNormalSurvival((log_elapsed - failure_mu) / failure_sigma);
   if (!std::isfinite(log_success) && !std::isfinite(log_failure)) return p;
   return 1.0 / (1.0 + std::exp(log_failure - log_success));
 }
@@ -143,19 +131,25 @@ struct Sampler {
   const Program& program;
   WorkerState& worker;
 
-  // Draws the sample's success and failure duration parameters of `variable` when it
-  // has not yet.
+  // Draw the sample's success (failure) duration parameters of a variable when it has
+  // not yet.
+  SELFASSESS_HOT_INLINE static void DrawSuccess(Xoshiro256PlusPlus& rng, uint64_t epoch,
+                                                const VariableSampler& sampler,
+                                                VariableState& state) {
+    if (state.success_epoch == epoch) return;
+    sampler.success.Draw(rng, state.success_mu, state.success_sigma);
+    state.success_epoch = epoch;
+  }
+  SELFASSESS_HOT_INLINE static void DrawFailure(Xoshiro256PlusPlus& rng, uint64_t epoch,
+                                                const VariableSampler& sampler,
+                                                VariableState& state) {
+    if (state.failure_epoch == epoch) return;
+    sampler.failure.Draw(rng, state.failure_mu, state.failure_sigma);
+    state.failure_epoch = epoch;
+  }
   void DrawBoth(Xoshiro256PlusPlus& rng, uint64_t epoch, int variable) {
-    VariableState& state = worker.variables[variable];
-    const VariableSampler& sampler = program.samplers[variable];
-    if (state.success_epoch != epoch) {
-      sampler.success.Draw(rng, state.success_mu, state.success_sigma);
-      state.success_epoch = epoch;
-    }
-    if (state.failure_epoch != epoch) {
-      sampler.failure.Draw(rng, state.failure_mu, state.failure_sigma);
-      state.failure_epoch = epoch;
-    }
+    DrawSuccess(rng, epoch, program.samplers[variable], worker.variables[variable]);
+    DrawFailure(rng, epoch, program.samplers[variable], worker.variables[variable]);
   }
   // P(success | elapsed, the sample's parameters) of in-progress slot `slot`, computed
   // once per sample.
@@ -226,18 +220,12 @@ struct Sampler {
           double mu;
           double sigma;
           if (rng.Uniform() < state.p) {
-            if (state.success_epoch != epoch) {
-              sampler.success.Draw(rng, state.success_mu, state.success_sigma);
-              state.success_epoch = epoch;
-            }
+            DrawSuccess(rng, epoch, sampler, state);
             mu = state.success_mu;
             sigma = state.success_sigma;
             ++pc;
           } else {
-            if (state.failure_epoch != epoch) {
-              sampler.failure.Draw(rng, state.failure_mu, state.failure_sigma);
-              state.failure_epoch = epoch;
-            }
+            DrawFailure(rng, epoch, sampler, state);
             mu = state.failure_mu;
             sigma = state.failure_sigma;
             last_failure = instruction.node;
@@ -396,11 +384,8 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
                     compiled->max_leaf_runs, options.max_leaf_runs));
   }
 
-  Program program{.code = std::move(compiled->code),
-                  .probability = std::move(compiled->probability),
-                  .counter_slots = compiled->counter_slots,
-                  .in_progress_slots = compiled->in_progress_slots,
-                  .stack_depth = compiled->stack_depth};
+  Program program;
+  static_cast<internal::PlanProgram&>(program) = std::move(*compiled);
   std::vector<bool> used(plan.variables.size(), false);
   std::vector<bool> timed(plan.variables.size(), false);
   for (const Instruction& instruction : program.code) {

@@ -26,42 +26,39 @@ class Compiler {
     if (Size(plan_.root, memo, 0) > kMaxInstructions) return TooLarge();
     const int fail = NewLabel();
     if (auto emitted = Emit(plan_.root, fail, 0); !emitted) return emitted;
-    code_.push_back({.op = Op::kSucceed});
+    program_.code.push_back({.op = Op::kSucceed});
     Bind(fail);
-    code_.push_back({.op = Op::kFail});
-    if (code_.size() > kMaxInstructions) return TooLarge();
+    program_.code.push_back({.op = Op::kFail});
+    if (program_.code.size() > kMaxInstructions) return TooLarge();
     std::vector<uint64_t> runs_memo(plan_.nodes.size(), kUnknownRuns);
-    max_leaf_runs_ = LeafRuns(plan_.root, runs_memo);
-    for (Instruction& instruction : code_) {
+    program_.max_leaf_runs = LeafRuns(plan_.root, runs_memo);
+    for (Instruction& instruction : program_.code) {
       if (instruction.target >= 0) instruction.target = label_pc_[instruction.target];
       if (instruction.fail_target >= 0) {
         instruction.fail_target = label_pc_[instruction.fail_target];
       }
     }
     int depth = 0;
-    for (const ProbabilityInstruction& instruction : probability_) {
+    for (const ProbabilityInstruction& instruction : program_.probability) {
       const ProbabilityOp op = instruction.op;
       depth += op == ProbabilityOp::kPush || op == ProbabilityOp::kOne ||
                        op == ProbabilityOp::kPushInProgress
                    ? 1
                : op == ProbabilityOp::kMultiply || op == ProbabilityOp::kMix ? -1
                                                                              : 0;
-      stack_depth_ = std::max(stack_depth_, depth);
+      program_.stack_depth = std::max(program_.stack_depth, depth);
     }
     return Ok();
   }
 
-  std::vector<Instruction> code_;
-  std::vector<ProbabilityInstruction> probability_;
-  int counter_slots_ = 0;
-  int in_progress_slots_ = 0;
-  int stack_depth_ = 0;
-  uint64_t max_leaf_runs_ = 0;
+  PlanProgram program_;  // what Compile fills in
 
  private:
   static constexpr uint64_t kMaxRuns = uint64_t{1} << 62;
   static constexpr uint64_t kUnknownRuns = ~uint64_t{0};
-  static uint64_t SaturatingAdd(uint64_t a, uint64_t b) { return std::min(a + b, kMaxRuns); }
+  static uint64_t SaturatingAdd(uint64_t a, uint64_t b) {
+    return std::min(a + b, kMaxRuns);
+  }
   static uint64_t SaturatingMultiply(uint64_t a, uint64_t b) {
     if (a == 0 || b == 0) return 0;
     return a > kMaxRuns / b ? kMaxRuns : std::min(a * b, kMaxRuns);
@@ -71,14 +68,17 @@ class Compiler {
   uint64_t LeafRuns(PlanNodeId id, std::vector<uint64_t>& memo) const {
     if (memo[id] != kUnknownRuns) return memo[id];
     const PlanNode& node = plan_.nodes[id];
-    const auto child = [&](std::size_t index) { return LeafRuns(node.children[index], memo); };
+    const auto child = [&](std::size_t index) {
+      return LeafRuns(node.children[index], memo);
+    };
     uint64_t runs = 0;
     switch (node.kind) {
       case PlanNode::Kind::kLeaf:
         runs = 1;
         break;
       case PlanNode::Kind::kSequence:
-        for (std::size_t i = 0; i < node.children.size(); ++i) runs = SaturatingAdd(runs, child(i));
+        for (std::size_t i = 0; i < node.children.size(); ++i)
+          runs = SaturatingAdd(runs, child(i));
         break;
       case PlanNode::Kind::kChoose:
         runs = child(static_cast<std::size_t>(node.chosen));
@@ -88,7 +88,8 @@ class Compiler {
         break;
       case PlanNode::Kind::kRetry:
       case PlanNode::Kind::kRepeat:
-        runs = SaturatingMultiply(static_cast<uint64_t>(std::max(node.count, 0)), child(0));
+        runs =
+            SaturatingMultiply(static_cast<uint64_t>(std::max(node.count, 0)), child(0));
         break;
     }
     return memo[id] = runs;
@@ -136,9 +137,9 @@ class Compiler {
     label_pc_.push_back(-1);
     return static_cast<int>(label_pc_.size() - 1);
   }
-  void Bind(int label) { label_pc_[label] = static_cast<int>(code_.size()); }
+  void Bind(int label) { label_pc_[label] = static_cast<int>(program_.code.size()); }
   void Probability(ProbabilityOp op, int variable = -1, int count = 0) {
-    probability_.push_back({op, variable, count});
+    program_.probability.push_back({op, variable, count});
   }
 
   Result<void> Emit(PlanNodeId id, int fail, int depth) {
@@ -146,7 +147,7 @@ class Compiler {
       return MakeError(ErrorCode::kLimitExceeded,
                        fmt::format("the plan nests deeper than {} nodes", kMaxDepth));
     }
-    if (code_.size() > kMaxInstructions) return TooLarge();
+    if (program_.code.size() > kMaxInstructions) return TooLarge();
     const PlanNode& node = plan_.nodes[id];
     const auto invalid = [id](std::string what) {
       return MakeError(ErrorCode::kInvalidArgument,
@@ -169,29 +170,30 @@ class Compiler {
             .op = Op::kLeaf, .variable = node.variable, .node = id, .target = fail};
         if (node.elapsed_s > 0.0) {
           leaf.op = Op::kLeafInProgress;
-          leaf.slot = in_progress_slots_++;
+          leaf.slot = program_.in_progress_slots++;
           leaf.elapsed_s = node.elapsed_s;
           leaf.log_elapsed = std::log(node.elapsed_s);
-          code_.push_back(leaf);
-          probability_.push_back({.op = ProbabilityOp::kPushInProgress,
-                                  .variable = node.variable,
-                                  .slot = leaf.slot,
-                                  .log_elapsed = leaf.log_elapsed});
+          program_.code.push_back(leaf);
+          program_.probability.push_back({.op = ProbabilityOp::kPushInProgress,
+                                          .variable = node.variable,
+                                          .slot = leaf.slot,
+                                          .log_elapsed = leaf.log_elapsed});
           return Ok();
         }
-        code_.push_back(leaf);
+        program_.code.push_back(leaf);
         Probability(ProbabilityOp::kPush, node.variable);
         return Ok();
       }
       case PlanNode::Kind::kSequence:
         if (node.children.empty()) Probability(ProbabilityOp::kOne);
         for (std::size_t i = 0; i < node.children.size(); ++i) {
-          const std::size_t before = probability_.size();
+          const std::size_t before = program_.probability.size();
           if (auto emitted = child(i, fail); !emitted) return emitted;
           if (i == 0) continue;
-          if (probability_.size() == before + 1 &&
-              probability_.back().op == ProbabilityOp::kPush) {
-            probability_.back().op = ProbabilityOp::kMultiplyBy;  // fuse a leaf's push
+          if (program_.probability.size() == before + 1 &&
+              program_.probability.back().op == ProbabilityOp::kPush) {
+            program_.probability.back().op =
+                ProbabilityOp::kMultiplyBy;  // fuse a leaf's push
           } else {
             Probability(ProbabilityOp::kMultiply);
           }
@@ -207,10 +209,10 @@ class Compiler {
         }
         const int otherwise = NewLabel();
         const int end = NewLabel();
-        code_.push_back(
+        program_.code.push_back(
             {.op = Op::kBranch, .variable = node.condition, .target = otherwise});
         if (auto emitted = child(0, fail); !emitted) return emitted;
-        code_.push_back({.op = Op::kJump, .target = end});
+        program_.code.push_back({.op = Op::kJump, .target = end});
         Bind(otherwise);
         if (auto emitted = child(1, fail); !emitted) return emitted;
         Bind(end);
@@ -219,16 +221,17 @@ class Compiler {
       }
       case PlanNode::Kind::kRetry: {
         if (node.count == 1) return child(0, fail);
-        const int slot = counter_slots_++;
+        const int slot = program_.counter_slots++;
         const int body = NewLabel();
         const int handler = NewLabel();
         const int end = NewLabel();
-        code_.push_back({.op = Op::kSetCounter, .slot = slot, .count = node.count});
+        program_.code.push_back(
+            {.op = Op::kSetCounter, .slot = slot, .count = node.count});
         Bind(body);
         if (auto emitted = child(0, handler); !emitted) return emitted;
-        code_.push_back({.op = Op::kJump, .target = end});
+        program_.code.push_back({.op = Op::kJump, .target = end});
         Bind(handler);
-        code_.push_back(
+        program_.code.push_back(
             {.op = Op::kRetryFailed, .slot = slot, .target = body, .fail_target = fail});
         Bind(end);
         Probability(ProbabilityOp::kRetry, -1, node.count);
@@ -240,12 +243,13 @@ class Compiler {
           return Ok();
         }
         if (node.count == 1) return child(0, fail);
-        const int slot = counter_slots_++;
+        const int slot = program_.counter_slots++;
         const int body = NewLabel();
-        code_.push_back({.op = Op::kSetCounter, .slot = slot, .count = node.count});
+        program_.code.push_back(
+            {.op = Op::kSetCounter, .slot = slot, .count = node.count});
         Bind(body);
         if (auto emitted = child(0, fail); !emitted) return emitted;
-        code_.push_back({.op = Op::kLoop, .slot = slot, .target = body});
+        program_.code.push_back({.op = Op::kLoop, .slot = slot, .target = body});
         Probability(ProbabilityOp::kPower, -1, node.count);
         return Ok();
       }
@@ -263,12 +267,7 @@ Result<PlanProgram> CompilePlan(const Plan& plan) {
   Compiler compiler(plan);
   if (auto compiled = compiler.Compile(); !compiled)
     return std::unexpected(compiled.error());
-  return PlanProgram{.code = std::move(compiler.code_),
-                     .probability = std::move(compiler.probability_),
-                     .counter_slots = compiler.counter_slots_,
-                     .in_progress_slots = compiler.in_progress_slots_,
-                     .stack_depth = compiler.stack_depth_,
-                     .max_leaf_runs = compiler.max_leaf_runs_};
+  return std::move(compiler.program_);
 }
 
 }  // namespace selfassess::internal

@@ -81,6 +81,8 @@ void MultiplyByPower(Poly& poly, const Power& power) {
   }
 }
 
+namespace {
+
 // log E[p^up (1 - p)^down], p ~ Beta(alpha, beta): prod_{l<up} (alpha + l) / (s + l)
 // prod_{l<down} (beta + l) / (s + up + l), s = alpha + beta, flushed into the log
 // before it can underflow; log-gamma differences for large exponents.
@@ -100,6 +102,8 @@ double LogBetaMoment(double alpha, double beta, Exponent up, Exponent down) {
   for (Exponent l = 0; l < down; ++l) multiply((beta + l) / (s + up + l));
   return log_moment + std::log(product);
 }
+
+}  // namespace
 
 void PolyBuilder::Start(Poly& target, const Vars& vars, std::size_t max_terms,
                         std::size_t max_exponents) {
@@ -556,7 +560,7 @@ double PolyMoments::LogSum() const {
                : std::ldexp(term.mantissa,
                             static_cast<int>(std::max(term.exponent - largest, -2000L)));
   }
-  return std::log(sum) + static_cast<double>(largest) * Scaled::kLn2;
+  return Scaled{sum, largest}.Log();
 }
 
 }  // namespace selfassess::internal

@@ -92,6 +92,9 @@ struct Scaled {
       exponent += twos;
     }
   }
+  double Log() const {  // log(mantissa 2^exponent)
+    return std::log(mantissa) + static_cast<double>(exponent) * kLn2;
+  }
   void MultiplyLog(double log_x) {  // *= exp(log_x)
     if (log_x == -std::numeric_limits<double>::infinity()) {
       mantissa = 0.0;
@@ -102,11 +105,6 @@ struct Scaled {
     Multiply(std::exp(log_x - twos * kLn2));
   }
 };
-
-// log E[p^up (1 - p)^down], p ~ Beta(alpha, beta): prod_{l<up} (alpha + l) / (s + l)
-// prod_{l<down} (beta + l) / (s + up + l), s = alpha + beta, flushed into the log
-// before it can underflow; log-gamma differences for up + down > 2048.
-double LogBetaMoment(double alpha, double beta, Exponent up, Exponent down);
 
 // Accumulates terms into a polynomial over fixed variables, merging equal rows through
 // an open-addressing hash table; refuses to pass `max_terms` or `max_exponents`.
