@@ -164,8 +164,8 @@ Result<PlanAssessment> PlanAssessor::AssessPlan(const Plan& plan, const Term& ac
     SuccessEstimate& success = assessment.success;
     success.action = action.ToString();
     success.context = context;
-    Summarize(beta, options_.success.level, options_.success.threshold, success);
-    if (!options_.success.highest_density) success.hdi = success.interval;
+    Summarize(beta, options_.success.level, options_.success.threshold,
+              options_.success.highest_density, success);
     success.mean = exact->mean;
     success.sd = std::sqrt(std::max(exact->variance(), 0.0));
     success.source = EstimateSource::kComposed;
@@ -283,7 +283,8 @@ Result<PlanAssessment> PlanAssessor::Assess(const Term& action, const Context& c
     SuccessEstimate& success = assessment.success;
     success.action = action.ToString();
     success.context = context;
-    Summarize(BetaBernoulli(), options_.success.level, options_.success.threshold, success);
+    success.level = options_.success.level;
+    success.threshold = options_.success.threshold;
     success.alpha = 1e-9;
     success.beta = 1.0;
     success.mean = 0.0;
@@ -351,8 +352,8 @@ Result<PlanAssessment> PlanAssessor::AssessIgnoringConditions(
     const double strength = success.alpha + success.beta;
     BetaBernoulli beta =
         *BetaBernoulli::FromMeanStrength(std::clamp(mean, 1e-9, 1.0 - 1e-9), strength);
-    Summarize(beta, options_.success.level, options_.success.threshold, success);
-    if (!options_.success.highest_density) success.hdi = success.interval;
+    Summarize(beta, options_.success.level, options_.success.threshold,
+              options_.success.highest_density, success);
     success.mean = mean;
     success.exact = false;
     success.note = fmt::format(
@@ -412,32 +413,35 @@ Result<PlanAssessment> PlanAssessor::AssessIgnoringConditions(
   if (!changed) return std::unexpected(changed.error());
   auto composed_full = ComposedSuccess(*full);
   if (!composed_full) return std::unexpected(composed_full.error());
-  auto composed_changed = ComposedSuccess(*changed);
-  if (!composed_changed) return std::unexpected(composed_changed.error());
+  double composed_changed = 0.0;
   double share_if_riskless = 1.0;
-  if (OnlyCompleted(hypotheses)) {
+  if (!OnlyCompleted(hypotheses)) {
+    auto composed = ComposedSuccess(*changed);
+    if (!composed) return std::unexpected(composed.error());
+    composed_changed = *composed;
+  } else {
     // As in situ after that many steps: the rest is C_n / C_k of the whole plan (the
     // steps done share unknowns with the rest, so their success says something of it).
     auto prefix = PrefixSuccess(*full, hypotheses.completed);
     if (!prefix) return std::unexpected(prefix.error());
-    *composed_changed = *prefix > 0.0 ? std::min(*composed_full / *prefix, 1.0) : 0.0;
+    composed_changed = *prefix > 0.0 ? std::min(*composed_full / *prefix, 1.0) : 0.0;
     const PlanNode& root = full->nodes[full->root];
     const int steps = root.kind == PlanNode::Kind::kSequence
                           ? static_cast<int>(root.children.size())
                           : 1;
     share_if_riskless = static_cast<double>(std::max(steps - hypotheses.completed, 0)) / steps;
   }
-  const double mean = ScaleByPlan(assessment.success.mean, *composed_changed, *composed_full,
+  const double mean = ScaleByPlan(assessment.success.mean, composed_changed, *composed_full,
                                   share_if_riskless);
   const double strength = assessment.success.alpha + assessment.success.beta;
   BetaBernoulli beta = *BetaBernoulli::FromMeanStrength(std::clamp(mean, 1e-9, 1.0 - 1e-9), strength);
-  Summarize(beta, options_.success.level, options_.success.threshold, assessment.success);
-  if (!options_.success.highest_density) assessment.success.hdi = assessment.success.interval;
+  Summarize(beta, options_.success.level, options_.success.threshold,
+            options_.success.highest_density, assessment.success);
   assessment.success.mean = mean;
   assessment.success.exact = false;
   assessment.success.note =
       fmt::format("what-if: its own model {} scaled by its plan's composed success {} -> {}",
-                  Num((*own)->mean), Num(*composed_full), Num(*composed_changed));
+                  Num((*own)->mean), Num(*composed_full), Num(composed_changed));
   assessment.method = "own model scaled by the plan";
   auto simulated = AssessPlan(*changed, action, context);
   if (!simulated) return std::unexpected(simulated.error());
@@ -543,8 +547,8 @@ Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action, const Cont
                                                         std::max(baseline.a_priori_strength, 1e-3));
   success.action = action.ToString();
   success.context = context;
-  Summarize(beta, options_.success.level, options_.success.threshold, success);
-  if (!options_.success.highest_density) success.hdi = success.interval;
+  Summarize(beta, options_.success.level, options_.success.threshold,
+            options_.success.highest_density, success);
   success.mean = mean;
   success.exact = false;
   success.source = baseline.own_model ? EstimateSource::kPrior : EstimateSource::kComposed;

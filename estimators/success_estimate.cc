@@ -34,12 +34,12 @@ BetaBernoulli SuccessEstimate::distribution() const {
 }
 
 void Summarize(const BetaBernoulli& beta, double level, std::optional<double> threshold,
-               SuccessEstimate& estimate) {
+               bool highest_density, SuccessEstimate& estimate) {
   estimate.mean = beta.Mean();
   estimate.sd = beta.Sd();
   estimate.level = level;
   estimate.interval = beta.CredibleInterval(level);
-  estimate.hdi = beta.HighestDensityInterval(level);
+  estimate.hdi = highest_density ? beta.HighestDensityInterval(level) : estimate.interval;
   estimate.alpha = beta.alpha();
   estimate.beta = beta.beta();
   estimate.threshold = threshold;

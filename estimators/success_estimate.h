@@ -51,10 +51,12 @@ struct SuccessEstimate {
   BetaBernoulli distribution() const;
 };
 
-// Fills mean, sd, intervals, alpha, beta (and P(p > threshold) when given) from a Beta.
-// REQUIRES: 0 < level < 1; threshold, when given, in [0, 1].
+// Fills mean, sd, intervals, alpha, beta (and P(p > threshold) when given) from a Beta;
+// the highest-density interval only with `highest_density` (it costs a search), else
+// hdi is the central interval. REQUIRES: 0 < level < 1; threshold, when given, in
+// [0, 1].
 void Summarize(const BetaBernoulli& beta, double level, std::optional<double> threshold,
-               SuccessEstimate& estimate);
+               bool highest_density, SuccessEstimate& estimate);
 
 }  // namespace selfassess
 
