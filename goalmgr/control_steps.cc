@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -71,7 +72,10 @@ Result<AlternativeChoice> ChooseByAssessment(const Step& choose_step, const Bind
   for (std::size_t i = 0; i < ranking->figures.size(); ++i) {
     if (i > 0) figures += " vs ";
     const double figure = ranking->figures[i];
-    figures += by_success ? fmt::format("{:.2f}", figure) : fmt::format("{:.1f} s", figure);
+    // An alternative that never succeeded in the simulation has no time given success.
+    figures += by_success                ? fmt::format("{:.2f}", figure)
+               : std::isfinite(figure) ? fmt::format("{:.1f} s", figure)
+                                       : std::string("unknown");
   }
   return AlternativeChoice{ranking->chosen,
                            fmt::format("by {}: {}", ToString(ranking->by), figures)};

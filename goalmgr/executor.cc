@@ -246,7 +246,7 @@ void GoalExecutor::CompleteScript() {
     failing = env_.beliefs->FirstFailing({post}, arguments);
   }
   if (!script.post.empty()) {
-    if (auto failed = SettleCheck(AddCheck(id, "post", script.post), "post", failing)) {
+    if (auto failed = SettleCheck(AddCheck(id, "post", script.post), failing)) {
       Finish(
           id, ActionStatus::kFailed,
           Because(Justification::Reason::kPostconditionFailed,
@@ -390,9 +390,9 @@ NodeId GoalExecutor::AddCheck(NodeId parent, const std::string& label,
 }
 
 std::optional<Term> GoalExecutor::SettleCheck(
-    NodeId check_id, const std::string& label,
-    const Result<std::optional<Term>>& failing) {
+    NodeId check_id, const Result<std::optional<Term>>& failing) {
   ExecutionNode& node = tree_.node(check_id);
+  const std::string& label = node.label;  // "pre", "operating" or "post"
   std::optional<Term> result;
   if (!failing) {
     result = node.conditions.front();
@@ -421,7 +421,7 @@ std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, const std::stri
                                                   const std::vector<Term>& conditions) {
   if (conditions.empty()) return std::nullopt;
   const NodeId id = AddCheck(parent, label, conditions);
-  return SettleCheck(id, label,
+  return SettleCheck(id,
                      env_.beliefs->FirstFailing(conditions, tree_.node(id).arguments));
 }
 
@@ -505,9 +505,10 @@ void GoalExecutor::RequestCancel() {
 void GoalExecutor::Predict(NodeId id) {
   ExecutionNode& node = tree_.node(id);
   Result<SuccessEstimate> estimate =
-      env_.predict ? env_.predict(node.action, node.context)
-                   : SuccessEstimator(*env_.library, *env_.model, env_.estimator_options)
-                         .Estimate(node.action, node.context);
+      env_.predict
+          ? env_.predict(node.action, node.context)
+          : SuccessEstimator(*env_.library, *env_.model, env_.assessment_options.success)
+                .Estimate(node.action, node.context);
   if (!estimate) return;  // no prediction: the node says why nothing was predicted
   node.prediction = *estimate;
   for (ExecutionObserver* observer : env_.observers) {

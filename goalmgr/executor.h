@@ -48,14 +48,15 @@ struct ExecutorEnvironment {
   PerformanceModel* model = nullptr;
   Robot* robot = nullptr;
   Clock* clock = nullptr;
-  EstimatorOptions estimator_options;
   // How a `choose` step ranks its alternatives when choose_alternative is unset
-  // (ChooseByAssessment below); its `success` options should be estimator_options.
+  // (ChooseByAssessment below); its `success` options also make the predictions when
+  // predict is unset.
   AssessorOptions assessment_options;
   std::vector<ExecutionObserver*> observers;
   // Default unset: ChooseByAssessment below.
   ChooseAlternativeFunction choose_alternative;
-  // The prediction made before a node runs; when unset, the SuccessEstimator's.
+  // The prediction made before a node runs; when unset, the SuccessEstimator's (with
+  // assessment_options.success).
   SuccessFunction predict;
 };
 
@@ -182,10 +183,11 @@ class GoalExecutor {
                                       const std::vector<Term>& conditions);
   // The two halves of CheckConditions: adds the (not yet settled) check node for
   // `conditions` under `parent`; then settles it from `failing` (the first condition
-  // that did not hold, or the belief-store error) and returns the failing condition.
+  // that did not hold, or the belief-store error) and returns the failing condition;
+  // the kind of failure follows the check node's label.
   NodeId AddCheck(NodeId parent, const std::string& label,
                   const std::vector<Term>& conditions);
-  std::optional<Term> SettleCheck(NodeId check_id, const std::string& label,
+  std::optional<Term> SettleCheck(NodeId check_id,
                                   const Result<std::optional<Term>>& failing);
   // Applies the failure post-conditions of the script node `id` (none for a node without
   // a script); a failure to apply them is appended to its justification.

@@ -33,7 +33,6 @@ GoalManager::GoalManager(const ActionLibrary& library, BeliefStore beliefs,
   environment_.model = &model_;
   environment_.robot = &robot;
   environment_.clock = &clock_;
-  environment_.estimator_options = options_.estimator;
   options_.assessment.success = options_.estimator;
   // Predictions (made under the lock, before every step) and choices of `choose` steps
   // come from the plan assessor, over the manager's own beliefs.
@@ -505,9 +504,11 @@ Result<std::optional<StepInfo>> GoalManager::StepOf(StepLocation location, GoalI
   return std::optional<StepInfo>();
 }
 
-PlanAssessor GoalManager::MakeAssessor(bool durations) const {
+PlanAssessor GoalManager::MakeAssessor(bool durations,
+                                       std::optional<double> level) const {
   AssessorOptions options = options_.assessment;
   options.durations = durations;
+  if (level) options.success.level = *level;
   return PlanAssessor(library_, model_, &beliefs_, options);
 }
 
@@ -540,10 +541,7 @@ Result<PlanAssessment> GoalManager::AssessInSituLocked(
     }
     break;
   }
-  AssessorOptions options = options_.assessment;
-  options.durations = true;
-  if (level) options.success.level = *level;
-  return PlanAssessor(library_, model_, &beliefs_, options)
+  return MakeAssessor(/*durations=*/true, level)
       .AssessInSitu(entry.goal->action, root.context, *entry.baseline, progress);
 }
 
@@ -567,12 +565,8 @@ Result<SuccessEstimate> GoalManager::Assess(const Term& action, std::optional<Co
     if (!in_situ) return std::unexpected(in_situ.error());
     return in_situ->success;
   }
-  AssessorOptions options = options_.assessment;
-  options.durations = false;
-  if (level) options.success.level = *level;
-  PlanAssessor assessor(library_, model_, &beliefs_, options);
-  auto assessment =
-      assessor.Assess(action, context ? *context : environment_.robot->CurrentContext());
+  const Context here = context ? *context : environment_.robot->CurrentContext();
+  auto assessment = MakeAssessor(/*durations=*/false, level).Assess(action, here);
   if (!assessment) return std::unexpected(assessment.error());
   return assessment->success;
 }

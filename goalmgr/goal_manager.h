@@ -191,7 +191,8 @@ class GoalManager {
   };
 
   // A plan assessor over the manager's library, model and beliefs. REQUIRES: the lock.
-  PlanAssessor MakeAssessor(bool durations) const;
+  PlanAssessor MakeAssessor(bool durations,
+                            std::optional<double> level = std::nullopt) const;
   // The goal of `action` that has started and not ended, newest first; or nullptr.
   const Entry* RunningEntryFor(const Term& action) const;
   // The in situ assessment of a started goal, at `level` (default: the estimator's).

@@ -666,6 +666,36 @@ TEST_F(ControlStepsTest, ChooseByDurationTakesTheFasterAlternative) {
               HasSubstr("alternative 2 of 2 (by duration: "));
 }
 
+// An alternative that never succeeds in the ranking's simulation has no time given
+// success: its figure reads "unknown", not "inf s".
+TEST(ControlStepsChoose, AnAlternativeThatNeverSucceedsHasAnUnknownTime) {
+  constexpr std::string_view kYaml = R"yaml(robot:
+  name: Dempster
+actions:
+  - name: jam
+    primitive: true
+    prior: {mean: 0.000000001, strength: 1000000000}
+    say: jam
+  - name: walk
+    primitive: true
+    say: walk
+  - name: leave
+    steps:
+      - choose:
+          - [jam]
+          - [walk]
+        by: duration
+    say: leave
+)yaml";
+  OwnLibraryRun run(kYaml, "jam.yaml", "leave");
+  auto tree = run.manager.TreeOf(run.id);
+  ASSERT_TRUE(tree);
+  const NodeId choose = tree->StepChildren(tree->root()).front();
+  EXPECT_THAT(tree->node(choose).justification.text,
+              HasSubstr("alternative 2 of 2 (by duration: unknown vs "));
+  EXPECT_THAT(tree->node(choose).justification.text, Not(HasSubstr("inf")));
+}
+
 TEST_F(ControlStepsTest, ACustomChooseCallbackIsHonoured) {
   RecordRuns("push(door)", Outcome::kSuccess, 8, 1.0);  // the default would pick push
   GoalManagerOptions options;
