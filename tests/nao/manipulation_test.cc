@@ -18,11 +18,14 @@
 namespace selfassess {
 namespace {
 
+using nao_test_support::NoiseOfCallAfter;
 using nao_test_support::Sig;
 using nao_test_support::T;
 using nao_test_support::Ctx;
 using nao_test_support::Exact;
 using nao_test_support::ExpectSuccessRateMatchesTruth;
+using nao_test_support::ExpectWithinLimitsThroughout;
+using nao_test_support::PlanOf;
 
 constexpr double kArm = 0.3 * 8.26797;      // shoulder pitch at 0.3 of max
 constexpr double kArmRoll = 0.3 * 7.19407;  // elbow roll, head pitch
@@ -31,22 +34,7 @@ constexpr double kHand = 0.3 * 8.33;        // hand opening per second
 class ManipulationPlanTest : public testing::Test {
  protected:
   MotionPlan Plan(const char* text, const JointState& from) {
-    auto primitive = ParsePrimitive(Sig(text));
-    EXPECT_TRUE(primitive) << text << ": " << primitive.error().message;
-    if (!primitive) return {};
-    auto plan = PlanMotion(*primitive, from, options_);
-    EXPECT_TRUE(plan) << text << ": " << plan.error().message;
-    return plan ? *plan : MotionPlan{};
-  }
-
-  void ExpectWithinLimitsThroughout(const MotionPlan& plan, const JointState& from) {
-    for (int i = 0; i <= 200; ++i) {
-      const JointState state = plan.StateAt(from, i / 200.0);
-      for (const JointSpec& spec : AllJoints()) {
-        ASSERT_TRUE(CheckWithinLimits(spec.joint, state.angle(spec.joint)))
-            << spec.name << " at " << i / 200.0;
-      }
-    }
+    return PlanOf(text, from, options_);
   }
 
   // The expected grasp duration from rest, closing the hand to `grip`.
@@ -275,36 +263,14 @@ TEST(SimulatedNaoManipulation, FailedReleaseSaysWhatWentWrong) {
   FAIL() << "no failed release in 100 attempts at p = 0.495";
 }
 
-TEST(SimulatedNaoManipulation, StopAlreadyRequestedCancelsTheGraspAtOnce) {
-  VirtualClock clock;
-  SimulatedNao nao(clock, Exact());
-  std::stop_source source;
-  source.request_stop();
-  const JointState before = nao.joint_state();
-  const PrimitiveResult result = nao.Execute(Sig("grasp(toy)"), source.get_token());
-  EXPECT_EQ(result.outcome, Outcome::kCanceled);
-  EXPECT_DOUBLE_EQ(result.duration_s, 0.0);
-  EXPECT_EQ(nao.joint_state(), before);
-}
-
 // Grasp and release take the same four draws as every other call: the call after
 // them sees the same noise.
 TEST(SimulatedNaoManipulation, GraspAndReleaseTakeTheSameDraws) {
   const char* middles[] = {"look(left)", "grasp(cup)", "grasp(toy)", "release(ball)",
                            "grasp(table)"};
-  std::vector<double> noise;
-  for (const char* middle : middles) {
-    VirtualClock clock;
-    SimulatedNao::Options options;
-    options.seed = 51;
-    SimulatedNao nao(clock, options, Ctx({"clutter=high", "light=dark"}));
-    (void)nao.Execute(Sig("raise(arms)"), {});
-    (void)nao.Execute(Sig(middle), {});
-    const double median_s = nao.ground_truth().MedianDurationS(
-        Sig("speak(greeting)"), nao.CurrentContext(), nao.joint_state());
-    const PrimitiveResult last = nao.Execute(Sig("speak(greeting)"), {});
-    noise.push_back(std::log(last.duration_s / median_s));
-  }
+  const Context context = Ctx({"clutter=high", "light=dark"});
+  std::vector<double> noise;  // log(duration / median) of the call after the middle one
+  for (const char* middle : middles) noise.push_back(NoiseOfCallAfter(middle, 51, context));
   for (std::size_t i = 1; i < noise.size(); ++i) {
     EXPECT_NEAR(noise[i], noise[0], 1e-12) << middles[i];
   }

@@ -1,5 +1,6 @@
 // Helpers shared by the nao/ tests: terms, signatures and contexts from text, noiseless
-// simulator options, and the check of empirical success rates against the ground truth.
+// simulator options, motion plans from text and their check against the joint limits,
+// and the check of empirical success rates against the ground truth.
 #ifndef SELFASSESS_TESTS_NAO_NAO_TEST_SUPPORT_H_
 #define SELFASSESS_TESTS_NAO_NAO_TEST_SUPPORT_H_
 
@@ -13,6 +14,8 @@
 #include "model/context.h"
 #include "model/signature.h"
 #include "model/term.h"
+#include "nao/joints.h"
+#include "nao/motion.h"
 #include "nao/sim_nao.h"
 
 namespace selfassess::nao_test_support {
@@ -37,6 +40,46 @@ inline SimulatedNao::Options Exact(std::uint64_t seed = 1) {
   options.seed = seed;
   options.duration_log_sd = 0.0;
   return options;
+}
+
+// The motion plan of primitive `text` from `from` (a test failure, and an empty plan,
+// when it does not parse or plan).
+inline MotionPlan PlanOf(const char* text, const JointState& from,
+                         const SimulatedNaoOptions& options) {
+  auto primitive = ParsePrimitive(Sig(text));
+  EXPECT_TRUE(primitive) << text << ": " << primitive.error().message;
+  if (!primitive) return {};
+  auto plan = PlanMotion(*primitive, from, options);
+  EXPECT_TRUE(plan) << text << ": " << plan.error().message;
+  return plan ? *plan : MotionPlan{};
+}
+
+// Every state along the plan (at 200 fractions) is within every joint's limits.
+inline void ExpectWithinLimitsThroughout(const MotionPlan& plan, const JointState& from) {
+  for (int i = 0; i <= 200; ++i) {
+    const JointState state = plan.StateAt(from, i / 200.0);
+    for (const JointSpec& spec : AllJoints()) {
+      ASSERT_TRUE(CheckWithinLimits(spec.joint, state.angle(spec.joint)))
+          << spec.name << " at " << i / 200.0;
+    }
+  }
+}
+
+// log(duration / median) of speak(greeting) after raise(arms) and then `middle`, on a
+// simulator seeded with `seed` in `context`: the same for every `middle` that takes the
+// same random draws as any other call.
+inline double NoiseOfCallAfter(const char* middle, std::uint64_t seed,
+                               const Context& context = {}) {
+  VirtualClock clock;
+  SimulatedNao::Options options;
+  options.seed = seed;
+  SimulatedNao nao(clock, options, context);
+  (void)nao.Execute(Sig("raise(arms)"), {});
+  (void)nao.Execute(Sig(middle), {});
+  const double median_s = nao.ground_truth().MedianDurationS(
+      Sig("speak(greeting)"), nao.CurrentContext(), nao.joint_state());
+  const PrimitiveResult last = nao.Execute(Sig("speak(greeting)"), {});
+  return std::log(last.duration_s / median_s);
 }
 
 // 20,000 seeded executions; the empirical rate must lie within 4 binomial standard

@@ -17,6 +17,7 @@
 namespace selfassess {
 namespace {
 
+using nao_test_support::NoiseOfCallAfter;
 using nao_test_support::Sig;
 using nao_test_support::T;
 using nao_test_support::Ctx;
@@ -173,19 +174,7 @@ TEST(SimulatedNaoPrimitives, EveryCallTakesTheSameDraws) {
   const char* middles[] = {"look(left)", "turn(left)",    "walk(closer)",
                            "kick(ball)", "wave(leftarm)", "speak(name)"};
   std::vector<double> noise;  // log(duration / median) of the call after the middle one
-  for (const char* middle : middles) {
-    VirtualClock clock;
-    SimulatedNao::Options options;
-    options.seed = 21;
-    SimulatedNao nao(clock, options);
-    (void)nao.Execute(Sig("raise(arms)"), {});
-    (void)nao.Execute(Sig(middle), {});
-    const JointState from = nao.joint_state();
-    const double median_s =
-        nao.ground_truth().MedianDurationS(Sig("speak(greeting)"), {}, from);
-    const PrimitiveResult last = nao.Execute(Sig("speak(greeting)"), {});
-    noise.push_back(std::log(last.duration_s / median_s));
-  }
+  for (const char* middle : middles) noise.push_back(NoiseOfCallAfter(middle, 21));
   for (std::size_t i = 1; i < noise.size(); ++i) {
     EXPECT_NEAR(noise[i], noise[0], 1e-12) << middles[i];
   }

@@ -288,15 +288,17 @@ TEST(SimulatedNao, UnknownPrimitiveFailsWithoutMoving) {
 }
 
 TEST(SimulatedNao, StopAlreadyRequestedCancelsAtOnceOnAVirtualClock) {
-  VirtualClock clock;
-  SimulatedNao nao(clock, Exact());
-  std::stop_source source;
-  source.request_stop();
-  const JointState before = nao.joint_state();
-  const PrimitiveResult result = nao.Execute(Sig("raise(arms)"), source.get_token());
-  EXPECT_EQ(result.outcome, Outcome::kCanceled);
-  EXPECT_DOUBLE_EQ(result.duration_s, 0.0);
-  EXPECT_EQ(nao.joint_state(), before);
+  for (const char* primitive : {"raise(arms)", "grasp(toy)"}) {  // a grasp, too
+    VirtualClock clock;
+    SimulatedNao nao(clock, Exact());
+    std::stop_source source;
+    source.request_stop();
+    const JointState before = nao.joint_state();
+    const PrimitiveResult result = nao.Execute(Sig(primitive), source.get_token());
+    EXPECT_EQ(result.outcome, Outcome::kCanceled) << primitive;
+    EXPECT_DOUBLE_EQ(result.duration_s, 0.0) << primitive;
+    EXPECT_EQ(nao.joint_state(), before) << primitive;
+  }
 }
 
 // On a real clock a long motion (raise(arms) at 5 % of full speed, about 6.6 s) is

@@ -6,8 +6,13 @@
 
 #include <cmath>
 
+#include "tests/nao/nao_test_support.h"
+
 namespace selfassess {
 namespace {
+
+using nao_test_support::ExpectWithinLimitsThroughout;
+using nao_test_support::PlanOf;
 
 Primitive Parse(const char* text) {
   auto signature = Signature::Parse(text);
@@ -25,20 +30,7 @@ constexpr double kArmRoll = 0.3 * 7.19407;
 class WholeBodyMotionTest : public testing::Test {
  protected:
   MotionPlan Plan(const char* text, const JointState& from) {
-    auto plan = PlanMotion(Parse(text), from, options_);
-    EXPECT_TRUE(plan) << text << ": " << plan.error().message;
-    return plan ? *plan : MotionPlan{};
-  }
-
-  // Every state along the plan (at 200 fractions) is within every joint's limits.
-  void ExpectWithinLimitsThroughout(const MotionPlan& plan, const JointState& from) {
-    for (int i = 0; i <= 200; ++i) {
-      const JointState state = plan.StateAt(from, i / 200.0);
-      for (const JointSpec& spec : AllJoints()) {
-        ASSERT_TRUE(CheckWithinLimits(spec.joint, state.angle(spec.joint)))
-            << spec.name << " at " << i / 200.0;
-      }
-    }
+    return PlanOf(text, from, options_);
   }
 
   SimulatedNaoOptions options_;
