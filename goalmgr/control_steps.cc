@@ -126,20 +126,8 @@ void GoalExecutor::StartIf(NodeId id) {
 std::optional<bool> GoalExecutor::DecideIf(NodeId if_node, std::string& why) {
   const Step& step = *tree_.node(if_node).step;
   const Bindings bindings = tree_.node(if_node).arguments;
-  std::vector<Term> conditions;
-  for (const Term& condition : step.conditions) {
-    conditions.push_back(Substitute(condition, bindings));
-  }
-  ExecutionNode check;
-  check.kind = ExecutionNode::Kind::kCondition;
-  check.label = "if";
-  check.action = Term::Compound("if", {});
-  check.conditions = conditions;
-  check.arguments = bindings;
-  check.context = tree_.node(if_node).context;
-  check.start_s = env_.clock->NowS();
-  check.end_s = check.start_s;
-  const NodeId check_id = tree_.Add(std::move(check), if_node);
+  const NodeId check_id = AddCheck(if_node, "if", step.conditions);
+  const std::vector<Term> conditions = tree_.node(check_id).conditions;  // substituted
   const std::string conjunction = JoinTerms(conditions, " and ");
 
   // A `p:` condition is observed when the robot can observe every conjunct.
@@ -173,13 +161,7 @@ std::optional<bool> GoalExecutor::DecideIf(NodeId if_node, std::string& why) {
   } else {
     auto holds = env_.beliefs->HoldsAll(step.conditions, bindings);
     if (!holds) {
-      ExecutionNode& node = tree_.node(check_id);
-      node.status = ActionStatus::kFailed;
-      node.justification =
-          Because(Justification::Reason::kConditionError,
-                  "the check could not be evaluated: " + holds.error().message,
-                  conditions.front());
-      NotifyNode(check_id);
+      SettleCheck(check_id, std::unexpected(holds.error()));  // a kConditionError
       why = fmt::format("the condition {} could not be evaluated: {}", conjunction,
                         holds.error().message);
       return std::nullopt;
