@@ -66,13 +66,9 @@ Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) 
   std::string library_path = ResolveLibraryPath(global.library);
   auto library = ActionLibrary::LoadFile(library_path);
   if (!library) return std::unexpected(library.error());
-  if (!library->Find(*goal) && library->FindByPostCondition(*goal).empty()) {
-    return MakeError(ErrorCode::kNotFound,
-                     fmt::format("--goal {}: no action of the library performs or achieves it",
-                                 flags.goal));
-  }
-  // Everything the goal manager would refuse (an argument left unbound) is refused
-  // before any mission is written. The ranking does not matter here.
+  // Everything the goal manager would refuse (no action performs or achieves the goal,
+  // an argument left unbound) is refused before any mission is written. The ranking
+  // does not matter here.
   auto selectable = ActionSelector(*library).Select(
       *goal, [](const Term&, const Context&) -> Result<SuccessEstimate> { return SuccessEstimate{}; },
       *fixed);
