@@ -241,12 +241,6 @@ Result<RootConditions> PlanAssessor::CheckRootConditions(const Term& action,
     }
   }
   if (result.conditions.empty()) return result;
-  std::optional<BeliefStore> beliefs;
-  if (beliefs_ != nullptr) {
-    beliefs = *beliefs_;
-    for (const Term& fact : hypotheses.assume_true) (void)beliefs->Assert(fact);
-    for (const Term& fact : hypotheses.assume_false) beliefs->Retract(fact);
-  }
   for (const Term& condition : result.conditions) {
     std::optional<bool> holds;
     if (std::find(hypotheses.assume_false.begin(), hypotheses.assume_false.end(), condition) !=
@@ -255,8 +249,8 @@ Result<RootConditions> PlanAssessor::CheckRootConditions(const Term& action,
     } else if (std::find(hypotheses.assume_true.begin(), hypotheses.assume_true.end(),
                          condition) != hypotheses.assume_true.end()) {
       holds = true;
-    } else if (beliefs) {
-      auto decided = beliefs->HoldsAll({condition});
+    } else if (beliefs_ != nullptr) {
+      auto decided = HoldsUnder(*beliefs_, hypotheses, {condition});
       if (!decided) return std::unexpected(decided.error());
       holds = *decided;
     }

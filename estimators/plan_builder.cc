@@ -26,6 +26,17 @@ bool Contains(const std::vector<Term>& terms, const Term& term) {
 
 }  // namespace
 
+Result<bool> HoldsUnder(const BeliefStore& beliefs, const Hypotheses& hypotheses,
+                        const std::vector<Term>& conditions) {
+  if (hypotheses.assume_true.empty() && hypotheses.assume_false.empty()) {
+    return beliefs.HoldsAll(conditions);
+  }
+  BeliefStore assumed = beliefs;
+  for (const Term& fact : hypotheses.assume_true) (void)assumed.Assert(fact);
+  for (const Term& fact : hypotheses.assume_false) assumed.Retract(fact);
+  return assumed.HoldsAll(conditions);
+}
+
 Result<void> PlanBuildOptions::Validate() const {
   if (max_depth < 1) {
     return MakeError(ErrorCode::kInvalidArgument,
@@ -314,10 +325,7 @@ class PlanBuilder::Expansion {
                        fmt::format("the condition {} is decided by beliefs, and none were given",
                                    JoinTerms(conditions, " and ")));
     }
-    BeliefStore beliefs = *builder_.beliefs_;
-    for (const Term& fact : hypotheses_.assume_true) (void)beliefs.Assert(fact);
-    for (const Term& fact : hypotheses_.assume_false) beliefs.Retract(fact);
-    auto holds = beliefs.HoldsAll(conditions);
+    auto holds = HoldsUnder(*builder_.beliefs_, hypotheses_, conditions);
     if (!holds) return std::unexpected(holds.error());
     return std::optional<bool>(*holds);
   }

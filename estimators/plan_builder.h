@@ -40,6 +40,13 @@ struct Hypotheses {
   }
 };
 
+// Whether `conditions` all hold in `beliefs` once the hypotheses' states are assumed
+// (asserted, then retracted); the beliefs are copied only when there is something to
+// assume. The belief store's errors.
+[[nodiscard]] Result<bool> HoldsUnder(const BeliefStore& beliefs,
+                                      const Hypotheses& hypotheses,
+                                      const std::vector<Term>& conditions);
+
 // How a `choose` step's alternatives compare now: the figure that decides, per
 // alternative (by success: P(success), exact or sampled; by duration: the median
 // seconds given success, sampled; +infinity for an alternative that never succeeded
