@@ -421,6 +421,10 @@ Result<DurationEstimate> DurationEstimator::Compose(
   double mean = 0.0;
   double variance = 0.0;
   double n = 0.0;
+  DurationOptions inner_options = options_;  // the steps' estimates: what Compose reads
+  inner_options.quantiles = kComposeQuantiles;
+  inner_options.within_s.reset();
+  const DurationEstimator inner(library_, model_, std::move(inner_options));
   for (const Step& step : match.script->steps) {
     if (step.kind != Step::Kind::kAction) {
       stack.pop_back();
@@ -429,10 +433,6 @@ Result<DurationEstimate> DurationEstimator::Compose(
           fmt::format("{}: the '{}' step of '{}' needs the plan estimator",
                       step.location.ToString(), ToString(step.kind), match.script->name));
     }
-    DurationOptions inner_options = options_;
-    inner_options.quantiles = kComposeQuantiles;
-    inner_options.within_s.reset();
-    DurationEstimator inner(library_, model_, std::move(inner_options));
     auto part = inner.EstimateWithDepth(Substitute(step.action, match.bindings), context,
                                         depth + 1, stack);
     if (!part) {

@@ -444,22 +444,10 @@ Result<ScriptMatch> SuccessEstimator::Resolve(const Term& action) const {
   return *match;
 }
 
-void SuccessEstimator::FillBeta(const BetaBernoulli& beta, SuccessEstimate& estimate) const {
-  estimate.mean = beta.Mean();
-  estimate.sd = beta.Sd();
-  estimate.level = options_.level;
-  estimate.interval = beta.CredibleInterval(options_.level);
-  estimate.hdi = options_.highest_density ? beta.HighestDensityInterval(options_.level)
-                                          : estimate.interval;
-  estimate.alpha = beta.alpha();
-  estimate.beta = beta.beta();
-  estimate.threshold = options_.threshold;
-  estimate.probability_above.reset();
-  if (options_.threshold) estimate.probability_above = beta.ProbabilityAbove(*options_.threshold);
-}
-
 void SuccessEstimator::Fill(const Level& level, SuccessEstimate& estimate) const {
-  FillBeta(level.beta, estimate);
+  // The logistic level replaces the Beta's highest-density interval: not searched.
+  Summarize(level.beta, options_.level, options_.threshold,
+            options_.highest_density && !level.logistic, estimate);
   if (level.logistic) {
     // The logistic model's own posterior gives mean, sd and the exact interval; the
     // Beta is its moment match.
@@ -515,7 +503,8 @@ Result<SuccessEstimate> SuccessEstimator::Estimate(const Term& action,
     return estimate;
   }
   if (match->script->primitive) {
-    FillBeta(BetaBernoulli(), estimate);
+    Summarize(BetaBernoulli(), options_.level, options_.threshold,
+              options_.highest_density, estimate);
     estimate.source = EstimateSource::kDefault;
     estimate.prior = "default prior Beta(1, 1) for a primitive";
     return estimate;
@@ -524,7 +513,8 @@ Result<SuccessEstimate> SuccessEstimator::Estimate(const Term& action,
   if (!moments) return std::unexpected(moments.error());
   double mean = std::clamp(moments->mean, 1e-12, 1.0 - 1e-12);
   double variance = std::max(moments->second - moments->mean * moments->mean, 0.0);
-  FillBeta(BetaBernoulli::MomentMatched(mean, variance), estimate);
+  Summarize(BetaBernoulli::MomentMatched(mean, variance), options_.level,
+            options_.threshold, options_.highest_density, estimate);
   estimate.mean = moments->mean;
   estimate.sd = std::sqrt(variance);
   estimate.source = EstimateSource::kComposed;

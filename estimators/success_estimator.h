@@ -141,7 +141,6 @@ class SuccessEstimator {
   Result<Moments> ComposePlan(const ScriptMatch& match) const;
   // Fills the summary fields of `estimate` from a level.
   void Fill(const Level& level, SuccessEstimate& estimate) const;
-  void FillBeta(const BetaBernoulli& beta, SuccessEstimate& estimate) const;
   Result<ScriptMatch> Resolve(const Term& action) const;
   // Cached fits (keyed by what they pool), recomputed when the model changes.
   std::optional<ConcentrationFit> CachedConcentration(const std::string& key,
