@@ -67,6 +67,21 @@ std::string Conversation::Respond(std::string_view utterance) {
 }
 
 std::string Conversation::Answer(const Request& request) {
+  // A known action named without an argument it needs ("raise") gets a question back
+  // ("Should I raise my arms or my head?") whatever is asked of it; Compare asks for
+  // either of its two actions itself.
+  switch (request.kind) {
+    case Request::Kind::kDescribe:
+    case Request::Kind::kProbability:
+    case Request::Kind::kDo:
+    case Request::Kind::kDuration:
+    case Request::Kind::kConfidence:
+    case Request::Kind::kWeakestStep:
+      if (auto ask = AskForMissingArgument(manager_.library(), request.action)) return *ask;
+      break;
+    default:
+      break;
+  }
   switch (request.kind) {
     case Request::Kind::kGreet: return Greet(request);
     case Request::Kind::kKnowHow: return KnowHow(request);
@@ -100,7 +115,6 @@ std::string Conversation::KnowHow(const Request& request) const {
 }
 
 std::string Conversation::Describe(const Request& request) const {
-  if (auto ask = AskForMissingArgument(manager_.library(), request.action)) return *ask;
   auto description = DescribeHow(manager_.library(), request.action);
   if (!description) return DoNotKnow(request);
   return *description;
@@ -109,7 +123,6 @@ std::string Conversation::Describe(const Request& request) const {
 std::string Conversation::Probability(const Request& request) const {
   const ActionLibrary& library = manager_.library();
   if (!library.Find(request.action)) return DoNotKnow(request);
-  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto estimate = manager_.Assess(request.action);
   if (!estimate) {
     if (estimate.error().code == ErrorCode::kNotFound) return DoNotKnow(request);
@@ -152,7 +165,6 @@ double QuantileOf(const DurationEstimate& estimate, double q, double otherwise) 
 std::string Conversation::Duration(const Request& request) const {
   const ActionLibrary& library = manager_.library();
   if (!library.Find(request.action)) return DoNotKnow(request);
-  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto estimate = manager_.AssessDuration(request.action);
   if (!estimate) return fmt::format("I cannot estimate that: {}.", estimate.error().message);
   if (estimate->unmet_condition) {
@@ -171,7 +183,6 @@ std::string Conversation::Duration(const Request& request) const {
 std::string Conversation::Confidence(const Request& request) const {
   const ActionLibrary& library = manager_.library();
   if (!library.Find(request.action)) return DoNotKnow(request);
-  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto estimate = manager_.Assess(request.action);
   if (!estimate) return fmt::format("I cannot assess that: {}.", estimate.error().message);
   std::string basis =
@@ -188,7 +199,6 @@ std::string Conversation::Confidence(const Request& request) const {
 std::string Conversation::WeakestStep(const Request& request) const {
   const ActionLibrary& library = manager_.library();
   if (!library.Find(request.action)) return DoNotKnow(request);
-  if (auto ask = AskForMissingArgument(library, request.action)) return *ask;
   auto explanation = manager_.Explain(request.action);
   if (!explanation) return fmt::format("I cannot assess that: {}.", explanation.error().message);
   if (!explanation->most_likely_to_fail) {
@@ -238,7 +248,6 @@ std::string Conversation::Compare(const Request& request) const {
 }
 
 std::string Conversation::Do(const Request& request) {
-  if (auto ask = AskForMissingArgument(manager_.library(), request.action)) return *ask;
   auto id = manager_.Submit(request.action);
   if (id) return "Okay.";
   if (id.error().code == ErrorCode::kNotFound) return DoNotKnow(request);
