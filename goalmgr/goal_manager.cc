@@ -156,13 +156,7 @@ Result<void> GoalManager::Resume(GoalId id) {
   } else if (options_.preempt && goal.priority >= running->goal->priority) {
     // It takes the robot back from the goal that ran during the pause; that one is
     // preempted (its running primitive completes first) and resumes by itself later.
-    Goal& preempted = *running->goal;
-    preempted.status = GoalStatus::kSuspended;
-    preempted.suspended_by_request = false;
-    preempted.justification = fmt::format("preempted by goal {} ({}), resumed", goal.id,
-                                          goal.target.ToString());
-    if (!running->executor->in_primitive()) running->executor->MarkPaused();
-    NotifyGoal(preempted);
+    Preempt(*running, goal, ", resumed");
     goal.status = GoalStatus::kActive;
     entry->executor->ClearPaused();
   } else {
@@ -253,12 +247,7 @@ GoalManager::Entry* GoalManager::Schedule() {
     bool preempt = options_.preempt && best != nullptr &&
                    best->goal->priority > running->goal->priority;
     if (!preempt) return running;
-    running->goal->status = GoalStatus::kSuspended;
-    running->goal->suspended_by_request = false;
-    running->goal->justification = fmt::format("preempted by goal {} ({})", best->goal->id,
-                                               best->goal->target.ToString());
-    running->executor->MarkPaused();
-    NotifyGoal(*running->goal);
+    Preempt(*running, *best->goal, "");
   }
   if (best == nullptr) return nullptr;
   best->goal->status = GoalStatus::kActive;
@@ -502,6 +491,17 @@ Result<std::optional<StepInfo>> GoalManager::StepOf(StepLocation location, GoalI
       return std::optional<StepInfo>();
   }
   return std::optional<StepInfo>();
+}
+
+void GoalManager::Preempt(Entry& running, const Goal& by, std::string_view suffix) {
+  Goal& preempted = *running.goal;
+  preempted.status = GoalStatus::kSuspended;
+  preempted.suspended_by_request = false;
+  preempted.justification =
+      fmt::format("preempted by goal {} ({}){}", by.id, by.target.ToString(), suffix);
+  // A primitive in flight completes first; its step is marked paused when it ends.
+  if (!running.executor->in_primitive()) running.executor->MarkPaused();
+  NotifyGoal(preempted);
 }
 
 PlanAssessor GoalManager::MakeAssessor(bool durations,

@@ -190,6 +190,9 @@ class GoalManager {
     std::optional<InSituBaseline> baseline;  // frozen when the goal starts
   };
 
+  // Suspends the goal of `running` for `by` (its justification names `by`, then
+  // `suffix`) and notifies. REQUIRES: the lock.
+  void Preempt(Entry& running, const Goal& by, std::string_view suffix);
   // A plan assessor over the manager's library, model and beliefs. REQUIRES: the lock.
   PlanAssessor MakeAssessor(bool durations,
                             std::optional<double> level = std::nullopt) const;
