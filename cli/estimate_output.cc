@@ -139,8 +139,7 @@ std::string ComparisonJson(const Comparison& comparison) {
   nlohmann::ordered_json json;
   json["by"] = std::string(ToString(comparison.by));
   if (comparison.deadline_s) json["deadline_s"] = *comparison.deadline_s;
-  // A tie (the same figure, as for an action compared with itself) names no winner.
-  const bool tie = comparison.first_value == comparison.second_value;
+  const bool tie = comparison.tie();
   json["tie"] = tie;
   json["better"] = tie ? nlohmann::ordered_json() : nlohmann::ordered_json(comparison.better);
   json["better_action"] = tie ? nlohmann::ordered_json()
@@ -156,7 +155,7 @@ std::string ComparisonJson(const Comparison& comparison) {
 }
 
 std::string ComparisonText(const Comparison& comparison) {
-  if (comparison.first_value == comparison.second_value) {
+  if (comparison.tie()) {
     return fmt::format("{} and {} are equal by {}: {}\n", comparison.first.success.action,
                        comparison.second.success.action, ToString(comparison.by),
                        comparison.reason);

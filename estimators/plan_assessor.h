@@ -112,6 +112,9 @@ struct Comparison {
   double first_value = 0.0;   // the compared figure of each
   double second_value = 0.0;
   std::string reason;   // "P(success) 0.9 vs 0.5", "median duration 7.3 s vs 12 s"
+
+  // The same figure (an action compared with itself, say): `better` names no winner.
+  bool tie() const { return first_value == second_value; }
 };
 
 // `options` with the quantile 0.5 added when it is not among options.quantiles (the
