@@ -1,8 +1,9 @@
 # selfassess: a Bayesian self-assessment engine for autonomous robots.
-# One library target per module folder; target_link_libraries states each module's
-# real dependencies, so the one-way order of DESIGN.md is enforced by the build:
-#   model <- estimators <- goalmgr <- nao ; goalmgr <- dialogue ; model <- data
-#   model, estimators, data <- reports ; cli -> everything
+# One library target per module folder (cmake/module_targets.cmake). The one-way order
+# of DESIGN.md section 1 is written once, in cmake/modules.cmake, and enforced by the
+# build: each module links, and sees the headers of, only the modules it may use:
+#   model <- estimators <- plans <- goalmgr <- nao ; goalmgr <- dialogue ; model <- data
+#   data, plans <- reports ; cli -> everything
 cmake_minimum_required(VERSION 3.25)
 project(selfassess VERSION 0.1.0 LANGUAGES CXX)
 
@@ -39,11 +40,13 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# Includes are written from the repository root: #include "model/term.h".
-include_directories(${PROJECT_SOURCE_DIR})
+# Includes are written from the repository root: #include "model/term.h". Each module
+# sees only the folders it may use (cmake/module_targets.cmake).
+include(cmake/module_targets.cmake)
 
 add_subdirectory(model)
 add_subdirectory(estimators)
+add_subdirectory(plans)
 add_subdirectory(goalmgr)
 add_subdirectory(data)
 add_subdirectory(nao)

@@ -2,6 +2,7 @@
 # never asserted. scripts/run-benchmarks runs them all with their baselines.
 foreach(bench empirical_bayes plan_exact plan_monte_carlo query_latency rebuild)
   add_executable(bench_${bench} bench_${bench}.cc)
-  target_link_libraries(bench_${bench} PRIVATE selfassess::estimators selfassess::data
+  target_include_directories(bench_${bench} PRIVATE ${SELFASSESS_SOURCE_INCLUDE})
+  target_link_libraries(bench_${bench} PRIVATE selfassess::plans selfassess::data fmt::fmt
                         benchmark::benchmark)
 endforeach()

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/plan_exact.h"
+#include "plans/plan_exact.h"
 
 namespace selfassess {
 namespace {

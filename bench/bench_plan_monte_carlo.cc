@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/plan_monte_carlo.h"
+#include "plans/plan_monte_carlo.h"
 
 namespace selfassess {
 namespace {

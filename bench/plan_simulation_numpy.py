@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""NumPy baseline of SimulatePlan (estimators/plan_monte_carlo.h): the same plan
+"""NumPy baseline of SimulatePlan (plans/plan_monte_carlo.h): the same plan
 simulation, vectorized over samples, on a plan written by
 `bench_plan_monte_carlo --write_plans=DIR`.
 

@@ -1,11 +1,11 @@
 #include "cli/estimate_output.h"
 
-#include "dialogue/responder.h"
-
 #include <cmath>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include "model/number_format.h"
 
 namespace selfassess::cli {
 namespace {
@@ -71,7 +71,7 @@ nlohmann::ordered_json AssessmentObject(const PlanAssessment& assessment) {
   const bool has_duration = !assessment.duration.quantiles.empty();
   nlohmann::ordered_json json =
       EstimateObject(assessment.success, has_duration ? &assessment.duration : nullptr);
-  json["method"] = assessment.method;
+  json["method"] = std::string(ToString(assessment.method));
   if (assessment.simulation) {
     // plan_success is the sampled success of the plan from its steps alone: the answer
     // itself when method is "Monte Carlo", else a cross-check of the exact composition
@@ -87,7 +87,7 @@ nlohmann::ordered_json AssessmentObject(const PlanAssessment& assessment) {
     all_runs["mean_s"] = assessment.simulation->duration_mean_s.value;
     nlohmann::ordered_json quantiles;
     for (const auto& [q, figure] : assessment.simulation->duration_quantiles_s) {
-      quantiles[FormatNumber(q)] = figure.value;
+      quantiles[Number(q)] = figure.value;
     }
     all_runs["quantiles"] = quantiles;
     if (assessment.simulation->within_deadline) {
@@ -104,7 +104,7 @@ nlohmann::ordered_json AssessmentObject(const PlanAssessment& assessment) {
 
 }  // namespace
 
-std::string Number(double value) { return FormatNumber(value); }
+std::string Number(double value) { return FormatNumber(value, kWrittenNumber); }
 
 std::string EstimateJson(const SuccessEstimate& estimate, const DurationEstimate* duration) {
   return EstimateObject(estimate, duration).dump(2);
@@ -118,9 +118,9 @@ std::string AssessmentText(const PlanAssessment& assessment) {
   const bool has_duration = !assessment.duration.quantiles.empty();
   std::string text =
       EstimateText(assessment.success, has_duration ? &assessment.duration : nullptr);
-  text += fmt::format("  method       {}\n", assessment.method);
+  text += fmt::format("  method       {}\n", ToString(assessment.method));
   if (assessment.simulation) {
-    const bool is_answer = assessment.method.starts_with("Monte Carlo");
+    const bool is_answer = assessment.method == AssessmentMethod::kMonteCarlo;
     text += fmt::format("  monte carlo  {} samples; {} {} ± {} (standard error)\n",
                         assessment.simulation->samples,
                         is_answer ? "P(success)" : "P(its steps succeed)",

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "estimators/duration_estimate.h"
-#include "estimators/plan_assessor.h"
+#include "plans/plan_assessor.h"
 #include "estimators/success_estimate.h"
 
 namespace selfassess::cli {
@@ -35,7 +35,8 @@ std::string AssessmentText(const PlanAssessment& assessment);
 std::string ComparisonJson(const Comparison& comparison);
 std::string ComparisonText(const Comparison& comparison);
 
-// Up to 5 significant digits in fixed notation (dialogue's FormatNumber): 0.9, 0.91667.
+// A number on a written line (model/number_format.h, kWrittenNumber): up to 5 significant
+// digits in fixed notation, 0.9, 0.91667; a tiny magnitude as 2.0e-11.
 std::string Number(double value);
 
 }  // namespace selfassess::cli

@@ -13,7 +13,7 @@
 #include "data/sqlite_experience_store.h"
 #include "dialogue/description.h"
 #include "estimators/duration_estimator.h"
-#include "estimators/plan_assessor.h"
+#include "plans/plan_assessor.h"
 #include "estimators/success_estimator.h"
 #include "model/action_library.h"
 #include "notebooks-free-reports/mission_report.h"

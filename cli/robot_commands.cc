@@ -17,27 +17,18 @@
 #include "cli/session.h"
 #include "data/sqlite_experience_store.h"
 #include "dialogue/chat_script.h"
-#include "dialogue/responder.h"
+#include "dialogue/conversation.h"
+#include "model/text.h"
 
 namespace selfassess::cli {
 namespace {
-
-std::string_view Trim(std::string_view text) {
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) {
-    text.remove_prefix(1);
-  }
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) {
-    text.remove_suffix(1);
-  }
-  return text;
-}
 
 // Plays a loaded script in `session` and prints the transcript. The mission is finished
 // (and its report written) whether or not the script plays to the end: what ran is
 // recorded. (A script that does not load never gets a session: callers load it first.)
 Result<std::string> PlayScript(Session& session, const ChatScript& script,
                                const std::string& speaker, const std::string& report_dir) {
-  Conversation conversation(session.manager(), speaker);
+  Conversation conversation(session.manager(), session.assessment(), speaker);
   ScriptPlayer player(conversation, session.manager(), session.virtual_clock());
   auto transcript = player.Play(script);
   if (transcript) {
@@ -89,7 +80,7 @@ Result<void> CheckOnlyDemoMissions(const std::string& path) {
 
 Result<void> Interactive(Session& session, const std::string& speaker,
                          const std::string& report_dir) {
-  Conversation conversation(session.manager(), speaker);
+  Conversation conversation(session.manager(), session.assessment(), speaker);
   const bool prompt = isatty(fileno(stdin)) != 0;
   if (prompt) {
     fmt::print("Talking to {} (simulated Nao, real time). Type 'quit' to end.\n",

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "cli/snapshots.h"
-#include "estimators/plan_assessor.h"
+#include "plans/plan_assessor.h"
 #include "nao/ground_truth.h"
 #include "notebooks-free-reports/mission_report.h"
 
@@ -88,6 +88,7 @@ Result<std::unique_ptr<Session>> Session::Open(const SessionOptions& options) {
       std::make_unique<GoalManager>(session->library_, std::move(*beliefs), session->model_,
                                     *session->robot_, *session->clock_);
   session->manager_->AddObserver(session->observer_.get());
+  session->assessment_ = std::make_unique<SelfAssessment>(*session->manager_);
   if (options.real_time) session->manager_->StartWorker();
   return session;
 }

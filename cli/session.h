@@ -12,6 +12,7 @@
 #include "data/sqlite_experience_store.h"
 #include "goalmgr/clock.h"
 #include "goalmgr/goal_manager.h"
+#include "goalmgr/self_assessment.h"
 #include "model/action_library.h"
 #include "model/context.h"
 #include "model/performance_model.h"
@@ -36,6 +37,7 @@ class Session {
   ~Session();
 
   GoalManager& manager() { return *manager_; }
+  SelfAssessment& assessment() { return *assessment_; }
   // The virtual clock, or nullptr in real time.
   VirtualClock* virtual_clock() { return virtual_clock_; }
   const ActionLibrary& library() const { return library_; }
@@ -59,7 +61,8 @@ class Session {
   VirtualClock* virtual_clock_ = nullptr;
   std::unique_ptr<SimulatedNao> robot_;
   std::unique_ptr<StoreObserver> observer_;
-  std::unique_ptr<GoalManager> manager_;  // last: destroyed first
+  std::unique_ptr<GoalManager> manager_;        // destroyed before what it uses
+  std::unique_ptr<SelfAssessment> assessment_;  // last: destroyed first
   bool finished_ = false;
 };
 

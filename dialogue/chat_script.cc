@@ -8,16 +8,10 @@
 
 #include <fmt/format.h>
 
+#include "model/text.h"
+
 namespace selfassess {
 namespace {
-
-std::string_view Trim(std::string_view text) {
-  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' ||
-                                   c == '\v' || c == '\f'; };
-  while (!text.empty() && blank(text.front())) text.remove_prefix(1);
-  while (!text.empty() && blank(text.back())) text.remove_suffix(1);
-  return text;
-}
 
 // A line quoted in a message, cut when long.
 std::string Quote(std::string_view text) {

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dialogue/responder.h"
+#include "dialogue/conversation.h"
 #include "goalmgr/clock.h"
 #include "goalmgr/goal_manager.h"
 #include "model/error.h"

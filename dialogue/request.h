@@ -1,6 +1,6 @@
 // The semantic request an utterance stands for, in DIARC's style: knowHow(dance),
 // describe(how(dance)), probabilityOf(dance), do(dance), stepOf(current, dance), ...
-// The parser produces requests; the responder answers them.
+// The parser produces requests; the Conversation (dialogue/conversation.h) answers them.
 #ifndef SELFASSESS_DIALOGUE_REQUEST_H_
 #define SELFASSESS_DIALOGUE_REQUEST_H_
 

@@ -1,11 +1,13 @@
 #include "dialogue/say.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 
 #include <fmt/format.h>
 
 #include "model/action_script.h"
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {
@@ -169,5 +171,18 @@ std::optional<std::string> AskForMissingArgument(const ActionLibrary& library,
   return fmt::format("Should I {}{}{}?", lead, lead.empty() ? "" : " ",
                      JoinChoices(choices));
 }
+
+std::string FormatSeconds(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0) return "an unknown time";
+  auto round_to = [](double value, double step) { return std::round(value / step) * step; };
+  if (seconds >= 120.0) {
+    double minutes = seconds / 60.0;
+    return fmt::format("{} minutes", FormatNumber(round_to(minutes, minutes < 10 ? 0.1 : 1.0)));
+  }
+  double shown = seconds < 1.0 ? std::round(seconds * 100.0) / 100.0
+                               : round_to(seconds, seconds < 100.0 ? 0.1 : 1.0);
+  return fmt::format("{} second{}", FormatNumber(shown), shown == 1.0 ? "" : "s");
+}
+
 
 }  // namespace selfassess

@@ -1,6 +1,7 @@
 // Sentences from say templates (DESIGN.md section 6): an action's `say` template with
 // its arguments filled in ("raise my ?part" + {part: arms} -> "raise my arms"), the
-// English list joins the answers use ("I A, I B, and I C"), and the question for an
+// English list joins the answers use ("I A, I B, and I C"), seconds in words ("9.8
+// seconds", "3.5 minutes"; numbers by model/number_format.h), and the question for an
 // argument left unsaid ("Should I raise my arms or my head?").
 #ifndef SELFASSESS_DIALOGUE_SAY_H_
 #define SELFASSESS_DIALOGUE_SAY_H_
@@ -29,6 +30,10 @@ std::string FillSay(std::string_view say_template, const Bindings& bindings);
 // The words for an action: its script's say template filled with the bindings of
 // ActionLibrary::Find; TermWords(action) when the library has no script for it.
 std::string SayAction(const ActionLibrary& library, const Term& action);
+
+// Seconds for speech: "0.62 seconds", "9.8 seconds", "12 seconds", "3.5 minutes";
+// "an unknown time" for a negative or non-finite value.
+std::string FormatSeconds(double seconds);
 
 // English list of clauses: "a"; "a and b"; "a, b, and c". Empty for none.
 std::string JoinClauses(const std::vector<std::string>& clauses);

@@ -1,6 +1,6 @@
 // Words of an English utterance: splitting that tolerates case, punctuation and extra
 // spaces while keeping a term written inline ("raise(arms)") in one piece, and the
-// small text helpers the parser and the responder share.
+// small text helpers the parser and the conversation share.
 #ifndef SELFASSESS_DIALOGUE_WORDS_H_
 #define SELFASSESS_DIALOGUE_WORDS_H_
 

@@ -155,8 +155,8 @@ Result<LogNormalDurationModel> DurationEstimator::PriorOf(
     // A script's prior is its composed duration, weighted like one run.
     std::vector<std::string> stack;
     auto composed = Compose(*match, Context(), 0, stack);
-    if (composed) {
-      auto [m, s] = LogNormalOf(*composed);
+    if (composed && *composed) {
+      auto [m, s] = LogNormalOf(**composed);
       NormalInverseGamma parameters{m, 1.0, 2.0, std::max(s * s, 1e-4)};
       auto prior = LogNormalDurationModel::FromParameters(parameters);
       if (prior) return prior;
@@ -405,7 +405,7 @@ Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
   return std::optional<DurationEstimate>(std::move(*estimate));
 }
 
-Result<DurationEstimate> DurationEstimator::Compose(
+Result<std::optional<DurationEstimate>> DurationEstimator::Compose(
     const ScriptMatch& match, const Context& context, int depth,
     std::vector<std::string>& stack) const {
   const std::string name =
@@ -426,24 +426,23 @@ Result<DurationEstimate> DurationEstimator::Compose(
   inner_options.within_s.reset();
   const DurationEstimator inner(library_, model_, std::move(inner_options));
   for (const Step& step : match.script->steps) {
+    // A control step's time depends on outcomes (retries, branches): the plan's.
     if (step.kind != Step::Kind::kAction) {
       stack.pop_back();
-      return MakeError(
-          ErrorCode::kUnsupported,
-          fmt::format("{}: the '{}' step of '{}' needs the plan estimator",
-                      step.location.ToString(), ToString(step.kind), match.script->name));
+      return std::optional<DurationEstimate>();
     }
-    auto part = inner.EstimateWithDepth(Substitute(step.action, match.bindings), context,
-                                        depth + 1, stack);
-    if (!part) {
+    auto step_estimate = inner.EstimateWithDepth(Substitute(step.action, match.bindings),
+                                                 context, depth + 1, stack);
+    if (!step_estimate || !*step_estimate) {
       stack.pop_back();
-      return std::unexpected(part.error());
+      return step_estimate;
     }
-    auto [m, s] = LogNormalOf(*part);
+    const DurationEstimate& part = **step_estimate;
+    auto [m, s] = LogNormalOf(part);
     double step_mean = std::exp(m + s * s / 2.0);
     mean += step_mean;
     variance += std::expm1(s * s) * step_mean * step_mean;
-    n += part->n;
+    n += part.n;
   }
   stack.pop_back();
   // Fenton–Wilkinson: the log-normal with the sum's mean and variance.
@@ -476,10 +475,10 @@ Result<DurationEstimate> DurationEstimator::Compose(
   estimate.note =
       fmt::format("the sum of {} step{}, matched to a log-normal (Fenton–Wilkinson)",
                   steps, steps == 1 ? "" : "s");
-  return estimate;
+  return std::optional<DurationEstimate>(std::move(estimate));
 }
 
-Result<DurationEstimate> DurationEstimator::EstimateWithDepth(
+Result<std::optional<DurationEstimate>> DurationEstimator::EstimateWithDepth(
     const Term& action, const Context& context, int depth,
     std::vector<std::string>& stack) const {
   auto signature = Signature::FromTerm(action);
@@ -497,28 +496,41 @@ Result<DurationEstimate> DurationEstimator::EstimateWithDepth(
     estimate = std::move(**own);
   } else if (!match->script->primitive && !match->script->duration_prior) {
     auto composed = Compose(*match, context, depth, stack);
-    if (!composed) return composed;
-    estimate = std::move(*composed);
+    if (!composed || !*composed) return composed;
+    estimate = std::move(**composed);
   } else {
     auto prior = PriorOf(*signature);
     if (!prior) return std::unexpected(prior.error());
     auto prior_only = EstimateDuration(*prior, LogDurationStats{}, {}, options_.quantiles,
                                        options_.within_s);
-    if (!prior_only) return prior_only;
+    if (!prior_only) return std::unexpected(prior_only.error());
     estimate = std::move(*prior_only);
     estimate.source =
         prior->is_weak_default() ? EstimateSource::kDefault : EstimateSource::kPrior;
   }
   estimate.action = action.ToString();
   estimate.context = context;
-  return estimate;
+  return std::optional<DurationEstimate>(std::move(estimate));
+}
+
+Result<std::optional<DurationEstimate>> DurationEstimator::EstimateOwn(
+    const Term& action, const Context& context) const {
+  if (auto valid = options_.Validate(); !valid) return std::unexpected(valid.error());
+  std::vector<std::string> stack;
+  return EstimateWithDepth(action, context, 0, stack);
 }
 
 Result<DurationEstimate> DurationEstimator::Estimate(const Term& action,
                                                      const Context& context) const {
-  if (auto valid = options_.Validate(); !valid) return std::unexpected(valid.error());
-  std::vector<std::string> stack;
-  return EstimateWithDepth(action, context, 0, stack);
+  auto estimate = EstimateOwn(action, context);
+  if (!estimate) return std::unexpected(estimate.error());
+  if (!*estimate) {
+    return MakeError(ErrorCode::kUnsupported,
+                     fmt::format("the duration of '{}' depends on its control steps: it is "
+                                 "its plan's (plans/plan_assessor.h)",
+                                 action.ToString()));
+  }
+  return std::move(**estimate);
 }
 
 }  // namespace selfassess

@@ -9,7 +9,9 @@
 //   3. action    a signature without runs of its own: that pooled prior, or (with only
 //                one other signature recorded) the runs of its action on its prior;
 //   4. composed  a script's steps: the sum of their durations (Fenton–Wilkinson:
-//                a log-normal with the sum's mean and variance);
+//                a log-normal with the sum's mean and variance); steps with control
+//                steps have no such sum (EstimateOwn says so): their plan's Monte Carlo
+//                gives it;
 //   prior / default: the library's duration_prior alone, else a weak default.
 // Successful and failed runs are kept apart (Options::failures); time-outs and
 // cancellations are right-censored success durations, always included. A censored fit
@@ -83,10 +85,17 @@ class DurationEstimator {
   DurationEstimator(const ActionLibrary& library, const PerformanceModel& model,
                     DurationOptions options = {});
 
-  // The duration estimate of a ground action in `context`. Errors: kNotFound for an
-  // unknown action; kInvalidArgument for a term with variables or bad options;
-  // kUnsupported for control steps (the plan estimator composes those);
-  // kLimitExceeded for composition deeper than max_depth.
+  // The duration estimate of a ground action in `context`, when this chain can give
+  // one: nullopt for a script without runs or duration_prior of its own whose steps
+  // (or those of a sub-script composed in turn) include control steps, whose time
+  // depends on outcomes: that duration is its plan's (plans/plan_assessor.h). Errors:
+  // kNotFound for an unknown action; kInvalidArgument for a term with variables or bad
+  // options; kLimitExceeded for composition deeper than max_depth.
+  [[nodiscard]] Result<std::optional<DurationEstimate>> EstimateOwn(
+      const Term& action, const Context& context = {}) const;
+
+  // EstimateOwn for a caller that needs an answer: its errors, and kUnsupported where
+  // EstimateOwn has none.
   [[nodiscard]] Result<DurationEstimate> Estimate(const Term& action,
                                                   const Context& context = {}) const;
 
@@ -137,11 +146,13 @@ class DurationEstimator {
   std::span<const double> Censored(const CellStats& cell) const;
   Result<std::optional<DurationEstimate>> OwnEstimate(const Signature& signature,
                                                       const Context& context) const;
-  Result<DurationEstimate> Compose(const ScriptMatch& match, const Context& context,
-                                   int depth, std::vector<std::string>& stack) const;
-  Result<DurationEstimate> EstimateWithDepth(const Term& action, const Context& context,
-                                             int depth,
-                                             std::vector<std::string>& stack) const;
+  // The Fenton–Wilkinson sum of a script's steps; nullopt at a control step.
+  Result<std::optional<DurationEstimate>> Compose(const ScriptMatch& match,
+                                                  const Context& context, int depth,
+                                                  std::vector<std::string>& stack) const;
+  Result<std::optional<DurationEstimate>> EstimateWithDepth(
+      const Term& action, const Context& context, int depth,
+      std::vector<std::string>& stack) const;
 
   const ActionLibrary& library_;
   const PerformanceModel& model_;

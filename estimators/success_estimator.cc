@@ -2,35 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <map>
 #include <utility>
 
 #include <fmt/format.h>
 
-#include "estimators/duration_estimator.h"
-#include "estimators/plan_builder.h"
-#include "estimators/plan_exact.h"
 
 namespace selfassess {
 namespace {
-
-// One unknown success probability of a composition and how often it occurs.
-struct Factor {
-  BetaBernoulli beta;
-  int exponent = 0;
-  double n = 0.0;
-};
-
-std::string StackText(const std::vector<std::string>& stack, const std::string& last) {
-  std::string text;
-  for (const std::string& name : stack) text += name + " -> ";
-  return text + last;
-}
-
-std::string ScriptKey(const ActionScript& script) {
-  return fmt::format("{}/{}", script.name, script.arity());
-}
 
 double Logit(double p) {
   p = std::clamp(p, 1e-9, 1.0 - 1e-9);
@@ -64,8 +42,11 @@ Result<void> EstimatorOptions::Validate() const {
 }
 
 SuccessEstimator::SuccessEstimator(const ActionLibrary& library, const PerformanceModel& model,
-                                   EstimatorOptions options)
-    : library_(library), model_(model), options_(std::move(options)) {}
+                                   EstimatorOptions options, const ComposedPrior* composition)
+    : library_(library),
+      model_(model),
+      options_(std::move(options)),
+      composition_(composition) {}
 
 std::optional<ConcentrationFit> SuccessEstimator::CachedConcentration(
     const std::string& key, const std::vector<BinomialCounts>& cells, double mean) const {
@@ -111,12 +92,55 @@ Result<std::shared_ptr<const LogisticContextModel>> SuccessEstimator::CachedLogi
 }
 
 Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature) const {
-  Stack stack;
-  return PriorOf(signature, 0, stack);
+  return PriorOf(signature, 0);
 }
 
-Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int depth,
-                                                 Stack& stack) const {
+std::vector<BinomialCounts> SuccessEstimator::SiblingsWithRuns(const Signature& signature) const {
+  std::vector<BinomialCounts> siblings;
+  if (signature.arity() == 0) return siblings;
+  for (const Signature& sibling : model_.SignaturesOf(signature.action())) {
+    if (sibling.arity() != signature.arity()) continue;
+    const CellStats& total = model_.Find(sibling)->total;
+    if (total.trials() <= 0.0) continue;
+    siblings.push_back({total.successes, total.failures});
+  }
+  return siblings;
+}
+
+Result<SignaturePrior> SuccessEstimator::BasePriorOf(const ScriptMatch& match, int depth) const {
+  const ActionScript& script = *match.script;
+  if (script.primitive) {
+    return SignaturePrior{BetaBernoulli(), EstimateSource::kDefault,
+                          "default prior Beta(1, 1) for a primitive", 0.0, ""};
+  }
+  if (composition_ == nullptr) {
+    return SignaturePrior{BetaBernoulli(), EstimateSource::kDefault,
+                          "uniform prior Beta(1, 1): no composition of its steps was given",
+                          0.0, ""};
+  }
+  auto composed = composition_->Compose(Substitute(script.Head(), match.bindings), depth);
+  if (!composed) return std::unexpected(composed.error());
+  if (!composed->moments) {
+    return SignaturePrior{BetaBernoulli(), EstimateSource::kDefault,
+                          fmt::format("uniform prior Beta(1, 1): its plan has no exact "
+                                      "composition without beliefs ({})",
+                                      composed->why_not),
+                          0.0, ""};
+  }
+  const ComposedMoments& moments = *composed->moments;
+  const double mean = std::clamp(moments.mean, 1e-12, 1.0 - 1e-12);
+  const double variance = std::max(moments.second_moment - moments.mean * moments.mean, 0.0);
+  BetaBernoulli beta = BetaBernoulli::MomentMatched(mean, variance);
+  if (beta.strength() > options_.composed_prior_max_strength) {
+    beta = *BetaBernoulli::FromMeanStrength(mean, options_.composed_prior_max_strength);
+  }
+  return SignaturePrior{beta, EstimateSource::kComposed,
+                        fmt::format("composed from its steps, mean {}, strength {}", Num(mean),
+                                    Num(beta.strength())),
+                        0.0, ""};
+}
+
+Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int depth) const {
   auto match = library_.Find(signature.term());
   if (!match) {
     return MakeError(ErrorCode::kNotFound,
@@ -132,58 +156,32 @@ Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int
                                       Num(script.prior->mean), Num(script.prior->strength)),
                           0.0, ""};
   }
-  // The base prior: the composition of a script's steps (capped), or Beta(1, 1).
-  SignaturePrior base{BetaBernoulli(), EstimateSource::kDefault,
-                      "default prior Beta(1, 1) for a primitive", 0.0, ""};
-  if (!script.primitive) {
-    auto moments = ComposeSteps(*match, Context(), depth, stack);
-    if (!moments && moments.error().code == ErrorCode::kUnsupported) {
-      // Control steps: composed through the script's plan when it has an exact answer
-      // without beliefs; else this level's prior for the script is uniform.
-      moments = ComposePlan(*match);
-      if (!moments) {
-        base = SignaturePrior{BetaBernoulli(), EstimateSource::kDefault,
-                              fmt::format("uniform prior Beta(1, 1): its plan has no exact "
-                                          "composition without beliefs ({})",
-                                          moments.error().message),
-                              0.0, ""};
-        return base;
-      }
-    }
-    if (!moments) return std::unexpected(moments.error());
-    double mean = std::clamp(moments->mean, 1e-12, 1.0 - 1e-12);
-    double variance = std::max(moments->second - moments->mean * moments->mean, 0.0);
-    BetaBernoulli composed = BetaBernoulli::MomentMatched(mean, variance);
-    if (composed.strength() > options_.composed_prior_max_strength) {
-      composed = *BetaBernoulli::FromMeanStrength(mean, options_.composed_prior_max_strength);
-    }
-    base = SignaturePrior{composed, EstimateSource::kComposed,
-                          fmt::format("composed from its steps, mean {}, strength {}",
-                                      Num(mean), Num(composed.strength())),
-                          0.0, ""};
+  if (depth > options_.max_depth) {
+    return MakeError(ErrorCode::kLimitExceeded,
+                     fmt::format("the priors of '{}' nest deeper than {} scripts",
+                                 signature.key(), options_.max_depth));
   }
+  // The base prior: the composition of a script's steps (capped), or Beta(1, 1). A
+  // script without a composition keeps the uniform prior, unpooled.
+  auto base = BasePriorOf(*match, depth);
+  if (!base || (!script.primitive && base->source == EstimateSource::kDefault)) return base;
   // Level 3: centred on the action pooled over its arguments, concentration by
   // empirical Bayes over the sibling signatures that have data.
-  if (signature.arity() == 0) return base;
-  std::vector<BinomialCounts> siblings;
+  std::vector<BinomialCounts> siblings = SiblingsWithRuns(signature);
+  if (siblings.size() < 2) return base;
   double successes = 0.0;
   double trials = 0.0;
-  for (const Signature& sibling : model_.SignaturesOf(signature.action())) {
-    if (sibling.arity() != signature.arity()) continue;
-    const CellStats& total = model_.Find(sibling)->total;
-    if (total.trials() <= 0.0) continue;
-    siblings.push_back({total.successes, total.failures});
-    successes += total.successes;
-    trials += total.trials();
+  for (const BinomialCounts& sibling : siblings) {
+    successes += sibling.successes;
+    trials += sibling.successes + sibling.failures;
   }
-  if (siblings.size() < 2) return base;
-  const double mean = (base.beta.alpha() + successes) / (base.beta.strength() + trials);
+  const double mean = (base->beta.alpha() + successes) / (base->beta.strength() + trials);
   auto fit = CachedConcentration(fmt::format("args:{}/{}", signature.action(), signature.arity()),
                                  siblings, mean);
   if (!fit || !fit->converged) {
-    base.note = fmt::format("pooling over the arguments of {} did not converge{}; its own "
-                            "prior is used",
-                            signature.action(), fit ? " (" + fit->message + ")" : "");
+    base->note = fmt::format("pooling over the arguments of {} did not converge{}; its own "
+                             "prior is used",
+                             signature.action(), fit ? " (" + fit->message + ")" : "");
     return base;
   }
   auto pooled = BetaBernoulli::FromMeanStrength(mean, fit->concentration);
@@ -198,11 +196,19 @@ Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int
 }
 
 Result<std::optional<SuccessEstimator::Level>> SuccessEstimator::SignatureLevel(
-    const Signature& signature, int depth, Stack& stack) const {
-  auto prior = PriorOf(signature, depth, stack);
-  if (!prior) return std::unexpected(prior.error());
+    const Signature& signature, int depth) const {
   const SignatureCells* cells = model_.Find(signature);
-  if (cells != nullptr && cells->total.trials() > 0) {
+  const bool has_runs = cells != nullptr && cells->total.trials() > 0;
+  // Without runs of its own the signature has a model only by an explicit prior or by
+  // pooling over at least two siblings with runs: otherwise its prior (which may be a
+  // costly composition) is not needed here.
+  if (!has_runs && SiblingsWithRuns(signature).size() < 2) {
+    auto match = library_.Find(signature.term());
+    if (match && !match->script->prior) return std::optional<Level>();
+  }
+  auto prior = PriorOf(signature, depth);
+  if (!prior) return std::unexpected(prior.error());
+  if (has_runs) {
     Level level;
     level.beta = prior->beta.Updated(cells->total.successes, cells->total.failures);
     level.source = EstimateSource::kSignature;
@@ -317,113 +323,11 @@ SuccessEstimator::Level SuccessEstimator::ContextLevel(const Signature& signatur
 }
 
 Result<std::optional<SuccessEstimator::Level>> SuccessEstimator::OwnLevel(
-    const Signature& signature, const Context& context, int depth, Stack& stack) const {
-  auto level = SignatureLevel(signature, depth, stack);
+    const Signature& signature, const Context& context, int depth) const {
+  auto level = SignatureLevel(signature, depth);
   if (!level || !*level) return level;
   if (context.empty()) return level;
   return std::optional<Level>(ContextLevel(signature, context, std::move(**level)));
-}
-
-Result<SuccessEstimator::Moments> SuccessEstimator::ComposePlan(const ScriptMatch& match) const {
-  const DurationEstimator durations(library_, model_);  // for the builder; unused here
-  PlanBuildOptions build;
-  build.expand_root = true;  // its own model is what this prior is for
-  PlanBuilder builder(library_, model_, /*beliefs=*/nullptr, *this, durations, durations,
-                      build);
-  auto plan = builder.Build(Substitute(match.script->Head(), match.bindings), Context());
-  if (!plan) return std::unexpected(plan.error());
-  auto exact = ComputeExactSuccess(*plan);
-  if (!exact) return std::unexpected(exact.error());
-  if (!exact->exact) return MakeError(ErrorCode::kUnsupported, exact->reason);
-  Moments moments;
-  moments.mean = exact->mean;
-  moments.second = exact->second_moment;
-  for (const PlanVariable& variable : plan->variables) moments.n += variable.observations;
-  return moments;
-}
-
-Result<SuccessEstimator::Moments> SuccessEstimator::ComposeSteps(const ScriptMatch& match,
-                                                                 const Context& context,
-                                                                 int depth,
-                                                                 Stack& stack) const {
-  std::map<std::string, Factor> factors;  // by signature key
-  // Collects the factors of one script's steps: a step with a model of its own is one
-  // factor (its exponent counts its occurrences); a script without one is expanded.
-  std::function<Result<void>(const ScriptMatch&, int)> collect =
-      [&](const ScriptMatch& current, int current_depth) -> Result<void> {
-    const std::string name = ScriptKey(*current.script);
-    if (std::find(stack.begin(), stack.end(), name) != stack.end()) {
-      return MakeError(ErrorCode::kLimitExceeded,
-                       fmt::format("script '{}' includes itself: {}", current.script->name,
-                                   StackText(stack, name)));
-    }
-    if (current_depth >= options_.max_depth) {
-      return MakeError(ErrorCode::kLimitExceeded,
-                       fmt::format("steps of '{}' nest deeper than {} scripts: {}",
-                                   match.script->name, options_.max_depth,
-                                   StackText(stack, name)));
-    }
-    stack.push_back(name);
-    for (const Step& step : current.script->steps) {
-      if (step.kind != Step::Kind::kAction) {
-        stack.pop_back();
-        return MakeError(ErrorCode::kUnsupported,
-                         fmt::format("{}: the '{}' step of '{}' is not supported yet by the "
-                                     "success estimator",
-                                     step.location.ToString(), ToString(step.kind),
-                                     current.script->name));
-      }
-      Term ground = Substitute(step.action, current.bindings);
-      auto signature = Signature::FromTerm(ground);
-      if (!signature) {
-        stack.pop_back();
-        return std::unexpected(signature.error().WithContext(step.location.ToString()));
-      }
-      auto own = OwnLevel(*signature, context, current_depth + 1, stack);
-      if (!own) {
-        stack.pop_back();
-        return std::unexpected(own.error());
-      }
-      if (*own) {
-        Factor& factor = factors[signature->key()];
-        factor.beta = (*own)->beta;
-        factor.n = (*own)->n;
-        ++factor.exponent;
-        continue;
-      }
-      auto sub = library_.Find(ground);
-      if (!sub) {
-        stack.pop_back();
-        return MakeError(ErrorCode::kNotFound,
-                         fmt::format("{}: step '{}' names no action of the library",
-                                     step.location.ToString(), ground.ToString()));
-      }
-      if (sub->script->primitive) {
-        Factor& factor = factors[signature->key()];
-        factor.beta = BetaBernoulli();  // level 5: nothing known
-        ++factor.exponent;
-        continue;
-      }
-      if (auto nested = collect(*sub, current_depth + 1); !nested) {
-        stack.pop_back();
-        return nested;
-      }
-    }
-    stack.pop_back();
-    return Ok();
-  };
-  if (auto collected = collect(match, depth); !collected) {
-    return std::unexpected(collected.error());
-  }
-  // Distinct signatures are independent, occurrences of one share p:
-  //   E[prod p_i^k_i] = prod E[p_i^k_i],  E[(prod p_i^k_i)^2] = prod E[p_i^(2 k_i)].
-  Moments moments;
-  for (const auto& [key, factor] : factors) {
-    moments.mean *= factor.beta.RawMoment(factor.exponent);
-    moments.second *= factor.beta.RawMoment(2 * factor.exponent);
-    moments.n += factor.n;
-  }
-  return moments;
 }
 
 Result<ScriptMatch> SuccessEstimator::Resolve(const Term& action) const {
@@ -474,11 +378,10 @@ void SuccessEstimator::Fill(const Level& level, SuccessEstimate& estimate) const
 }
 
 Result<std::optional<SuccessEstimate>> SuccessEstimator::EstimateOwn(
-    const Term& action, const Context& context) const {
+    const Term& action, const Context& context, int depth) const {
   auto match = Resolve(action);
   if (!match) return std::unexpected(match.error());
-  Stack stack;
-  auto own = OwnLevel(Signature(action), context, 0, stack);
+  auto own = OwnLevel(Signature(action), context, depth);
   if (!own) return std::unexpected(own.error());
   if (!*own) return std::optional<SuccessEstimate>();
   SuccessEstimate estimate;
@@ -490,38 +393,21 @@ Result<std::optional<SuccessEstimate>> SuccessEstimator::EstimateOwn(
 
 Result<SuccessEstimate> SuccessEstimator::Estimate(const Term& action,
                                                    const Context& context) const {
-  auto match = Resolve(action);
-  if (!match) return std::unexpected(match.error());
+  auto own = EstimateOwn(action, context);
+  if (!own) return std::unexpected(own.error());
+  if (*own) return std::move(**own);
+  // No model of its own: its prior, with nothing pooled (or it would have one).
+  auto prior = PriorOf(Signature(action));
+  if (!prior) return std::unexpected(prior.error());
   SuccessEstimate estimate;
   estimate.action = action.ToString();
   estimate.context = context;
-  Stack stack;
-  auto own = OwnLevel(Signature(action), context, 0, stack);
-  if (!own) return std::unexpected(own.error());
-  if (*own) {
-    Fill(**own, estimate);
-    return estimate;
-  }
-  if (match->script->primitive) {
-    Summarize(BetaBernoulli(), options_.level, options_.threshold,
-              options_.highest_density, estimate);
-    estimate.source = EstimateSource::kDefault;
-    estimate.prior = "default prior Beta(1, 1) for a primitive";
-    return estimate;
-  }
-  auto moments = ComposeSteps(*match, context, 0, stack);
-  if (!moments) return std::unexpected(moments.error());
-  double mean = std::clamp(moments->mean, 1e-12, 1.0 - 1e-12);
-  double variance = std::max(moments->second - moments->mean * moments->mean, 0.0);
-  Summarize(BetaBernoulli::MomentMatched(mean, variance), options_.level,
-            options_.threshold, options_.highest_density, estimate);
-  estimate.mean = moments->mean;
-  estimate.sd = std::sqrt(variance);
-  estimate.source = EstimateSource::kComposed;
-  estimate.exact = false;
-  estimate.n = moments->n;
-  estimate.prior = "none of its own: the product of its steps' distributions";
-  estimate.note = "mean and variance exact; interval from the moment-matched Beta";
+  Summarize(prior->beta, options_.level, options_.threshold, options_.highest_density,
+            estimate);
+  estimate.source = prior->source;
+  estimate.prior = prior->description;
+  estimate.note = prior->note;
+  estimate.exact = prior->source != EstimateSource::kComposed;
   return estimate;
 }
 

@@ -7,13 +7,14 @@
 //   2. signature its own experience over all contexts, on its prior;
 //   3. action    pooled over the arguments: a signature's prior is centred on its action
 //                (raise(?part)), with a concentration fitted over the sibling signatures;
-//   4. composed  a script's steps composed (product; a repeated signature shares one p;
-//                control steps through the plan builder, as a prior only: Estimate of
-//                a control-step script without a model of its own is the plan
-//                assessor's, estimators/plan_assessor.h);
-//   5. default   a primitive with nothing known: Beta(1, 1).
-// An explicit `prior:` of the library is the signature's prior, honoured exactly. A fit
-// that does not converge falls back to the parent level and says so in `note`.
+//   prior        the library's explicit `prior:`, honoured exactly;
+//   composed     a script's prior without one: its steps' composition, capped in
+//                strength, handed in through estimators/composed_prior.h (plans/ builds
+//                and composes the plan; this estimator never does);
+//   default      a primitive with nothing known: Beta(1, 1).
+// The answer for a whole script without a model of its own (the composition of its
+// plan, exact or sampled) is the plan assessor's (plans/plan_assessor.h). A fit that
+// does not converge falls back to the parent level and says so in `note`.
 // Read-only over the library and the model; thread-safe (fits are cached under a lock
 // and invalidated when the model changes).
 #ifndef SELFASSESS_ESTIMATORS_SUCCESS_ESTIMATOR_H_
@@ -27,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/composed_prior.h"
 #include "estimators/empirical_bayes.h"
 #include "estimators/logistic_context.h"
 #include "estimators/success_estimate.h"
@@ -53,7 +55,9 @@ struct EstimatorOptions {
   // composed steps as its prior, capped at this strength (pseudo-observations) so its
   // own experience soon dominates.
   double composed_prior_max_strength = 2.0;
-  // Default 32. Deepest nesting of scripts expanded during composition.
+  // Default 32. Deepest nesting of scripts whose priors are asked for one another (a
+  // script's composed prior needs its steps' models, whose priors may be composed in
+  // turn); deeper is kLimitExceeded.
   int max_depth = 32;
   // Hyperprior and limits of the empirical-Bayes concentration fits (levels 1 and 3).
   EmpiricalBayesOptions pooling;
@@ -76,22 +80,28 @@ struct SignaturePrior {
 
 class SuccessEstimator {
  public:
-  // `library` and `model` must outlive the estimator.
+  // `library`, `model` and `composition` must outlive the estimator. `composition`
+  // gives the composed prior of a script without an explicit one; null, such a
+  // script's prior is Beta(1, 1) (its note says why).
   SuccessEstimator(const ActionLibrary& library, const PerformanceModel& model,
-                   EstimatorOptions options = {});
+                   EstimatorOptions options = {}, const ComposedPrior* composition = nullptr);
 
-  // The success estimate of a ground action term (dance, raise(arms)) in `context`.
-  // Errors: kNotFound for an action the library does not know; kInvalidArgument for a
-  // term with variables or invalid options; kUnsupported for control steps this
-  // version cannot compose; kLimitExceeded when the steps nest deeper than max_depth.
+  // The success estimate of a ground action term (dance, raise(arms)) in `context`:
+  // its own model (EstimateOwn) when the chain has one, else its prior (PriorOf: for a
+  // primitive Beta(1, 1), source kDefault; for a script its composed prior, source
+  // kComposed). Errors: kNotFound for an action the library does not know;
+  // kInvalidArgument for a term with variables or invalid options; kLimitExceeded when
+  // priors nest deeper than max_depth; the composition's errors.
   [[nodiscard]] Result<SuccessEstimate> Estimate(const Term& action,
                                                  const Context& context = {}) const;
 
   // The estimate of a ground action when the chain has information of its own for it
-  // (levels 1-3, or an explicit prior); nullopt when it would have to compose its steps
-  // or fall back to Beta(1, 1). Errors as Estimate().
+  // (levels 1-3, or an explicit prior); nullopt when it has none (a script's answer is
+  // then its plan's, a primitive's Beta(1, 1)). `depth`: how many scripts deep the
+  // question is asked (the plan builder passes its nesting, so that priors composed
+  // inside priors stop at max_depth). Errors as Estimate().
   [[nodiscard]] Result<std::optional<SuccessEstimate>> EstimateOwn(
-      const Term& action, const Context& context = {}) const;
+      const Term& action, const Context& context = {}, int depth = 0) const;
 
   // The prior of a signature: the library's explicit prior; else, when sibling
   // signatures of its action have data, the pooled prior of level 3; else (a script)
@@ -114,31 +124,21 @@ class SuccessEstimator {
     // Set by the logistic level, whose interval comes from its own posterior.
     std::optional<LogisticContextModel::Prediction> logistic;
   };
-  struct Moments {
-    double mean = 1.0;
-    double second = 1.0;
-    double n = 0.0;
-  };
-  using Stack = std::vector<std::string>;
-
-  Result<SignaturePrior> PriorOf(const Signature& signature, int depth, Stack& stack) const;
+  Result<SignaturePrior> PriorOf(const Signature& signature, int depth) const;
+  // The prior a script or primitive has before pooling: its composition (a script
+  // with a composition given) or Beta(1, 1).
+  Result<SignaturePrior> BasePriorOf(const ScriptMatch& match, int depth) const;
+  // The sibling signatures of `signature` (same action and arity) that have runs.
+  std::vector<BinomialCounts> SiblingsWithRuns(const Signature& signature) const;
   // Levels 2 and 3 (and an explicit prior alone); nullopt when the signature has no
   // information of its own.
-  Result<std::optional<Level>> SignatureLevel(const Signature& signature, int depth,
-                                              Stack& stack) const;
+  Result<std::optional<Level>> SignatureLevel(const Signature& signature, int depth) const;
   // Level 1 given the signature's level (`parent`): a context cell or the logistic
   // model, else `parent` with a note saying why.
   Level ContextLevel(const Signature& signature, const Context& context, Level parent) const;
   // The first level of the chain with information for (signature, context), or nullopt.
   Result<std::optional<Level>> OwnLevel(const Signature& signature, const Context& context,
-                                        int depth, Stack& stack) const;
-  // Mean and second moment of a script's success composed over its steps.
-  Result<Moments> ComposeSteps(const ScriptMatch& match, const Context& context, int depth,
-                               Stack& stack) const;
-  // The same for a script with control steps, through its plan (estimators/plan_builder.h)
-  // without beliefs, computed exactly. Errors: the builder's (an `if` without p: that
-  // needs beliefs); kUnsupported when the plan has no exact answer.
-  Result<Moments> ComposePlan(const ScriptMatch& match) const;
+                                        int depth) const;
   // Fills the summary fields of `estimate` from a level.
   void Fill(const Level& level, SuccessEstimate& estimate) const;
   Result<ScriptMatch> Resolve(const Term& action) const;
@@ -154,6 +154,7 @@ class SuccessEstimator {
   const ActionLibrary& library_;
   const PerformanceModel& model_;
   EstimatorOptions options_;
+  const ComposedPrior* composition_;
 
   mutable std::mutex cache_mutex_;
   mutable std::uint64_t cache_version_ = 0;

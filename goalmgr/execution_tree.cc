@@ -1,5 +1,7 @@
 #include "goalmgr/execution_tree.h"
 
+#include <utility>
+
 #include <fmt/format.h>
 
 namespace selfassess {
@@ -48,6 +50,11 @@ std::string_view ToString(Justification::Reason reason) {
     case Justification::Reason::kConditionError: return "condition-error";
   }
   return "none";
+}
+
+Justification Because(Justification::Reason reason, std::string text,
+                      std::optional<Term> condition, std::optional<int> step) {
+  return Justification{reason, std::move(condition), step, std::move(text)};
 }
 
 std::string_view ToString(ExecutionNode::Kind kind) {

@@ -57,6 +57,12 @@ struct Justification {
 };
 std::string_view ToString(Justification::Reason reason);
 
+// The justification `reason` with its one-clause `text`, the condition it names and
+// the 0-based step it points at, when any.
+Justification Because(Justification::Reason reason, std::string text,
+                      std::optional<Term> condition = std::nullopt,
+                      std::optional<int> step = std::nullopt);
+
 using NodeId = int;
 inline constexpr NodeId kNoNode = -1;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <limits>
 #include <utility>
 
@@ -9,7 +10,31 @@
 
 namespace selfassess {
 
-Result<void> GoalManagerOptions::Validate() const { return estimator.Validate(); }
+namespace {
+
+// `options` with the assessment's success options replaced by the estimator's, and
+// validated (an invalid option is a programmer's error: it aborts, naming it).
+GoalManagerOptions Checked(GoalManagerOptions options) {
+  options.assessment.success = options.estimator;
+  if (auto valid = options.Validate(); !valid) {
+    std::fprintf(stderr, "GoalManagerOptions: %s\n", valid.error().message.c_str());
+    SELFASSESS_CHECK(false && "GoalManagerOptions::Validate() failed");
+  }
+  return options;
+}
+
+AssessorOptions DecisionOptions(const AssessorOptions& options) {
+  AssessorOptions decisions = options;
+  decisions.durations = false;
+  return decisions;
+}
+
+}  // namespace
+
+Result<void> GoalManagerOptions::Validate() const {
+  if (auto valid = estimator.Validate(); !valid) return valid;
+  return assessment.Validate();
+}
 
 std::string_view ToString(StepLocation location) {
   switch (location) {
@@ -26,25 +51,25 @@ GoalManager::GoalManager(const ActionLibrary& library, BeliefStore beliefs,
     : library_(library),
       model_(model),
       clock_(clock),
-      options_(std::move(options)),
-      beliefs_(std::move(beliefs)) {
+      options_(Checked(std::move(options))),
+      beliefs_(std::move(beliefs)),
+      decisions_(library_, model_, &beliefs_, DecisionOptions(options_.assessment)) {
   environment_.library = &library_;
   environment_.beliefs = &beliefs_;
   environment_.model = &model_;
   environment_.robot = &robot;
   environment_.clock = &clock_;
-  options_.assessment.success = options_.estimator;
   // Predictions (made under the lock, before every step) and choices of `choose` steps
-  // come from the plan assessor, over the manager's own beliefs.
+  // come from the plan assessment, over the manager's own beliefs.
   environment_.predict = [this](const Term& action, const Context& context)
       -> Result<SuccessEstimate> {
-    auto assessment = MakeAssessor(/*durations=*/false).Assess(action, context);
+    auto assessment = decisions_.Assess(action, context);
     if (!assessment) return std::unexpected(assessment.error());
     return assessment->success;
   };
   // Unset, choose steps are decided by the plan assessment (ChooseByAssessment).
-  environment_.assessment_options = options_.assessment;
   environment_.choose_alternative = options_.choose_alternative;
+  environment_.assessor = &decisions_;
 }
 
 GoalManager::~GoalManager() {
@@ -100,19 +125,30 @@ Result<GoalId> GoalManager::Submit(const Term& target, int priority,
   return id;
 }
 
-GoalManager::Entry* GoalManager::FindEntry(GoalId id) {
-  for (Entry& entry : active_) {
-    if (entry.goal->id == id) return &entry;
+template <typename Self>
+auto* GoalManager::FindEntryIn(Self& self, GoalId id) {
+  for (auto* entries : {&self.active_, &self.past_}) {
+    for (auto& entry : *entries) {
+      if (entry.goal->id == id) return &entry;
+    }
   }
-  for (Entry& entry : past_) {
-    if (entry.goal->id == id) return &entry;
-  }
-  return nullptr;
+  return static_cast<decltype(&self.active_.front())>(nullptr);
 }
 
-const GoalManager::Entry* GoalManager::FindEntry(GoalId id) const {
-  return const_cast<GoalManager*>(this)->FindEntry(id);
+template <typename Self>
+auto* GoalManager::RunningEntryIn(Self& self) {
+  for (auto& entry : self.active_) {
+    if (entry.goal->status == GoalStatus::kActive) return &entry;
+  }
+  return static_cast<decltype(&self.active_.front())>(nullptr);
 }
+
+GoalManager::Entry* GoalManager::FindEntry(GoalId id) { return FindEntryIn(*this, id); }
+const GoalManager::Entry* GoalManager::FindEntry(GoalId id) const {
+  return FindEntryIn(*this, id);
+}
+GoalManager::Entry* GoalManager::RunningEntry() { return RunningEntryIn(*this); }
+const GoalManager::Entry* GoalManager::RunningEntry() const { return RunningEntryIn(*this); }
 
 Result<void> GoalManager::Suspend(GoalId id) {
   std::lock_guard lock(mutex_);
@@ -171,19 +207,9 @@ Result<void> GoalManager::Resume(GoalId id) {
   return Ok();
 }
 
-GoalManager::Entry* GoalManager::RunningEntry() {
-  for (Entry& entry : active_) {
-    if (entry.goal->status == GoalStatus::kActive) return &entry;
-  }
-  return nullptr;
-}
-
-const GoalManager::Entry* GoalManager::RunningEntry() const {
-  return const_cast<GoalManager*>(this)->RunningEntry();
-}
 
 Result<void> GoalManager::Cancel(GoalId id) {
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
   Entry* entry = FindEntry(id);
   if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
   if (IsTerminal(entry->goal->status)) {
@@ -195,9 +221,7 @@ Result<void> GoalManager::Cancel(GoalId id) {
   executor.RequestCancel();
   if (!executor.in_primitive()) {
     // Canceling takes no robot time, so it completes here under the lock.
-    std::unique_lock<std::mutex> unused(mutex_, std::adopt_lock);
-    while (!executor.finished()) executor.Advance(unused);
-    unused.release();
+    while (!executor.finished()) executor.Advance(lock);
     MoveToPast(*entry);
   }
   changed_.notify_all();
@@ -224,10 +248,9 @@ GoalManager::Entry* GoalManager::Schedule() {
     if (success_a != success_b) return success_a > success_b;
     return a.goal->id < b.goal->id;
   };
-  PlanAssessor assessor = MakeAssessor(/*durations=*/false);
   Context context = environment_.robot->CurrentContext();
   auto success_of = [&](const Entry& entry) {
-    auto assessment = assessor.Assess(entry.goal->action, context);
+    auto assessment = decisions_.Assess(entry.goal->action, context);
     return assessment ? assessment->success.mean : 0.0;
   };
   Entry* best = nullptr;
@@ -274,8 +297,7 @@ bool GoalManager::StepLocked(std::unique_lock<std::mutex>& lock) {
   Goal* goal = entry->goal.get();
   if (!goal->started_s && !entry->baseline) {
     // Frozen now, so that in situ answers stay coherent while the model learns.
-    auto baseline = MakeAssessor(/*durations=*/false)
-                        .Baseline(goal->action, environment_.robot->CurrentContext());
+    auto baseline = decisions_.Baseline(goal->action, environment_.robot->CurrentContext());
     if (baseline) entry->baseline = *baseline;
   }
   stepping_ = true;
@@ -504,14 +526,6 @@ void GoalManager::Preempt(Entry& running, const Goal& by, std::string_view suffi
   NotifyGoal(preempted);
 }
 
-PlanAssessor GoalManager::MakeAssessor(bool durations,
-                                       std::optional<double> level) const {
-  AssessorOptions options = options_.assessment;
-  options.durations = durations;
-  if (level) options.success.level = *level;
-  return PlanAssessor(library_, model_, &beliefs_, options);
-}
-
 const GoalManager::Entry* GoalManager::RunningEntryFor(const Term& action) const {
   for (auto it = active_.rbegin(); it != active_.rend(); ++it) {
     const Goal& goal = *it->goal;
@@ -523,78 +537,56 @@ const GoalManager::Entry* GoalManager::RunningEntryFor(const Term& action) const
   return nullptr;
 }
 
-Result<PlanAssessment> GoalManager::AssessInSituLocked(
-    const Entry& entry, std::optional<double> level) const {
+RunningGoalSnapshot GoalManager::SnapshotOf(const Entry& entry) const {
   const ExecutionTree& tree = entry.executor->tree();
   const ExecutionNode& root = tree.node(tree.root());
   std::vector<NodeId> steps = tree.StepChildren(root.id);
   if (root.script != nullptr && root.script->primitive) steps = {root.id};
-  Progress progress;
+  RunningGoalSnapshot snapshot;
+  snapshot.id = entry.goal->id;
+  snapshot.target = entry.goal->target;
+  snapshot.action = entry.goal->action;
+  snapshot.context = root.context;
+  snapshot.baseline = *entry.baseline;
   for (NodeId id : steps) {
     const ExecutionNode& step = tree.node(id);
     if (step.status == ActionStatus::kSucceeded) {
-      ++progress.completed;
+      ++snapshot.progress.completed;
       continue;
     }
     if (step.status == ActionStatus::kRunning && step.start_s) {
-      progress.elapsed_s = std::max(clock_.NowS() - *step.start_s, 0.0);
+      snapshot.progress.elapsed_s = std::max(clock_.NowS() - *step.start_s, 0.0);
     }
     break;
   }
-  return MakeAssessor(/*durations=*/true, level)
-      .AssessInSitu(entry.goal->action, root.context, *entry.baseline, progress);
+  return snapshot;
 }
 
-Result<PlanAssessment> GoalManager::AssessInSitu(GoalId id) const {
+Result<ManagerSnapshot> GoalManager::Snapshot(const SnapshotRequest& request) const {
   std::lock_guard lock(mutex_);
-  const Entry* entry = FindEntry(id);
-  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
-  if (!entry->goal->started_s || IsTerminal(entry->goal->status) || !entry->baseline) {
-    return MakeError(ErrorCode::kFailedPrecondition,
-                     fmt::format("goal {} ({}) is not running: {}", id,
-                                 entry->goal->target.ToString(), ToString(entry->goal->status)));
+  ManagerSnapshot snapshot;
+  if (request.goal) {
+    const Entry* entry = FindEntry(*request.goal);
+    if (entry == nullptr) {
+      return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", *request.goal));
+    }
+    if (!entry->goal->started_s || IsTerminal(entry->goal->status) || !entry->baseline) {
+      return MakeError(ErrorCode::kFailedPrecondition,
+                       fmt::format("goal {} ({}) is not running: {}", *request.goal,
+                                   entry->goal->target.ToString(),
+                                   ToString(entry->goal->status)));
+    }
+    snapshot.running = SnapshotOf(*entry);
+  } else if (request.running_for) {
+    if (const Entry* running = RunningEntryFor(*request.running_for)) {
+      snapshot.running = SnapshotOf(*running);
+    }
   }
-  return AssessInSituLocked(*entry);
-}
-
-Result<SuccessEstimate> GoalManager::Assess(const Term& action, std::optional<Context> context,
-                                            std::optional<double> level) const {
-  std::lock_guard lock(mutex_);
-  if (const Entry* running = RunningEntryFor(action); running != nullptr && !context) {
-    auto in_situ = AssessInSituLocked(*running, level);
-    if (!in_situ) return std::unexpected(in_situ.error());
-    return in_situ->success;
-  }
-  const Context here = context ? *context : environment_.robot->CurrentContext();
-  auto assessment = MakeAssessor(/*durations=*/false, level).Assess(action, here);
-  if (!assessment) return std::unexpected(assessment.error());
-  return assessment->success;
-}
-
-Result<DurationEstimate> GoalManager::AssessDuration(const Term& action,
-                                                     std::optional<Context> context) const {
-  std::lock_guard lock(mutex_);
-  if (const Entry* running = RunningEntryFor(action); running != nullptr && !context) {
-    auto in_situ = AssessInSituLocked(*running);
-    if (!in_situ) return std::unexpected(in_situ.error());
-    return in_situ->duration;
-  }
-  auto assessment = MakeAssessor(/*durations=*/true)
-                        .Assess(action, context ? *context : environment_.robot->CurrentContext());
-  if (!assessment) return std::unexpected(assessment.error());
-  return assessment->duration;
-}
-
-Result<PlanExplanation> GoalManager::Explain(const Term& action) const {
-  std::lock_guard lock(mutex_);
-  return MakeAssessor(/*durations=*/true).Explain(action, environment_.robot->CurrentContext());
-}
-
-Result<Comparison> GoalManager::Compare(const Term& first, const Term& second, CompareBy by,
-                                        std::optional<double> deadline_s) const {
-  std::lock_guard lock(mutex_);
-  return MakeAssessor(/*durations=*/true)
-      .Compare(first, second, by, deadline_s, environment_.robot->CurrentContext());
+  snapshot.context = environment_.robot->CurrentContext();
+  snapshot.beliefs = beliefs_;
+  snapshot.model_version = model_.version();
+  if (request.model_version != model_.version()) snapshot.model = model_;
+  return snapshot;
 }
 
 Context GoalManager::CurrentContext() const {

@@ -2,6 +2,9 @@
 // queues, decides which goal runs (priority, then deadline, then assessed success, then
 // arrival), suspends, resumes and cancels, and answers introspection queries: the
 // current, previous and next top-level step of a goal, the goal's execution tree.
+// Questions of self-assessment ("how likely", "how long", "which is better") are the
+// SelfAssessment's (goalmgr/self_assessment.h), which reads the snapshots this class
+// copies under its lock (Snapshot) and computes outside it.
 //
 // Two ways to drive execution:
 //  - synchronously (virtual clock; tests and scripted chats): Step(), RunUntilFinished(),
@@ -19,19 +22,18 @@
 #include <thread>
 #include <vector>
 
-#include "estimators/duration_estimator.h"
-#include "estimators/plan_assessor.h"
-#include "estimators/success_estimator.h"
 #include "goalmgr/action_selector.h"
 #include "goalmgr/clock.h"
 #include "goalmgr/execution_tree.h"
-#include "goalmgr/executor.h"
+#include "goalmgr/goal_executor.h"
 #include "goalmgr/goal.h"
 #include "goalmgr/observer.h"
 #include "goalmgr/robot.h"
 #include "model/action_library.h"
 #include "model/belief_store.h"
 #include "model/performance_model.h"
+#include "plans/in_situ.h"
+#include "plans/plan_assessor.h"
 
 namespace selfassess {
 
@@ -39,17 +41,21 @@ struct GoalManagerOptions {
   // Default true. A pending goal of higher priority suspends the running one at its
   // next step boundary; the preempted goal resumes when no higher one is left.
   bool preempt = true;
-  // Estimator settings for the predictions made before goals and steps.
+  // Estimator settings for the predictions made before goals and steps, and for every
+  // answer of the SelfAssessment over this manager.
   EstimatorOptions estimator;
-  // Plan assessment for answers (a priori, in situ, explanations, comparisons); its
+  // Plan assessment for decisions (predictions, the order of goals, choose steps,
+  // in situ baselines) and answers (a priori, in situ, explanations, comparisons); its
   // `success` options are replaced by `estimator`.
   AssessorOptions assessment;
-  // Default unset: ChooseByAssessment (goalmgr/executor.h), the plan assessment's
-  // ranking under the manager's beliefs. How a `choose` step picks its alternative when
-  // execution reaches it; called with the manager's lock held, so it must not call back
-  // into the manager.
+  // Default unset: ChooseByAssessment (goalmgr/control/choose_runner.h), the plan
+  // assessment's ranking under the manager's beliefs. How a `choose` step picks its
+  // alternative when execution reaches it; called with the manager's lock held, so it
+  // must not call back into the manager.
   ChooseAlternativeFunction choose_alternative;
 
+  // The first error of estimator.Validate() and assessment.Validate() (preempt and
+  // choose_alternative take any value).
   [[nodiscard]] Result<void> Validate() const;
 };
 
@@ -67,11 +73,43 @@ struct StepInfo {
   Justification justification;
 };
 
+// A goal that has started and not ended, as the SelfAssessment answers it in situ:
+// copied under the manager's lock, so its parts agree with one another.
+struct RunningGoalSnapshot {
+  GoalId id = 0;
+  Term target;
+  Term action;             // the action the goal runs
+  Context context;         // the context it started in (its root node's)
+  InSituBaseline baseline;  // frozen when it started
+  Progress progress;       // the top-level steps done, the time the current one has run
+};
+
+// What a question of self-assessment reads of the goal manager, copied under its lock
+// in one go (GoalManager::Snapshot).
+struct SnapshotRequest {
+  // The goal of this action (target or action unifying with it) that has started and
+  // not ended, newest first, when there is one.
+  std::optional<Term> running_for;
+  // Or this goal, which must have started and not ended.
+  std::optional<GoalId> goal;
+  // The version of the model the caller already holds a copy of; unset (or another
+  // version), the model is copied.
+  std::optional<std::uint64_t> model_version;
+};
+struct ManagerSnapshot {
+  Context context;   // the robot's current context
+  BeliefStore beliefs;
+  std::uint64_t model_version = 0;
+  std::optional<PerformanceModel> model;  // see SnapshotRequest::model_version
+  std::optional<RunningGoalSnapshot> running;
+};
+
 class GoalManager {
  public:
   // The library, model, robot and clock must outlive the manager. The manager owns
-  // its beliefs. `model` is updated after every step; read it through the manager
-  // (Assess) while a worker runs.
+  // its beliefs. `model` is updated after every step; read it through Snapshot while a
+  // worker runs. REQUIRES: options.Validate() is Ok (checked: an invalid option aborts,
+  // naming it).
   GoalManager(const ActionLibrary& library, BeliefStore beliefs, PerformanceModel& model,
               Robot& robot, Clock& clock, GoalManagerOptions options = {});
   // Stops the worker; goals still running are canceled.
@@ -152,31 +190,12 @@ class GoalManager {
   // (no current step once the goal has ended; no previous before the first).
   [[nodiscard]] Result<std::optional<StepInfo>> StepOf(StepLocation location, GoalId id) const;
 
-  // The success estimate of `action` now: in situ while a goal for it runs or is
-  // suspended (conditioned on the steps done, in the context the goal started in;
-  // estimators/plan_assessor.h gives the rule), else a priori for a new attempt in the
-  // robot's current context. `level` sets the credible interval's level either way
-  // (default: the estimator's). An explicit `context` always asks about a new attempt in
-  // that context: the answer is a priori even while a goal for `action` runs (its
-  // frozen baseline belongs to the context it started in), so Assess(action, Context())
-  // is the a priori estimate in the empty context whatever runs.
-  [[nodiscard]] Result<SuccessEstimate> Assess(const Term& action,
-                                               std::optional<Context> context = std::nullopt,
-                                               std::optional<double> level = std::nullopt) const;
-  // The duration of `action`: while a goal for it runs, the remaining time; else, or
-  // with an explicit `context` (as for Assess), a priori (successful runs).
-  [[nodiscard]] Result<DurationEstimate> AssessDuration(
-      const Term& action, std::optional<Context> context = std::nullopt) const;
-  // The step of `action`'s plan most likely to fail, and the one whose improvement
-  // would raise its success most (a priori).
-  [[nodiscard]] Result<PlanExplanation> Explain(const Term& action) const;
-  // Which of two actions is better, by success, by median duration, or by P(success
-  // within `deadline_s`).
-  [[nodiscard]] Result<Comparison> Compare(const Term& first, const Term& second, CompareBy by,
-                                           std::optional<double> deadline_s = std::nullopt) const;
-  // The in situ assessment of a goal that has started and not ended. Errors: kNotFound,
+  // The copies a question of self-assessment reads (SnapshotRequest, ManagerSnapshot),
+  // taken under the lock in one go. Errors only for a request.goal: kNotFound;
   // kFailedPrecondition when it has not started or has ended.
-  [[nodiscard]] Result<PlanAssessment> AssessInSitu(GoalId id) const;
+  [[nodiscard]] Result<ManagerSnapshot> Snapshot(const SnapshotRequest& request) const;
+  // The assessment options every answer uses (`assessment` with `estimator`).
+  const AssessorOptions& assessor_options() const { return options_.assessment; }
   // The robot's current context.
   Context CurrentContext() const;
   // A copy of the beliefs.
@@ -193,18 +212,20 @@ class GoalManager {
   // Suspends the goal of `running` for `by` (its justification names `by`, then
   // `suffix`) and notifies. REQUIRES: the lock.
   void Preempt(Entry& running, const Goal& by, std::string_view suffix);
-  // A plan assessor over the manager's library, model and beliefs. REQUIRES: the lock.
-  PlanAssessor MakeAssessor(bool durations,
-                            std::optional<double> level = std::nullopt) const;
   // The goal of `action` that has started and not ended, newest first; or nullptr.
   const Entry* RunningEntryFor(const Term& action) const;
-  // The in situ assessment of a started goal, at `level` (default: the estimator's).
-  Result<PlanAssessment> AssessInSituLocked(
-      const Entry& entry, std::optional<double> level = std::nullopt) const;
+  // The snapshot of a started entry. REQUIRES: the lock, entry.baseline.
+  RunningGoalSnapshot SnapshotOf(const Entry& entry) const;
 
+  // The entry of goal `id` among `active_` and `past_`, or nullptr (one template for
+  // both constnesses).
+  template <typename Self>
+  static auto* FindEntryIn(Self& self, GoalId id);
   Entry* FindEntry(GoalId id);
   const Entry* FindEntry(GoalId id) const;
   // The active goal (at most one is active at a time), or nullptr. REQUIRES: the lock.
+  template <typename Self>
+  static auto* RunningEntryIn(Self& self);
   Entry* RunningEntry();
   const Entry* RunningEntry() const;
   // The goal that should run now (and activates it), or nullptr.
@@ -221,6 +242,10 @@ class GoalManager {
   GoalManagerOptions options_;
   ExecutorEnvironment environment_;
   BeliefStore beliefs_;
+  // The manager's own decisions, under its lock: predictions, the order of goals,
+  // choose steps, in situ baselines (success only). Long-lived: its fit caches survive
+  // until the model changes.
+  PlanAssessor decisions_;
 
   mutable std::mutex mutex_;
   std::condition_variable_any changed_;

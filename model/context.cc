@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "model/text.h"
+
 namespace selfassess {
 namespace {
 
@@ -19,16 +21,6 @@ bool IsName(std::string_view text) {
   return std::all_of(text.begin(), text.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
   });
-}
-
-std::string_view Trim(std::string_view text) {
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) {
-    text.remove_prefix(1);
-  }
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) {
-    text.remove_suffix(1);
-  }
-  return text;
 }
 
 std::optional<double> ParseNumber(std::string_view text) {

@@ -33,6 +33,12 @@ Result<Signature> Signature::Parse(std::string_view text) {
   return FromTerm(*term);
 }
 
+Term ConditionSignature(const std::vector<Term>& conditions) {
+  SELFASSESS_CHECK(!conditions.empty());
+  if (conditions.size() == 1) return conditions.front();
+  return Term::Compound("and", conditions);
+}
+
 std::size_t SignatureHash::operator()(const Signature& signature) const {
   return std::hash<std::string>()(signature.key());
 }

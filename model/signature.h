@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "model/error.h"
 #include "model/term.h"
@@ -45,6 +46,12 @@ class Signature {
 struct SignatureHash {
   std::size_t operator()(const Signature& signature) const;
 };
+
+// The term an observed `if` condition is tracked under, like an action's signature:
+// the condition itself for one condition (far(person)), and(c1, c2, ...) for a
+// conjunction. The executor records each observation under it; the plan builder reads
+// the condition's learned probability from it. REQUIRES: !conditions.empty().
+Term ConditionSignature(const std::vector<Term>& conditions);
 
 }  // namespace selfassess
 

@@ -7,16 +7,17 @@ include(GoogleTest)
 function(selfassess_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${SELFASSESS_SOURCE_INCLUDE})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} fmt::fmt GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SELFASSESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SELFASSESS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-# SELFASSESS_TEST_SUITES narrows the folders built (e.g. "model;estimators") while
+# SELFASSESS_TEST_SUITES narrows the folders built (e.g. "model;plans") while
 # working on one module; every folder by default.
-set(SELFASSESS_TEST_SUITES "model;estimators;goalmgr;data;nao;dialogue;reports;cli;statistical"
+set(SELFASSESS_TEST_SUITES "model;estimators;plans;goalmgr;data;nao;dialogue;reports;cli;statistical"
     CACHE STRING "Test folders to build (all by default)")
 foreach(suite ${SELFASSESS_TEST_SUITES})
   add_subdirectory(${suite})

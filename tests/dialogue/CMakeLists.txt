@@ -5,7 +5,7 @@ selfassess_test(dialogue_test
     chat_script_test.cc
     demo_test.cc
     parser_test.cc
-    responder_test.cc
+    conversation_test.cc
     say_test.cc
   LIBS selfassess::dialogue
 )

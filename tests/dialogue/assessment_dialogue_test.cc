@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "dialogue/parser.h"
-#include "dialogue/responder.h"
+#include "dialogue/conversation.h"
 #include "tests/dialogue/dialogue_world.h"
 
 namespace selfassess {
@@ -43,7 +43,7 @@ TEST(AssessmentParser, NewQuestionsMapToTheirRequests) {
 TEST(AssessmentDialogue, HowLongAnswersWithTheMedianAndALikelyRange) {
   auto world = MakeWorld();
   ASSERT_NE(world, nullptr);
-  Conversation conversation(*world->manager, "Tyler");
+  Conversation conversation(*world->manager, *world->assessment, "Tyler");
   // raise has duration_prior median 1 s, spread 0.3.
   std::string answer = conversation.Respond("How long will it take you to raise your arms?");
   EXPECT_THAT(answer, MatchesRegex("It will take me about 1 second, most likely between "
@@ -56,7 +56,7 @@ TEST(AssessmentDialogue, HowLongAnswersWithTheMedianAndALikelyRange) {
 TEST(AssessmentDialogue, HowSureStatesTheInterval) {
   auto world = MakeWorld();
   ASSERT_NE(world, nullptr);
-  Conversation conversation(*world->manager, "Tyler");
+  Conversation conversation(*world->manager, *world->assessment, "Tyler");
   EXPECT_EQ(conversation.Respond("How sure are you that you can dance?"),
             "I am 90% sure that the probability that I dance is between 0.63751 and 0.99954: "
             "my best estimate is 0.9, but I have no experience of it yet.");
@@ -74,7 +74,7 @@ TEST(AssessmentDialogue, TheWeakestStepComesFromExperience) {
           Observation{*Signature::Parse(good), Context(), Outcome::kSuccess, 0.5}));
     }
   }
-  Conversation conversation(*world->manager, "Tyler");
+  Conversation conversation(*world->manager, *world->assessment, "Tyler");
   std::string answer = conversation.Respond("Which step of dance is most likely to fail?");
   EXPECT_THAT(answer, MatchesRegex("The step of dance most likely to fail is that I look "
                                    "right: about [0-9]+% of my attempts would fail there\\..*"))
@@ -84,7 +84,7 @@ TEST(AssessmentDialogue, TheWeakestStepComesFromExperience) {
 TEST(AssessmentDialogue, ComparisonsNameTheBetterAction) {
   auto world = MakeWorld();
   ASSERT_NE(world, nullptr);
-  Conversation conversation(*world->manager, "Tyler");
+  Conversation conversation(*world->manager, *world->assessment, "Tyler");
   EXPECT_THAT(conversation.Respond("Which is more likely to succeed, dance or look left?"),
               HasSubstr("I am more likely to succeed if I dance: 0.9 against 0.5"));
   std::string faster = conversation.Respond("Which is faster, dance or raise your arms?");
@@ -95,7 +95,7 @@ TEST(AssessmentDialogue, ComparisonsNameTheBetterAction) {
 TEST(AssessmentDialogue, TheProbabilityWhileDancingIsInSituAndNeverFalls) {
   auto world = MakeWorld();
   ASSERT_NE(world, nullptr);
-  Conversation conversation(*world->manager, "Tyler");
+  Conversation conversation(*world->manager, *world->assessment, "Tyler");
   auto probability = [&]() {
     std::string answer = conversation.Respond("What is the probability that you can dance?");
     std::string number = answer.substr(answer.rfind(' ') + 1);

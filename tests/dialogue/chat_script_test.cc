@@ -143,7 +143,7 @@ class ScriptPlayerTest : public testing::Test {
   void SetUp() override {
     world_ = MakeWorld();
     ASSERT_TRUE(world_);
-    conversation_ = std::make_unique<Conversation>(*world_->manager);
+    conversation_ = std::make_unique<Conversation>(*world_->manager, *world_->assessment);
     player_ = std::make_unique<ScriptPlayer>(*conversation_, *world_->manager, &world_->clock);
   }
   Result<std::vector<std::string>> Play(std::string_view text) {

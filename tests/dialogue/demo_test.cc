@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "dialogue/chat_script.h"
-#include "dialogue/responder.h"
+#include "dialogue/conversation.h"
 #include "tests/dialogue/dialogue_world.h"
 
 namespace selfassess {
@@ -49,7 +49,7 @@ TEST(Demonstration, TranscriptMatchesThePaperLineForLine) {
   ASSERT_TRUE(world);
   auto script = ParseChatScript(kDemoScript, "demo.script");
   ASSERT_TRUE(script) << script.error().message;
-  Conversation conversation(*world->manager, "Tyler");
+  Conversation conversation(*world->manager, *world->assessment, "Tyler");
   ScriptPlayer player(conversation, *world->manager, &world->clock);
   auto transcript = player.Play(*script);
   ASSERT_TRUE(transcript) << transcript.error().message;
@@ -64,7 +64,7 @@ TEST(Demonstration, TranscriptMatchesThePaperLineForLine) {
 TEST(Demonstration, ThePauseLandsAfterLookLeft) {
   auto world = MakeWorld();
   ASSERT_TRUE(world);
-  Conversation conversation(*world->manager);
+  Conversation conversation(*world->manager, *world->assessment);
   ASSERT_EQ(conversation.Respond("Please dance."), "Okay.");
   ASSERT_TRUE(world->manager->RunUntilFinished(*Term::Parse("look(left)")));
   ASSERT_EQ(conversation.Respond("Pause."), "Okay.");
@@ -86,7 +86,7 @@ TEST(Demonstration, NaoLibraryAndDemoScriptGiveTheSameTranscript) {
   ASSERT_TRUE(world);
   auto script = LoadChatScript(root + "/nao/demo.script");
   ASSERT_TRUE(script) << script.error().message;
-  Conversation conversation(*world->manager, "Tyler");
+  Conversation conversation(*world->manager, *world->assessment, "Tyler");
   ScriptPlayer player(conversation, *world->manager, &world->clock);
   auto transcript = player.Play(*script);
   ASSERT_TRUE(transcript) << transcript.error().message;

@@ -1,6 +1,6 @@
-// Test helper for the dialogue suite: the paper's Table 1 dance library as YAML
-// (DESIGN.md section 4), and a World wiring a library, a virtual clock, a FakeRobot, a
-// performance model and a real GoalManager together.
+// Test helper for the dialogue suite: a World wiring a library (by default the paper's
+// Table 1 dance, tests/support/dance_library.h), a virtual clock, a FakeRobot, a
+// performance model, a real GoalManager and the SelfAssessment over it together.
 #ifndef SELFASSESS_TESTS_DIALOGUE_DIALOGUE_WORLD_H_
 #define SELFASSESS_TESTS_DIALOGUE_DIALOGUE_WORLD_H_
 
@@ -12,47 +12,13 @@
 
 #include "goalmgr/clock.h"
 #include "goalmgr/goal_manager.h"
+#include "goalmgr/self_assessment.h"
 #include "model/action_library.h"
 #include "model/performance_model.h"
+#include "tests/support/dance_library.h"
 #include "tests/support/fake_robot.h"
 
 namespace selfassess::testing_support {
-
-// Table 1 of the paper: dance (prior mean 0.9, strength 5) over raise / lower / look.
-inline constexpr std::string_view kDanceLibrary = R"yaml(
-robot:
-  name: Dempster
-types:
-  bodypart: [arms, head]
-  direction: [left, right, forward]
-beliefs: [down(arms), looking(forward), standing(self)]
-actions:
-  - name: dance
-    args: []
-    pre: [down(arms), looking(forward)]
-    operating: [standing(?actor)]
-    steps: [raise(arms), lower(arms), look(left), look(right), look(forward), raise(arms), lower(arms)]
-    post: [danced(?actor)]
-    fail_post: []
-    prior: {mean: 0.9, strength: 5}
-    say: dance
-  - name: raise
-    args: [?part:bodypart]
-    primitive: true
-    post: [not(down(?part)), up(?part)]
-    say: raise my ?part
-    duration_prior: {median_s: 1.0, spread: 0.3}
-  - name: lower
-    args: [?part:bodypart]
-    primitive: true
-    post: [not(up(?part)), down(?part)]
-    say: lower my ?part
-  - name: look
-    args: [?dir:direction]
-    primitive: true
-    post: [not(looking(?any)), looking(?dir)]
-    say: look ?dir
-)yaml";
 
 struct World {
   ActionLibrary library;
@@ -60,13 +26,12 @@ struct World {
   FakeRobot robot{clock};
   PerformanceModel model;
   std::unique_ptr<GoalManager> manager;
+  std::unique_ptr<SelfAssessment> assessment;
 };
 
-// Loads `yaml` and builds a World on it; nullptr (with a test failure naming the
-// loader's error) when the library does not load.
-inline std::unique_ptr<World> MakeWorld(std::string_view yaml = kDanceLibrary,
-                                        std::string_view source = "dance.yaml") {
-  auto library = ActionLibrary::LoadString(yaml, source);
+// A World on `library`; nullptr (with a test failure naming the loader's error) when
+// the library did not load.
+inline std::unique_ptr<World> MakeWorldOf(Result<ActionLibrary> library) {
   if (!library) {
     ADD_FAILURE() << "library did not load: " << library.error().message;
     return nullptr;
@@ -80,25 +45,19 @@ inline std::unique_ptr<World> MakeWorld(std::string_view yaml = kDanceLibrary,
   }
   world->manager = std::make_unique<GoalManager>(world->library, std::move(*beliefs),
                                                  world->model, world->robot, world->clock);
+  world->assessment = std::make_unique<SelfAssessment>(*world->manager);
   return world;
 }
 
+// A World on the library `yaml` (`source` names it in messages); the dance by default.
+inline std::unique_ptr<World> MakeWorld(std::string_view yaml = {},
+                                        std::string_view source = "dance.yaml") {
+  const std::string text = yaml.empty() ? DanceLibraryYaml() : std::string(yaml);
+  return MakeWorldOf(ActionLibrary::LoadString(text, source));
+}
+
 inline std::unique_ptr<World> MakeWorldFromFile(const std::string& path) {
-  auto library = ActionLibrary::LoadFile(path);
-  if (!library) {
-    ADD_FAILURE() << "library did not load: " << library.error().message;
-    return nullptr;
-  }
-  auto world = std::make_unique<World>();
-  world->library = std::move(*library);
-  auto beliefs = world->library.MakeInitialBeliefs();
-  if (!beliefs) {
-    ADD_FAILURE() << "initial beliefs: " << beliefs.error().message;
-    return nullptr;
-  }
-  world->manager = std::make_unique<GoalManager>(world->library, std::move(*beliefs),
-                                                 world->model, world->robot, world->clock);
-  return world;
+  return MakeWorldOf(ActionLibrary::LoadFile(path));
 }
 
 }  // namespace selfassess::testing_support

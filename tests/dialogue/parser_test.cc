@@ -16,7 +16,7 @@ namespace {
 class ParserTest : public testing::Test {
  protected:
   void SetUp() override {
-    auto library = ActionLibrary::LoadString(testing_support::kDanceLibrary, "dance.yaml");
+    auto library = ActionLibrary::LoadString(testing_support::DanceLibraryYaml(), "dance.yaml");
     ASSERT_TRUE(library) << library.error().message;
     library_ = std::move(*library);
     parser_ = std::make_unique<UtteranceParser>(library_);

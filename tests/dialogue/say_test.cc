@@ -5,9 +5,10 @@
 #include <limits>
 
 #include "dialogue/description.h"
-#include "dialogue/responder.h"
+#include "dialogue/conversation.h"
 #include "dialogue/say.h"
 #include "dialogue/words.h"
+#include "model/number_format.h"
 #include "tests/dialogue/dialogue_world.h"
 
 namespace selfassess {
@@ -125,7 +126,7 @@ TEST(TextHelpers, CaseHelpers) {
 }
 
 TEST(DescribeHow, ScriptsPrimitivesAndUnknownActions) {
-  auto library = ActionLibrary::LoadString(testing_support::kDanceLibrary, "dance.yaml");
+  auto library = ActionLibrary::LoadString(testing_support::DanceLibraryYaml(), "dance.yaml");
   ASSERT_TRUE(library) << library.error().message;
   auto dance = DescribeHow(*library, Term::Constant("dance"));
   ASSERT_TRUE(dance);

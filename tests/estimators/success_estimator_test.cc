@@ -65,46 +65,6 @@ TEST_F(SuccessEstimatorTest, AnUnknownPrimitiveIsUniform) {
   EXPECT_NEAR(estimate.interval.lower, 0.05, 1e-12);
 }
 
-TEST_F(SuccessEstimatorTest, AScriptWithoutAPriorComposesItsSteps) {
-  // wave = raise(arms), lower(arms): independent Beta(1,1) each, product mean 1/4;
-  // E[X^2] = (1/3)^2, so Var = 1/9 - 1/16.
-  SuccessEstimate estimate = EstimateOrDie("wave");
-  EXPECT_EQ(estimate.source, EstimateSource::kComposed);
-  EXPECT_DOUBLE_EQ(estimate.mean, 0.25);
-  EXPECT_NEAR(estimate.sd, std::sqrt(1.0 / 9.0 - 1.0 / 16.0), 1e-12);
-  EXPECT_FALSE(estimate.exact);
-}
-
-TEST_F(SuccessEstimatorTest, RepeatedSignaturesShareOneProbability) {
-  // wave_twice = raise, lower, raise, lower: E[p_r^2] E[p_l^2] = (1/3)(1/3), not 1/16.
-  SuccessEstimate estimate = EstimateOrDie("wave_twice");
-  EXPECT_NEAR(estimate.mean, 1.0 / 9.0, 1e-12);
-  // E[p^4] for Beta(1,1) is 1/5, so E[X^2] = 1/25.
-  EXPECT_NEAR(estimate.sd * estimate.sd, 1.0 / 25.0 - 1.0 / 81.0, 1e-12);
-}
-
-TEST_F(SuccessEstimatorTest, StepsWithExperienceEnterTheComposition) {
-  RecordN("raise(arms)", 8, 0);
-  RecordN("lower(arms)", 3, 1);
-  SuccessEstimate estimate = EstimateOrDie("wave");
-  EXPECT_NEAR(estimate.mean, (9.0 / 10.0) * (4.0 / 6.0), 1e-12);
-  EXPECT_EQ(estimate.n, 12.0);
-}
-
-TEST_F(SuccessEstimatorTest, AComposedPriorIsCappedSoExperienceDominates) {
-  RecordN("raise(arms)", 50, 0);
-  RecordN("lower(arms)", 50, 0);
-  RecordN("wave", 0, 3);
-  SuccessEstimator estimator(library_, model_);
-  auto prior = estimator.PriorOf(*Signature::Parse("wave"));
-  ASSERT_TRUE(prior);
-  EXPECT_EQ(prior->source, EstimateSource::kComposed);
-  EXPECT_NEAR(prior->beta.strength(), 2.0, 1e-9);
-  SuccessEstimate estimate = EstimateOrDie("wave");
-  EXPECT_EQ(estimate.source, EstimateSource::kSignature);
-  EXPECT_LT(estimate.mean, 0.5) << "three failures outweigh a prior of strength 2";
-}
-
 TEST_F(SuccessEstimatorTest, AContextCellAnswersWhenThatContextWasSeen) {
   RecordN("raise(arms)", 1, 3, {"floor=carpet"});
   RecordN("raise(arms)", 5, 0, {"floor=tile"});
@@ -253,47 +213,55 @@ TEST_F(SuccessEstimatorTest, BadQueriesAreClearErrors) {
   EXPECT_THAT(level.error().message, testing::HasSubstr("1.5"));
 }
 
-TEST_F(SuccessEstimatorTest, CompositionDeeperThanTheLimitIsAnError) {
-  EstimatorOptions options;
-  options.max_depth = 1;
-  SuccessEstimator estimator(library_, model_, options);
-  auto estimate = estimator.Estimate(T("wave_twice"));
-  ASSERT_FALSE(estimate);
-  EXPECT_EQ(estimate.error().code, ErrorCode::kLimitExceeded);
-  EXPECT_THAT(estimate.error().message, testing::HasSubstr("deeper than 1"));
+// Without a composition handed in (estimators/composed_prior.h), a script's prior is
+// uniform and says why: the estimator never composes a plan itself.
+TEST_F(SuccessEstimatorTest, AScriptWithoutACompositionGivenHasAUniformPrior) {
+  SuccessEstimator estimator(library_, model_);
+  auto prior = estimator.PriorOf(*Signature::Parse("wave"));
+  ASSERT_TRUE(prior) << prior.error().message;
+  EXPECT_EQ(prior->source, EstimateSource::kDefault);
+  EXPECT_DOUBLE_EQ(prior->beta.alpha(), 1.0);
+  EXPECT_DOUBLE_EQ(prior->beta.beta(), 1.0);
+  EXPECT_THAT(prior->description, testing::HasSubstr("no composition"));
+  auto estimate = estimator.Estimate(T("wave"));
+  ASSERT_TRUE(estimate) << estimate.error().message;
+  EXPECT_EQ(estimate->source, EstimateSource::kDefault);
+  EXPECT_DOUBLE_EQ(estimate->mean, 0.5);
 }
 
-// A script with control steps and experience of its own: its prior is its plan's
-// composition (exact, moment-matched, capped), not a uniform Beta(1, 1).
-TEST(SuccessEstimatorControlSteps, AControlStepScriptsPriorIsItsComposedPlan) {
-  auto library = ActionLibrary::LoadString(
-      "robot: {name: R}\nactions:\n  - name: kick\n    primitive: true\n"
-      "  - name: score\n    steps:\n      - retry: kick\n        attempts: 2\n"
-      "  - name: sit\n    primitive: true\n"
-      "  - name: settle\n    steps:\n      - if: [tired(self)]\n        then: [sit]\n",
-      "control.yaml");
-  ASSERT_TRUE(library) << library.error().message;
-  PerformanceModel model;
-  ASSERT_TRUE(model.Record({*Signature::Parse("score"), {}, Outcome::kSuccess, 1.0}));
-  ASSERT_TRUE(model.Record({*Signature::Parse("settle"), {}, Outcome::kSuccess, 1.0}));
-  SuccessEstimator estimator(*library, model);
-  // score = 1 - (1 - p)^2 with p ~ Beta(1, 1): E = 1 - 1/3 = 2/3; E[S^2] = E[(2p - p^2)^2]
-  // = 4/3 - 4/4 + 1/5 = 8/15, so Var = 8/15 - 4/9 = 4/45 and the moment-matched strength
-  // is m(1 - m)/Var - 1 = (2/9)/(4/45) - 1 = 1.5: Beta(1, 0.5), updated to Beta(2, 0.5).
-  auto prior = estimator.PriorOf(*Signature::Parse("score"));
+// A composition that is handed in is what the prior of a script is made of: a fake at
+// the seam gives the moments, and the estimator caps their Beta at strength 2.
+TEST_F(SuccessEstimatorTest, AScriptsPriorIsTheCompositionHandedIn) {
+  class FixedComposition : public ComposedPrior {
+   public:
+    Result<Composition> Compose(const Term& script, int depth) const override {
+      ++calls;
+      last_script = script.ToString();
+      last_depth = depth;
+      // Mean 0.6, variance 0.0024: the moment-matched strength is 0.24/0.0024 - 1 = 99.
+      return Composition{ComposedMoments{0.6, 0.36 + 0.0024, 7.0}, ""};
+    }
+    mutable int calls = 0;
+    mutable std::string last_script;
+    mutable int last_depth = -1;
+  };
+  FixedComposition composition;
+  RecordN("wave", 1, 0);
+  SuccessEstimator estimator(library_, model_, {}, &composition);
+  auto prior = estimator.PriorOf(*Signature::Parse("wave"));
   ASSERT_TRUE(prior) << prior.error().message;
+  EXPECT_EQ(composition.last_script, "wave");
+  EXPECT_EQ(composition.last_depth, 0);
   EXPECT_EQ(prior->source, EstimateSource::kComposed);
-  EXPECT_NEAR(prior->beta.alpha(), 1.0, 1e-12);
-  EXPECT_NEAR(prior->beta.beta(), 0.5, 1e-12);
-  auto estimate = estimator.Estimate(T("score"));
-  ASSERT_TRUE(estimate) << estimate.error().message;
-  EXPECT_EQ(estimate->source, EstimateSource::kSignature);
-  EXPECT_NEAR(estimate->mean, 2.0 / 2.5, 1e-12);
-  // An `if` decided by beliefs has no composition without them: uniform, saying why.
-  auto settle = estimator.PriorOf(*Signature::Parse("settle"));
-  ASSERT_TRUE(settle) << settle.error().message;
-  EXPECT_EQ(settle->source, EstimateSource::kDefault);
-  EXPECT_THAT(settle->description, testing::HasSubstr("tired(self)"));
+  EXPECT_NEAR(prior->beta.Mean(), 0.6, 1e-12);
+  EXPECT_NEAR(prior->beta.strength(), 2.0, 1e-12) << "capped at composed_prior_max_strength";
+  // A script with neither runs nor pooled siblings needs no prior to say it has no model
+  // of its own: the composition is not asked.
+  composition.calls = 0;
+  auto own = estimator.EstimateOwn(T("wave_twice"));
+  ASSERT_TRUE(own) << own.error().message;
+  EXPECT_FALSE(own->has_value());
+  EXPECT_EQ(composition.calls, 0);
 }
 
 TEST(SuccessEstimatorLibrary, AScriptThatIncludesItselfIsRejectedWhenLoaded) {

@@ -1,4 +1,5 @@
 #include "goalmgr/goal_manager.h"
+#include "goalmgr/self_assessment.h"
 
 #include <thread>
 
@@ -23,7 +24,8 @@ class GoalManagerTest : public testing::Test {
   GoalManagerTest()
       : library_(LoadTestLibrary()),
         robot_(clock_, 1.0),
-        manager_(library_, *library_.MakeInitialBeliefs(), model_, robot_, clock_) {
+        manager_(library_, *library_.MakeInitialBeliefs(), model_, robot_, clock_),
+        assessment_(manager_) {
     manager_.AddObserver(&observer_);
   }
 
@@ -53,6 +55,7 @@ class GoalManagerTest : public testing::Test {
   PerformanceModel model_;
   RecordingObserver observer_;
   GoalManager manager_;
+  SelfAssessment assessment_;
 };
 
 TEST_F(GoalManagerTest, DanceRunsEveryStepAndUpdatesTheModel) {
@@ -68,7 +71,7 @@ TEST_F(GoalManagerTest, DanceRunsEveryStepAndUpdatesTheModel) {
   EXPECT_TRUE(*manager_.Beliefs().Holds(T("danced(self)")));
   EXPECT_EQ(Totals("dance").successes, 1.0);
   EXPECT_EQ(Totals("raise(arms)").successes, 2.0);
-  auto estimate = manager_.Assess(T("dance"));
+  auto estimate = assessment_.Assess(T("dance"));
   ASSERT_TRUE(estimate);
   EXPECT_NEAR(estimate->mean, 5.5 / 6.0, 1e-12);
   EXPECT_DOUBLE_EQ(estimate->alpha, 5.5);
@@ -290,10 +293,10 @@ TEST_F(GoalManagerTest, FindGoalPrefersAStartedGoalThenAPendingOneThenAPastOne) 
 TEST_F(GoalManagerTest, AssessHonoursTheLevelInSituAndAnExplicitContextAPriori) {
   SubmitOrDie("dance");
   ASSERT_TRUE(manager_.RunUntilFinished(T("look(left)")));
-  auto in_situ = manager_.Assess(T("dance"));
+  auto in_situ = assessment_.Assess(T("dance"));
   ASSERT_TRUE(in_situ) << in_situ.error().message;
   EXPECT_THAT(in_situ->note, testing::HasSubstr("in situ"));
-  auto narrow = manager_.Assess(T("dance"), std::nullopt, 0.5);
+  auto narrow = assessment_.Assess(T("dance"), std::nullopt, 0.5);
   ASSERT_TRUE(narrow) << narrow.error().message;
   EXPECT_THAT(narrow->note, testing::HasSubstr("in situ"))
       << "a level alone stays in situ";
@@ -301,7 +304,7 @@ TEST_F(GoalManagerTest, AssessHonoursTheLevelInSituAndAnExplicitContextAPriori) 
   EXPECT_DOUBLE_EQ(narrow->level, 0.5);
   EXPECT_LT(narrow->interval.upper - narrow->interval.lower,
             in_situ->interval.upper - in_situ->interval.lower);
-  auto a_priori = manager_.Assess(T("dance"), Context());
+  auto a_priori = assessment_.Assess(T("dance"), Context());
   ASSERT_TRUE(a_priori) << a_priori.error().message;
   EXPECT_THAT(a_priori->note, testing::Not(testing::HasSubstr("in situ")));
   // A new attempt now, under the current beliefs (the head no longer looks forward).

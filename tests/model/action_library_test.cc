@@ -300,7 +300,7 @@ actions:
 
 TEST(ActionLibrary, LoadsFromFile) {
   auto library = ActionLibrary::LoadFile(SELFASSESS_SOURCE_DIR
-                                         "/tests/model/testdata/dance_library.yaml");
+                                         "/tests/support/testdata/dance_library.yaml");
   ASSERT_TRUE(library) << library.error().message;
   EXPECT_EQ(library->robot_name(), "Dempster");
   const ActionScript* dance = library->FindByName("dance", 0);

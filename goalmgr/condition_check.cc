@@ -1,0 +1,33 @@
+#include "goalmgr/condition_check.h"
+
+#include "model/enum_names.h"
+
+namespace selfassess {
+namespace {
+
+constexpr EnumNames<ConditionCheck, 4> kCheckNames{
+    "condition check",
+    {{{ConditionCheck::kPre, "pre"},
+      {ConditionCheck::kOperating, "operating"},
+      {ConditionCheck::kPost, "post"},
+      {ConditionCheck::kIf, "if"}}}};
+
+}  // namespace
+
+std::string_view ToString(ConditionCheck check) { return kCheckNames.Name(check); }
+
+Result<ConditionCheck> ParseConditionCheck(std::string_view text) {
+  return kCheckNames.Parse(text);
+}
+
+Justification::Reason FailureReason(ConditionCheck check) {
+  switch (check) {
+    case ConditionCheck::kPre: return Justification::Reason::kPreconditionFailed;
+    case ConditionCheck::kOperating: return Justification::Reason::kOperatingConditionFailed;
+    case ConditionCheck::kPost: return Justification::Reason::kPostconditionFailed;
+    case ConditionCheck::kIf: return Justification::Reason::kConditionFalse;
+  }
+  return Justification::Reason::kPostconditionFailed;
+}
+
+}  // namespace selfassess

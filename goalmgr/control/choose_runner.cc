@@ -1,0 +1,73 @@
+#include "goalmgr/control/choose_runner.h"
+
+#include <cmath>
+#include <cstddef>
+
+#include <fmt/format.h>
+
+namespace selfassess {
+
+Result<AlternativeChoice> ChooseByAssessment(const Step& choose_step, const Bindings& bindings,
+                                             const Context& context,
+                                             const PlanAssessor& assessor) {
+  SELFASSESS_CHECK(choose_step.kind == Step::Kind::kChoose);
+  auto ranking = assessor.RankAlternatives(choose_step, bindings, context);
+  if (!ranking) return std::unexpected(ranking.error());
+  const bool by_success = ranking->by == ChooseBy::kSuccess;
+  std::string figures;
+  for (std::size_t i = 0; i < ranking->figures.size(); ++i) {
+    if (i > 0) figures += " vs ";
+    const double figure = ranking->figures[i];
+    // An alternative that never succeeded in the simulation has no time given success.
+    figures += by_success              ? fmt::format("{:.2f}", figure)
+               : std::isfinite(figure) ? fmt::format("{:.1f} s", figure)
+                                       : std::string("unknown");
+  }
+  return AlternativeChoice{ranking->chosen,
+                           fmt::format("by {}: {}", ToString(ranking->by), figures)};
+}
+
+void ChooseRunner::Start(ControlHost& host, NodeId node) {
+  const ExecutionNode& control = host.execution_tree().node(node);
+  const Step& step = *control.step;
+  auto choice = host.ChooseAlternative(step, control.arguments, control.context);
+  if (!choice) {
+    host.End(node, ActionStatus::kFailed,
+             Because(Justification::Reason::kUnsupported,
+                     fmt::format("its alternatives cannot be assessed: {}",
+                                 choice.error().message)));
+    return;
+  }
+  const int count = static_cast<int>(step.alternatives.size());
+  if (choice->index < 0 || choice->index >= count) {
+    host.End(node, ActionStatus::kFailed,
+             Because(Justification::Reason::kUnsupported,
+                     fmt::format("alternative {} was chosen ({}), but the step has {}",
+                                 choice->index + 1, choice->reason, count)));
+    return;
+  }
+  alternative_ = choice->index;
+  choice_ = fmt::format("alternative {} of {} ({})", alternative_ + 1, count, choice->reason);
+  host.execution_tree().node(node).justification = Because(Justification::Reason::kNone, choice_);
+  host.NotifyNode(node);
+  StartNextGroup(host, node);
+}
+
+std::string ChooseRunner::GroupLabel(int run) const {
+  (void)run;  // one group: the chosen alternative
+  return fmt::format("alternative {}", alternative_ + 1);
+}
+
+void ChooseRunner::Ended(ControlHost& host, NodeId node, bool succeeded,
+                         const std::string& reason) {
+  if (succeeded) {
+    host.End(node, ActionStatus::kSucceeded,
+             Because(Justification::Reason::kSucceeded, choice_ + " succeeded"));
+  } else {
+    host.End(node, ActionStatus::kFailed,
+             Because(Justification::Reason::kStepFailed, choice_ + " failed: " + reason,
+                     std::nullopt, 0));
+  }
+}
+
+}  // namespace selfassess
