@@ -17,7 +17,7 @@ endfunction()
 
 # SELFASSESS_TEST_SUITES narrows the folders built (e.g. "model;plans") while
 # working on one module; every folder by default.
-set(SELFASSESS_TEST_SUITES "model;estimators;plans;goalmgr;data;nao;dialogue;reports;cli;statistical"
+set(SELFASSESS_TEST_SUITES "model;estimators;plans;goalmgr;data;nao;dialogue;reports;cli;statistical;layering"
     CACHE STRING "Test folders to build (all by default)")
 foreach(suite ${SELFASSESS_TEST_SUITES})
   add_subdirectory(${suite})
