@@ -1,4 +1,5 @@
 #include "estimators/duration_estimator.h"
+#include "model/number_format.h"
 
 #include <fmt/format.h>
 
@@ -16,8 +17,6 @@ constexpr double kPi = 3.14159265358979323846;
 // sd of log duration off an estimate's quantiles.
 constexpr double kZ90 = 1.2815515655446004;
 const std::vector<double> kComposeQuantiles = {0.1, 0.5, 0.9};
-
-std::string Num(double value) { return fmt::format("{:.4g}", value); }
 
 bool HasRuns(const LogDurationStats& uncensored, std::span<const double> censored) {
   return uncensored.count > 0.0 || !censored.empty();
@@ -275,7 +274,7 @@ Result<DurationEstimator::SignaturePrior> DurationEstimator::SignaturePriorOf(
       fmt::format(
           "pooled over {} signatures of {}: centred on their median {} s, weight {} "
           "runs fitted by empirical Bayes",
-          used, action, Num(std::exp(p.mean)), Num(p.kappa)),
+          used, action, WrittenNumber(std::exp(p.mean)), WrittenNumber(p.kappa)),
       ""};
 }
 
@@ -401,7 +400,7 @@ Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
   estimate->prior = fmt::format(
       "centred on the signature level (median {} s), weight {} runs "
       "fitted by empirical Bayes over {} {}",
-      Num(std::exp(p.mean)), Num(p.kappa), used, what);
+      WrittenNumber(std::exp(p.mean)), WrittenNumber(p.kappa), used, what);
   return std::optional<DurationEstimate>(std::move(*estimate));
 }
 

@@ -1,4 +1,5 @@
 #include "estimators/empirical_bayes.h"
+#include "model/number_format.h"
 
 #include <ceres/first_order_function.h>
 #include <ceres/gradient_problem.h>
@@ -112,8 +113,8 @@ Result<void> ValidateCells(std::span<const BinomialCounts> cells) {
         return MakeError(
             ErrorCode::kInvalidArgument,
             fmt::format("empirical Bayes: cell {}: {} {} must be finite, >= 0 and "
-                        "<= {:g}",
-                        i, name, count, kMaxCount));
+                        "<= {}",
+                        i, name, count, WrittenNumber(kMaxCount)));
       }
     }
   }
@@ -439,9 +440,9 @@ Result<ConcentrationFit> FitConcentration(std::span<const BinomialCounts> cells,
     const bool below = theta < log_min;
     AppendMessage(
         fit.message,
-        fmt::format("optimum κ = {:.6g} outside [{}, {}]: clamped to {}; fall back "
+        fmt::format("optimum κ = {} outside [{}, {}]: clamped to {}; fall back "
                     "to the parent",
-                    std::exp(theta), options.min_concentration, options.max_concentration,
+                    WrittenNumber(std::exp(theta)), options.min_concentration, options.max_concentration,
                     below ? "min_concentration" : "max_concentration"));
     theta = below ? log_min : log_max;
     fit.converged = false;
@@ -519,7 +520,7 @@ Result<BetaBinomialFit> FitMeanAndConcentration(std::span<const BinomialCounts> 
     const bool below = x[1] < log_min;
     AppendMessage(
         fit.message,
-        fmt::format("optimum κ = {:.6g} outside [{}, {}]: clamped to {}", std::exp(x[1]),
+        fmt::format("optimum κ = {} outside [{}, {}]: clamped to {}", WrittenNumber(std::exp(x[1])),
                     options.min_concentration, options.max_concentration,
                     below ? "min_concentration" : "max_concentration"));
     x[1] = below ? log_min : log_max;

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "model/golden_section.h"
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {
@@ -432,8 +433,9 @@ Result<LogisticContextModel> LogisticContextModel::Fit(
   impl->converged = problem_note.empty() && Finite(cost) && Finite(decrement) &&
                     decrement <= kDecrementTolerance;
   impl->message = fmt::format(
-      "{} after {} L-BFGS iterations (Newton decrement {:.3g}{} 1e-8): {}{}",
-      impl->converged ? "converged" : "did not converge", impl->iterations, decrement,
+      "{} after {} L-BFGS iterations (Newton decrement {}{} 1e-8): {}{}",
+      impl->converged ? "converged" : "did not converge", impl->iterations,
+      FormatNumber(decrement, {.significant_digits = 3, .exponent_for_tiny = true}),
       impl->converged ? " <=" : " >", summary.message, problem_note);
   impl->encoding = std::move(encoding);
   return LogisticContextModel(std::move(impl));

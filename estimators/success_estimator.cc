@@ -1,4 +1,5 @@
 #include "estimators/success_estimator.h"
+#include "model/number_format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +15,6 @@ double Logit(double p) {
   p = std::clamp(p, 1e-9, 1.0 - 1e-9);
   return std::log(p / (1.0 - p));
 }
-
-std::string Num(double value) { return fmt::format("{:.5g}", value); }
 
 }  // namespace
 
@@ -135,8 +134,8 @@ Result<SignaturePrior> SuccessEstimator::BasePriorOf(const ScriptMatch& match, i
     beta = *BetaBernoulli::FromMeanStrength(mean, options_.composed_prior_max_strength);
   }
   return SignaturePrior{beta, EstimateSource::kComposed,
-                        fmt::format("composed from its steps, mean {}, strength {}", Num(mean),
-                                    Num(beta.strength())),
+                        fmt::format("composed from its steps, mean {}, strength {}", WrittenNumber(mean),
+                                    WrittenNumber(beta.strength())),
                         0.0, ""};
 }
 
@@ -153,7 +152,7 @@ Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int
     if (!beta) return std::unexpected(beta.error().WithContext(script.location.ToString()));
     return SignaturePrior{*beta, EstimateSource::kPrior,
                           fmt::format("library prior mean {}, strength {}",
-                                      Num(script.prior->mean), Num(script.prior->strength)),
+                                      WrittenNumber(script.prior->mean), WrittenNumber(script.prior->strength)),
                           0.0, ""};
   }
   if (depth > options_.max_depth) {
@@ -190,8 +189,8 @@ Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int
       *pooled, EstimateSource::kAction,
       fmt::format("pooled over {} signatures of {}/{}: mean {}, concentration {} (empirical "
                   "Bayes)",
-                  siblings.size(), signature.action(), signature.arity(), Num(mean),
-                  Num(fit->concentration)),
+                  siblings.size(), signature.action(), signature.arity(), WrittenNumber(mean),
+                  WrittenNumber(fit->concentration)),
       trials, ""};
 }
 
@@ -273,7 +272,7 @@ SuccessEstimator::Level SuccessEstimator::ContextLevel(const Signature& signatur
     level.n = cell->second.trials();
     level.prior = fmt::format("centred on the signature level (mean {}), concentration {} "
                               "fitted by empirical Bayes over {} {} values",
-                              Num(parent_mean), Num(fit->concentration), siblings.size(),
+                              WrittenNumber(parent_mean), WrittenNumber(fit->concentration), siblings.size(),
                               feature.name);
     return level;
   }
@@ -314,7 +313,7 @@ SuccessEstimator::Level SuccessEstimator::ContextLevel(const Signature& signatur
   level.logistic = prediction;
   level.prior = fmt::format("logistic model over {} contexts, intercept centred on the "
                             "signature's log-odds {}",
-                            data.size(), Num(Logit(parent_mean)));
+                            data.size(), WrittenNumber(Logit(parent_mean)));
   if (prediction.extrapolated) {
     level.note = "the context holds a feature or value never seen with this action: its "
                  "effect is the prior's";

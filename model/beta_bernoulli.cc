@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "model/golden_section.h"
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {
@@ -126,7 +127,8 @@ Interval BetaBernoulli::HighestDensityInterval(double level) const {
 }
 
 std::string BetaBernoulli::ToString() const {
-  return fmt::format("Beta({:.6g}, {:.6g})", alpha_, beta_);
+  const NumberStyle six{.significant_digits = 6, .exponent_for_tiny = true};
+  return fmt::format("Beta({}, {})", FormatNumber(alpha_, six), FormatNumber(beta_, six));
 }
 
 Result<void> ValidateLevel(double level, const std::string& what) {

@@ -1,4 +1,5 @@
 #include "model/duration_model.h"
+#include "model/number_format.h"
 
 #include <fmt/format.h>
 
@@ -57,8 +58,9 @@ Result<void> NormalInverseGamma::Validate() const {
 }
 
 std::string NormalInverseGamma::ToString() const {
-  return fmt::format("NIG(m={:.5g}, kappa={:.5g}, a={:.5g}, b={:.5g})", mean, kappa,
-                     shape, scale);
+  return fmt::format("NIG(m={}, kappa={}, a={}, b={})", WrittenNumber(mean),
+                     WrittenNumber(kappa), WrittenNumber(shape),
+                     WrittenNumber(scale));
 }
 
 Result<LogNormalDurationModel> LogNormalDurationModel::FromPrior(
@@ -85,8 +87,9 @@ Result<LogNormalDurationModel> LogNormalDurationModel::FromPrior(
   }
   return LogNormalDurationModel(
       parameters,
-      fmt::format("library duration_prior median {:.5g} s, spread {:.5g}", prior.median_s,
-                  prior.spread),
+      fmt::format("library duration_prior median {} s, spread {}",
+                  WrittenNumber(prior.median_s),
+                  WrittenNumber(prior.spread)),
       false);
 }
 
@@ -97,9 +100,10 @@ LogNormalDurationModel LogNormalDurationModel::WeakDefault() {
                                 .scale = kWeakSigmaSquared * (kWeakShape - 1.0)};
   return LogNormalDurationModel(
       parameters,
-      fmt::format("weak default duration prior (median {:.5g} s, spread {:.2g}, weight "
-                  "{:.5g} run)",
-                  kWeakMedianS, std::sqrt(kWeakSigmaSquared), kWeakKappa),
+      fmt::format("weak default duration prior (median {} s, spread {}, weight {} run)",
+                  WrittenNumber(kWeakMedianS),
+                  FormatNumber(std::sqrt(kWeakSigmaSquared), {.significant_digits = 2}),
+                  WrittenNumber(kWeakKappa)),
       true);
 }
 

@@ -10,27 +10,21 @@
 namespace selfassess {
 namespace {
 
-constexpr double kTiny = 1e-4;     // below: the tiny form of the style
-constexpr int kMostDecimals = 9;   // the spoken form's finest decimal
-constexpr double kHuge = 1e15;     // from here on, doubles are not all whole numbers
+constexpr double kTiny = 1e-4;    // below: the tiny form of the style
+constexpr int kMostDecimals = 9;  // the spoken form's finest decimal
+constexpr double kHuge = 1e15;    // from here on, doubles are not all whole numbers
 
-// Removes trailing zeros (and a trailing '.') of a fixed-point number; "-0" is "0".
+// Removes trailing zeros (and a trailing '.') of a fixed-point number.
 std::string TrimZeros(std::string text) {
   if (text.find('.') != std::string::npos) {
     while (text.back() == '0') text.pop_back();
     if (text.back() == '.') text.pop_back();
   }
-  if (text == "-0") text = "0";
   return text;
 }
 
-}  // namespace
-
-std::string FormatNumber(double value, NumberStyle style) {
-  SELFASSESS_CHECK(style.significant_digits >= 1 && style.significant_digits <= 17);
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  if (value == 0.0) return "0";
+// The digits of `value` (not zero, finite) in `style`, without a '+'.
+std::string Digits(double value, const NumberStyle& style) {
   const double magnitude = std::fabs(value);
   if (magnitude < kTiny && style.exponent_for_tiny) return fmt::format("{:.1e}", value);
   if (magnitude >= kHuge) {
@@ -39,11 +33,41 @@ std::string FormatNumber(double value, NumberStyle style) {
     const std::size_t e = text.find('e');
     return TrimZeros(text.substr(0, e)) + text.substr(e);
   }
-  // As many decimals as the magnitude leaves for the significant digits.
-  const int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
-  int decimals = std::max(style.significant_digits - 1 - exponent, 0);
-  if (magnitude < kTiny) decimals = std::min(decimals, kMostDecimals);
-  return TrimZeros(fmt::format("{:.{}f}", value, decimals));
+  int decimals = 0;
+  if (style.decimals) {
+    decimals = *style.decimals;
+  } else {
+    // As many decimals as the magnitude leaves for the significant digits.
+    const int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
+    decimals = std::max(style.significant_digits - 1 - exponent, 0);
+    if (magnitude < kTiny) decimals = std::min(decimals, kMostDecimals);
+  }
+  std::string text = fmt::format("{:.{}f}", value, decimals);
+  if (!style.keep_trailing_zeros) text = TrimZeros(std::move(text));
+  // A value that rounds to zero reads as zero, unsigned.
+  if (text.find_first_not_of("-0.") == std::string::npos && text.front() == '-') {
+    text.erase(0, 1);
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string FormatNumber(double value, NumberStyle style) {
+  SELFASSESS_CHECK(style.significant_digits >= 1 && style.significant_digits <= 17);
+  SELFASSESS_CHECK(!style.decimals || (*style.decimals >= 0 && *style.decimals <= 17));
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? (style.plus_sign ? "+inf" : "inf") : "-inf";
+  if (value == 0.0) {
+    return style.decimals && style.keep_trailing_zeros
+               ? fmt::format("{:.{}f}", 0.0, *style.decimals)
+               : std::string("0");
+  }
+  std::string digits = Digits(value, style);
+  if (style.plus_sign && value > 0.0 && digits.find_first_not_of("0.") != std::string::npos) {
+    digits.insert(0, "+");
+  }
+  return digits;
 }
 
 }  // namespace selfassess

@@ -1,4 +1,5 @@
 #include "nao/joints.h"
+#include "model/number_format.h"
 
 #include <fmt/format.h>
 
@@ -74,8 +75,9 @@ Result<void> CheckWithinLimits(Joint joint, double angle_rad) {
   if (!std::isfinite(angle_rad) || angle_rad < spec.min_rad || angle_rad > spec.max_rad) {
     return MakeError(
         ErrorCode::kInvalidArgument,
-        fmt::format("{} target {:g} rad is outside its limits [{:g}, {:g}] rad",
-                    spec.name, angle_rad, spec.min_rad, spec.max_rad));
+        fmt::format("{} target {} rad is outside its limits [{}, {}] rad", spec.name,
+                    WrittenNumber(angle_rad), WrittenNumber(spec.min_rad),
+                    WrittenNumber(spec.max_rad)));
   }
   return Ok();
 }
@@ -99,7 +101,9 @@ std::string JointState::ToString() const {
   std::string text;
   for (const JointSpec& spec : kJoints) {
     if (!text.empty()) text += ' ';
-    text += fmt::format("{}={:.3f}", spec.name, angle(spec.joint));
+    text += fmt::format("{}={}", spec.name,
+                        FormatNumber(angle(spec.joint),
+                                     {.decimals = 3, .keep_trailing_zeros = true}));
   }
   return text;
 }

@@ -11,6 +11,7 @@
 #include "model/action_script.h"
 #include "nao/manipulation.h"
 #include "nao/motion.h"
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {
@@ -138,7 +139,8 @@ PrimitiveResult SimulatedNao::Execute(const Signature& primitive, std::stop_toke
   if (canceled) {
     return PrimitiveResult{
         Outcome::kCanceled, slept_s,
-        fmt::format("{} canceled after {:.2f} s", primitive.key(), slept_s)};
+        fmt::format("{} canceled after {} s", primitive.key(),
+                    FormatNumber(slept_s, {.decimals = 2, .keep_trailing_zeros = true}))};
   }
   if (success) return PrimitiveResult{Outcome::kSuccess, slept_s, ""};
   if (runs_to_end) {
@@ -156,7 +158,9 @@ PrimitiveResult SimulatedNao::Execute(const Signature& primitive, std::stop_toke
   const Joint stalled = moving[index];
   return PrimitiveResult{
       Outcome::kFailure, slept_s,
-      fmt::format("{} stalled at {:.2f} rad", ToString(stalled), reached.angle(stalled))};
+      fmt::format("{} stalled at {} rad", ToString(stalled),
+                  FormatNumber(reached.angle(stalled),
+                               {.decimals = 2, .keep_trailing_zeros = true}))};
 }
 
 Context SimulatedNao::CurrentContext() const {

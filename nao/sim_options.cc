@@ -12,7 +12,7 @@ namespace {
 
 Result<void> Bad(std::string_view field, double value, std::string_view expected) {
   return MakeError(ErrorCode::kInvalidArgument,
-                   fmt::format("simulated Nao option {}: expected {}, got {:g}", field,
+                   fmt::format("simulated Nao option {}: expected {}, got {}", field,
                                expected, value));
 }
 

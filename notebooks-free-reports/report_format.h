@@ -1,6 +1,7 @@
-// How the reports print numbers and table cells: probabilities with up to 5
-// significant digits, durations with 3, credible intervals with their level named,
-// Markdown cells with '|' escaped. Internal to notebooks-free-reports/.
+// How the reports print numbers and table cells, in the number policy of
+// model/number_format.h (written lines): probabilities with up to 5 significant
+// digits, durations with 3, credible intervals with their level named, Markdown cells
+// with '|' escaped. Internal to notebooks-free-reports/.
 #ifndef SELFASSESS_NOTEBOOKS_FREE_REPORTS_REPORT_FORMAT_H_
 #define SELFASSESS_NOTEBOOKS_FREE_REPORTS_REPORT_FORMAT_H_
 
@@ -14,9 +15,9 @@ namespace selfassess::internal {
 // effective sample sizes (1, 5.5). Non-finite values print as "nan" / "inf".
 std::string FormatProbability(double p);
 
-// A signed change of a probability: fixed 5 decimals with trailing zeros trimmed
-// ("+0.01667", "-0.1"), "0" for no change, and 5 significant digits for changes
-// smaller than 0.00001 ("+1.2e-06") so that a real change never prints as zero.
+// A signed change of a probability: 5 decimals with trailing zeros trimmed
+// ("+0.01667", "-0.1"), "0" for no change, and a change below 1e-4 in exponent form
+// ("+1.2e-06") so that a real change never prints as zero.
 std::string FormatChange(double delta);
 
 // A duration in seconds with 3 significant digits: "1.23 s", "12.3 s", "0 s"; values

@@ -13,8 +13,6 @@
 namespace selfassess {
 namespace {
 
-std::string Num(double value) { return FormatNumber(value, kWrittenNumber); }
-
 std::string Plural(std::size_t count, std::string_view noun) {
   return fmt::format("{} {}{}", count, noun, count == 1 ? "" : "s");
 }
@@ -224,7 +222,7 @@ Result<PlanAssessor::Answer> PlanAssessor::ScaledOwnModel(const SuccessEstimate&
   answer.success.prior = own.prior;
   answer.success.note =
       fmt::format("what-if: its own model {} scaled by its plan's composed success {} -> {}",
-                  Num(own.mean), Num(*composed_full), Num(composed_changed));
+                  WrittenNumber(own.mean), WrittenNumber(*composed_full), WrittenNumber(composed_changed));
   answer.duration = std::move(simulated->duration);
   answer.simulation = std::move(simulated->simulation);
   return answer;
@@ -268,7 +266,7 @@ Result<PlanAssessor::Answer> PlanAssessor::ComposedPlan(const Plan& plan, const 
     answer.success.note = fmt::format(
         "Monte Carlo ({}: {} samples, standard error {}); interval from the moment-matched "
         "Beta",
-        exact->reason, simulated->samples, Num(simulated->success.standard_error));
+        exact->reason, simulated->samples, WrittenNumber(simulated->success.standard_error));
   }
   answer.success.source = EstimateSource::kComposed;
   answer.success.n = Observations(plan);
@@ -305,7 +303,7 @@ Result<PlanAssessor::Answer> PlanAssessor::CompletedSteps(const Plan& plan, cons
   rest.note = fmt::format(
       "what-if {} steps done: the plan's composed success {} over that of those steps {} "
       "(as in situ); spread of the remaining steps' composition",
-      completed, Num(*composed_full), Num(*prefix));
+      completed, WrittenNumber(*composed_full), WrittenNumber(*prefix));
   answer->success = std::move(rest);
   return answer;
 }
@@ -402,7 +400,7 @@ Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action, const Cont
   answer.success = SuccessAnswer::OfMeanAndStrength(InSituSuccess(baseline, done, running.factor),
                                                     std::max(baseline.a_priori_strength, 1e-3));
   answer.success.source = baseline.own_model ? EstimateSource::kPrior : EstimateSource::kComposed;
-  answer.success.prior = fmt::format("a priori {} when the goal started", Num(baseline.a_priori_mean));
+  answer.success.prior = fmt::format("a priori {} when the goal started", WrittenNumber(baseline.a_priori_mean));
   answer.success.note =
       fmt::format("in situ after {} of {} steps succeeded{}", done, steps, running.note);
   if (rest) {
@@ -441,8 +439,8 @@ Result<PlanAssessor::RunningFactor> PlanAssessor::RunningStepFactor(
     running.note = fmt::format(
         "; the current step has run {} s: the rest succeeds {} times as often (Monte "
         "Carlo, standard error {})",
-        Num(remaining.current_elapsed_s), Num(running.factor),
-        Num(answer.simulation->success.standard_error / *before));
+        WrittenNumber(remaining.current_elapsed_s), WrittenNumber(running.factor),
+        WrittenNumber(answer.simulation->success.standard_error / *before));
   }
   return running;
 }

@@ -22,8 +22,6 @@ constexpr EnumNames<CompareBy, 3> kCompareByNames{
       {CompareBy::kDuration, "duration"},
       {CompareBy::kDeadline, "deadline"}}}};
 
-std::string Num(double value) { return FormatNumber(value, kWrittenNumber); }
-
 // The compared figure of one assessment.
 double FigureOf(const PlanAssessment& assessment, CompareBy by) {
   switch (by) {
@@ -41,14 +39,14 @@ double FigureOf(const PlanAssessment& assessment, CompareBy by) {
 }
 
 std::string ReasonOf(const Comparison& comparison) {
-  const std::string first = Num(comparison.first_value);
-  const std::string second = Num(comparison.second_value);
+  const std::string first = WrittenNumber(comparison.first_value);
+  const std::string second = WrittenNumber(comparison.second_value);
   switch (comparison.by) {
     case CompareBy::kSuccess: return fmt::format("P(success) {} vs {}", first, second);
     case CompareBy::kDuration:
       return fmt::format("median duration given success {} s vs {} s", first, second);
     case CompareBy::kDeadline:
-      return fmt::format("P(success within {} s) {} vs {}", Num(*comparison.deadline_s), first,
+      return fmt::format("P(success within {} s) {} vs {}", WrittenNumber(*comparison.deadline_s), first,
                          second);
   }
   return "";

@@ -43,22 +43,22 @@ DurationEstimate DurationGivenSuccess(const MonteCarloResult& simulated,
   duration.prior = "none of its own: the simulated plan";
   std::string all_runs;
   for (const auto& [q, figure] : simulated.duration_quantiles_s) {
-    if (q == 0.5) all_runs = fmt::format("median {} s", FormatNumber(figure.value));
+    if (q == 0.5) all_runs = fmt::format("median {} s", WrittenNumber(figure.value));
   }
   if (simulated.within_deadline) {
     all_runs += fmt::format("{}P(done within {} s) {}", all_runs.empty() ? "" : ", ",
-                            FormatNumber(*asked.deadline_s), FormatNumber(simulated.within_deadline->value));
+                            WrittenNumber(*asked.deadline_s), WrittenNumber(simulated.within_deadline->value));
   }
   if (simulated.success_within_deadline) {
-    all_runs += fmt::format(", P(succeeded and done within {} s) {}", FormatNumber(*asked.deadline_s),
-                            FormatNumber(simulated.success_within_deadline->value));
+    all_runs += fmt::format(", P(succeeded and done within {} s) {}", WrittenNumber(*asked.deadline_s),
+                            WrittenNumber(simulated.success_within_deadline->value));
   }
   if (successes > 0.0) {
     duration.note = fmt::format(
         "Monte Carlo over the plan: the time given success ({} of {} samples succeeded; "
         "the mean's standard error {} s); all runs, a failure ending the plan early: {}",
-        FormatNumber(successes), simulated.samples,
-        FormatNumber(simulated.success_duration_mean_s.standard_error), all_runs);
+        WrittenNumber(successes), simulated.samples,
+        WrittenNumber(simulated.success_duration_mean_s.standard_error), all_runs);
   } else {
     duration.note = fmt::format(
         "Monte Carlo over the plan: no sample succeeded, so no time given success; all "

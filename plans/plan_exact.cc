@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "plans/positive_polynomial.h"
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {
@@ -496,9 +497,8 @@ Result<ExactSuccess> Compute(const Plan& plan, int pinned, double pinned_p,
   ExactSuccess result;
   if (2.0 * *degree > kMaxDegree) {
     result.reason = fmt::format(
-        "the success polynomial has degree up to {:g}, beyond the "
-        "exact engine's {:g}",
-        *degree, kMaxDegree / 2.0);
+        "the success polynomial has degree up to {}, beyond the exact engine's {}",
+        WrittenNumber(*degree), WrittenNumber(kMaxDegree / 2.0));
     return result;
   }
   Engine engine(plan, options, pinned, pinned_p);

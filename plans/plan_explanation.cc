@@ -77,8 +77,8 @@ Result<PlanExplanation> PlanAssessor::Explain(const Term& action, const Context&
       }
     }
     scaled = fmt::format("; scaled to its own model's P(success) {} (its steps alone: {})",
-                         FormatNumber(own_mean, kWrittenNumber),
-                         FormatNumber(explanation.success, kWrittenNumber));
+                         WrittenNumber(own_mean),
+                         WrittenNumber(explanation.success));
     explanation.success = own_mean;
   }
   std::sort(explanation.steps.begin(), explanation.steps.end(),

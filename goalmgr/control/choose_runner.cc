@@ -1,4 +1,5 @@
 #include "goalmgr/control/choose_runner.h"
+#include "model/number_format.h"
 
 #include <cmath>
 #include <cstddef>
@@ -19,9 +20,11 @@ Result<AlternativeChoice> ChooseByAssessment(const Step& choose_step, const Bind
     if (i > 0) figures += " vs ";
     const double figure = ranking->figures[i];
     // An alternative that never succeeded in the simulation has no time given success.
-    figures += by_success              ? fmt::format("{:.2f}", figure)
-               : std::isfinite(figure) ? fmt::format("{:.1f} s", figure)
-                                       : std::string("unknown");
+    // Side by side: the same decimals for each ("0.80 vs 0.83", "2.0 s vs 3.5 s").
+    figures += by_success ? FormatNumber(figure, {.decimals = 2, .keep_trailing_zeros = true})
+               : std::isfinite(figure)
+                   ? FormatNumber(figure, {.decimals = 1, .keep_trailing_zeros = true}) + " s"
+                   : std::string("unknown");
   }
   return AlternativeChoice{ranking->chosen,
                            fmt::format("by {}: {}", ToString(ranking->by), figures)};
