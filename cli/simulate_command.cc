@@ -39,17 +39,22 @@ Result<FeatureValue> DrawFeature(const std::string& name, std::mt19937_64& rng) 
                                name));
 }
 
-}  // namespace
+// What the flags of `simulate` ask for, checked before any mission is written.
+struct SimulationRequest {
+  Context fixed;                  // --context
+  std::set<std::string> varied;   // --vary
+  Term goal;
+};
 
-Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) {
+Result<SimulationRequest> CheckFlags(const SimulateFlags& flags) {
   if (flags.missions < 1 || flags.missions > 1000000) {
     return MakeError(ErrorCode::kInvalidArgument,
                      fmt::format("--missions {}: must be between 1 and 1000000", flags.missions));
   }
   auto fixed = Context::Parse(flags.context);
   if (!fixed) return std::unexpected(fixed.error().WithContext("--context"));
-  std::set<std::string> varied(flags.vary.begin(), flags.vary.end());
-  for (const std::string& name : varied) {
+  SimulationRequest request{*fixed, {flags.vary.begin(), flags.vary.end()}, Term()};
+  for (const std::string& name : request.varied) {
     std::mt19937_64 probe(0);
     if (auto value = DrawFeature(name, probe); !value) return std::unexpected(value.error());
     if (fixed->Get(name)) {
@@ -63,6 +68,54 @@ Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) 
   }
   auto goal = Term::Parse(flags.goal);
   if (!goal) return std::unexpected(goal.error().WithContext("--goal"));
+  request.goal = std::move(*goal);
+  return request;
+}
+
+// One simulated mission of `goal` in `context`, recorded in `store` (and `model`):
+// whether the goal was satisfied. Errors: the store's, and events it could not record.
+Result<bool> RunMission(SqliteExperienceStore& store, const ActionLibrary& library,
+                        const std::string& library_path, PerformanceModel& model,
+                        const Term& goal, const Context& context, uint64_t seed) {
+  MissionRecord mission;
+  mission.kind = "simulate";
+  mission.robot = fmt::format("{} (simulated Nao)", library.robot_name());
+  mission.library_path = library_path;
+  mission.context = context;
+  mission.seed = seed;
+  auto mission_id = store.BeginMission(mission);
+  if (!mission_id) return std::unexpected(mission_id.error());
+  auto beliefs = library.MakeInitialBeliefs();
+  if (!beliefs) return std::unexpected(beliefs.error());
+  VirtualClock clock;
+  SimulatedNao::Options robot_options;
+  robot_options.seed = seed;
+  SimulatedNao robot(clock, robot_options, context);
+  StoreObserver observer(store, *mission_id);
+  bool satisfied = false;
+  {
+    GoalManager manager(library, std::move(*beliefs), model, robot, clock);
+    manager.AddObserver(&observer);
+    auto id = manager.Submit(goal);
+    if (!id) return std::unexpected(id.error());
+    manager.RunUntilIdle();
+    auto outcome = manager.GetGoal(*id);
+    satisfied = outcome && outcome->status == GoalStatus::kSatisfied;
+  }
+  if (auto ended = store.EndMission(*mission_id); !ended) return std::unexpected(ended.error());
+  if (auto errors = observer.errors(); !errors.empty()) {
+    return MakeError(ErrorCode::kDatabase,
+                     fmt::format("mission {}: {} event(s) could not be recorded; the first: {}",
+                                 *mission_id, errors.size(), errors.front()));
+  }
+  return satisfied;
+}
+
+}  // namespace
+
+Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) {
+  auto request = CheckFlags(flags);
+  if (!request) return std::unexpected(request.error());
   std::string library_path = ResolveLibraryPath(global.library);
   auto library = ActionLibrary::LoadFile(library_path);
   if (!library) return std::unexpected(library.error());
@@ -70,8 +123,9 @@ Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) 
   // an argument left unbound) is refused before any mission is written. The ranking
   // does not matter here.
   auto selectable = ActionSelector(*library).Select(
-      *goal, [](const Term&, const Context&) -> Result<SuccessEstimate> { return SuccessEstimate{}; },
-      *fixed);
+      request->goal,
+      [](const Term&, const Context&) -> Result<SuccessEstimate> { return SuccessEstimate{}; },
+      request->fixed);
   if (!selectable) return std::unexpected(selectable.error().WithContext("--goal"));
   auto database = ResolveDatabasePath(global.database);
   if (!database) return std::unexpected(database.error());
@@ -82,50 +136,22 @@ Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) 
 
   std::mt19937_64 context_rng(flags.seed);
   int satisfied = 0;
-  int failed = 0;
-  std::size_t executions_before = model->size();
+  const std::size_t executions_before = model->size();
   for (int i = 0; i < flags.missions; ++i) {
-    Context context = *fixed;
-    for (const std::string& name : varied) context.Set(name, *DrawFeature(name, context_rng));
-    const uint64_t seed = flags.seed + static_cast<uint64_t>(i);
-    MissionRecord mission;
-    mission.kind = "simulate";
-    mission.robot = fmt::format("{} (simulated Nao)", library->robot_name());
-    mission.library_path = library_path;
-    mission.context = context;
-    mission.seed = seed;
-    auto mission_id = (*store)->BeginMission(mission);
-    if (!mission_id) return std::unexpected(mission_id.error());
-    auto beliefs = library->MakeInitialBeliefs();
-    if (!beliefs) return std::unexpected(beliefs.error());
-    VirtualClock clock;
-    SimulatedNao::Options robot_options;
-    robot_options.seed = seed;
-    SimulatedNao robot(clock, robot_options, context);
-    StoreObserver observer(**store, *mission_id);
-    {
-      GoalManager manager(*library, std::move(*beliefs), *model, robot, clock);
-      manager.AddObserver(&observer);
-      auto id = manager.Submit(*goal);
-      if (!id) return std::unexpected(id.error());
-      manager.RunUntilIdle();
-      auto outcome = manager.GetGoal(*id);
-      (outcome && outcome->status == GoalStatus::kSatisfied ? satisfied : failed) += 1;
+    Context context = request->fixed;
+    for (const std::string& name : request->varied) {
+      context.Set(name, *DrawFeature(name, context_rng));
     }
-    if (auto ended = (*store)->EndMission(*mission_id); !ended) {
-      return std::unexpected(ended.error());
-    }
-    if (auto errors = observer.errors(); !errors.empty()) {
-      return MakeError(ErrorCode::kDatabase,
-                       fmt::format("mission {}: {} event(s) could not be recorded; the first: {}",
-                                   *mission_id, errors.size(), errors.front()));
-    }
+    auto done = RunMission(**store, *library, library_path, *model, request->goal, context,
+                           flags.seed + static_cast<uint64_t>(i));
+    if (!done) return std::unexpected(done.error());
+    satisfied += *done ? 1 : 0;
   }
   fmt::print("simulated {} mission{} of {} (seeds {}..{}): {} satisfied, {} failed; recorded "
              "{} executions\n",
-             flags.missions, flags.missions == 1 ? "" : "s", goal->ToString(), flags.seed,
-             flags.seed + static_cast<uint64_t>(flags.missions) - 1, satisfied, failed,
-             model->size() - executions_before);
+             flags.missions, flags.missions == 1 ? "" : "s", request->goal.ToString(),
+             flags.seed, flags.seed + static_cast<uint64_t>(flags.missions) - 1, satisfied,
+             flags.missions - satisfied, model->size() - executions_before);
   return Ok();
 }
 

@@ -81,6 +81,13 @@ class Engine {
                       const int* leaf_end, Value& out);
   bool Complete(PlanNodeId id, bool need_failure, std::size_t value_base,
                 std::size_t leaf_base, Value& out);
+  // Complete for one kind of node; `children` points at its children's values.
+  using ValueIt = std::vector<Value>::iterator;
+  bool CompleteSequence(ValueIt children, bool need_failure, std::size_t leaf_base,
+                        Value& out);
+  bool CompleteIf(const PlanNode& node, ValueIt children, bool need_failure, Value& out);
+  bool CompleteRetry(const PlanNode& node, ValueIt children, bool need_failure, Value& out);
+  bool CompleteRepeat(const PlanNode& node, ValueIt children, bool need_failure, Value& out);
   // Union-find over the variables stamped in this round.
   void Touch(int var) {
     if (stamp_of_[var] == stamp_) return;
@@ -267,87 +274,101 @@ bool Engine::Complete(PlanNodeId id, bool need_failure, std::size_t value_base,
     case PlanNode::Kind::kChoose:
       out = std::move(*children);
       return true;
-    case PlanNode::Kind::kSequence: {
-      Poly failure;  // F = F1 + S1 F2 + S1 S2 F3 + ...
-      if (need_failure) {
-        // Scratch kept between calls (Complete does not nest): no allocation per node.
-        std::vector<Poly>& products = products_;
-        std::vector<Piece>& pieces = pieces_;
-        const auto count = static_cast<std::size_t>(values_.end() - children);
-        if (products.size() < count) products.resize(count);
-        pieces.clear();
-        Poly prefix = Constant(1.0), success;
-        for (auto child = children; child != values_.end(); ++child) {
-          Poly& product = products[pieces.size()];
-          if (!arithmetic_.Multiply(prefix, child->failure, product) ||
-              (child + 1 != values_.end() &&
-               (!Expand(*child, success) ||
-                !arithmetic_.Multiply(prefix, success, prefix)))) {
-            return false;
-          }
-          pieces.push_back(Piece{&product, {}, 1.0});
-        }
-        if (!arithmetic_.Sum(pieces, failure)) return false;
-      }
-      if (!CombineProduct(children, values_.end(), leaf_vars_.data() + leaf_base,
-                          leaf_vars_.data() + leaf_vars_.size(), out)) {
-        return false;
-      }
-      out.failure = std::move(failure);
-      return true;
-    }
-    case PlanNode::Kind::kIf: {
-      if (node.decided) {
-        out = std::move(*children);
-        return true;
-      }
-      // S = q S_then + (1 - q) S_else; F alike.
-      const Power holds{node.condition, 1, 0}, fails{node.condition, 0, 1};
-      Poly then_part, else_part, success;
-      if (!Expand(children[0], then_part) || !Expand(children[1], else_part) ||
-          !arithmetic_.Sum({{&then_part, {holds}, 1.0}, {&else_part, {fails}, 1.0}},
-                           success)) {
-        return false;
-      }
-      ToValue(std::move(success), out);
-      return !need_failure || arithmetic_.Sum({{&children[0].failure, {holds}, 1.0},
-                                               {&children[1].failure, {fails}, 1.0}},
-                                              out.failure);
-    }
-    case PlanNode::Kind::kRetry: {
-      // S = S_b sum_{j<k} F_b^j, F = F_b^k.
-      Poly body, success;
-      if (!Expand(*children, body) ||
-          !arithmetic_.Geometric(children->failure, node.count, body, success,
-                                 need_failure ? &out.failure : nullptr)) {
-        return false;
-      }
-      Poly failure = std::move(out.failure);
-      ToValue(std::move(success), out);
-      out.failure = std::move(failure);
-      return true;
-    }
-    case PlanNode::Kind::kRepeat: {
-      // S = S_b^n, factor by factor; F = F_b sum_{j<n} S_b^j.
-      const Value& body = *children;
-      const int n = node.count;
-      out = Value{};  // n = 0: S = 1, F = 0 (and no factor may be a bare constant)
-      if (n == 0) return true;
-      out.coefficient = std::pow(body.coefficient, n);
-      for (const Power& power : body.monomial) {
-        out.monomial.push_back({power.var, power.up * static_cast<Exponent>(n),
-                                power.down * static_cast<Exponent>(n)});
-      }
-      for (const Poly& factor : body.factors) {
-        if (!arithmetic_.PowerOf(factor, n, out.factors.emplace_back())) return false;
-      }
-      Poly success;
-      return !need_failure ||
-             (Expand(body, success) &&
-              arithmetic_.Geometric(success, n, body.failure, out.failure, nullptr));
-    }
+    case PlanNode::Kind::kSequence:
+      return CompleteSequence(children, need_failure, leaf_base, out);
+    case PlanNode::Kind::kIf:
+      return CompleteIf(node, children, need_failure, out);
+    case PlanNode::Kind::kRetry:
+      return CompleteRetry(node, children, need_failure, out);
+    case PlanNode::Kind::kRepeat:
+      return CompleteRepeat(node, children, need_failure, out);
   }
   return GiveUp("an unknown node kind");
+}
+
+bool Engine::CompleteSequence(ValueIt children, bool need_failure, std::size_t leaf_base,
+                              Value& out) {
+  Poly failure;  // F = F1 + S1 F2 + S1 S2 F3 + ...
+  if (need_failure) {
+    // Scratch kept between calls (Complete does not nest): no allocation per node.
+    std::vector<Poly>& products = products_;
+    std::vector<Piece>& pieces = pieces_;
+    const auto count = static_cast<std::size_t>(values_.end() - children);
+    if (products.size() < count) products.resize(count);
+    pieces.clear();
+    Poly prefix = Constant(1.0), success;
+    for (auto child = children; child != values_.end(); ++child) {
+      Poly& product = products[pieces.size()];
+      if (!arithmetic_.Multiply(prefix, child->failure, product) ||
+          (child + 1 != values_.end() &&
+           (!Expand(*child, success) || !arithmetic_.Multiply(prefix, success, prefix)))) {
+        return false;
+      }
+      pieces.push_back(Piece{&product, {}, 1.0});
+    }
+    if (!arithmetic_.Sum(pieces, failure)) return false;
+  }
+  if (!CombineProduct(children, values_.end(), leaf_vars_.data() + leaf_base,
+                      leaf_vars_.data() + leaf_vars_.size(), out)) {
+    return false;
+  }
+  out.failure = std::move(failure);
+  return true;
+}
+
+bool Engine::CompleteIf(const PlanNode& node, ValueIt children, bool need_failure,
+                        Value& out) {
+  if (node.decided) {
+    out = std::move(*children);
+    return true;
+  }
+  // S = q S_then + (1 - q) S_else; F alike.
+  const Power holds{node.condition, 1, 0}, fails{node.condition, 0, 1};
+  Poly then_part, else_part, success;
+  if (!Expand(children[0], then_part) || !Expand(children[1], else_part) ||
+      !arithmetic_.Sum({{&then_part, {holds}, 1.0}, {&else_part, {fails}, 1.0}}, success)) {
+    return false;
+  }
+  ToValue(std::move(success), out);
+  return !need_failure || arithmetic_.Sum({{&children[0].failure, {holds}, 1.0},
+                                           {&children[1].failure, {fails}, 1.0}},
+                                          out.failure);
+}
+
+bool Engine::CompleteRetry(const PlanNode& node, ValueIt children, bool need_failure,
+                           Value& out) {
+  // S = S_b sum_{j<k} F_b^j, F = F_b^k.
+  Poly body, success;
+  if (!Expand(*children, body) ||
+      !arithmetic_.Geometric(children->failure, node.count, body, success,
+                             need_failure ? &out.failure : nullptr)) {
+    return false;
+  }
+  Poly failure = std::move(out.failure);
+  ToValue(std::move(success), out);
+  out.failure = std::move(failure);
+  return true;
+}
+
+bool Engine::CompleteRepeat(const PlanNode& node, ValueIt children, bool need_failure,
+                            Value& out) {
+  // S = S_b^n, factor by factor; F = F_b sum_{j<n} S_b^j.
+  const Value& body = *children;
+  const int n = node.count;
+  out = Value{};  // n = 0: S = 1, F = 0 (and no factor may be a bare constant)
+  if (n == 0) return true;
+  out.coefficient = std::pow(body.coefficient, n);
+  for (const Power& power : body.monomial) {
+    out.monomial.push_back({power.var, power.up * static_cast<Exponent>(n),
+                            power.down * static_cast<Exponent>(n)});
+  }
+  for (const Poly& factor : body.factors) {
+    if (!arithmetic_.PowerOf(factor, n, out.factors.emplace_back())) return false;
+  }
+  Poly success;
+  return !need_failure ||
+         (Expand(body, success) &&
+          arithmetic_.Geometric(success, n, body.failure, out.failure, nullptr));
 }
 
 // The node kinds' running children [first, last): both branches of an uncertain if,

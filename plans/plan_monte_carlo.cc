@@ -166,6 +166,10 @@ struct Sampler {
     return worker.in_progress_success[slot];
   }
 
+  // One sample's walk through the program. Kept as one function on purpose, though it
+  // is long: the interpreter's dispatch and its live state (pc, the time, the batched
+  // log-durations, the pointers below) stay in registers across instructions, which a
+  // call per instruction kind would spill: the hot path makes no calls.
   SELFASSESS_HOT_INLINE bool Walk(Xoshiro256PlusPlus& rng, uint64_t epoch, double& time_s,
                                   int& last_failure) {
     const Instruction* code = program.code.data();
@@ -370,8 +374,12 @@ Result<void> MonteCarloOptions::Validate() const {
   return Ok();
 }
 
-Result<MonteCarloResult> SimulatePlan(const Plan& plan,
-                                      const MonteCarloOptions& options) {
+namespace {
+
+// The compiled program of `plan` with one sampler per variable. Errors: the options',
+// the plan's and the compiler's; kLimitExceeded for a plan whose worst case runs more
+// than max_leaf_runs steps.
+Result<Program> PrepareProgram(const Plan& plan, const MonteCarloOptions& options) {
   if (auto valid = options.Validate(); !valid) return std::unexpected(valid.error());
   if (auto valid = plan.Validate(); !valid) return std::unexpected(valid.error());
   Result<internal::PlanProgram> compiled = internal::CompilePlan(plan);
@@ -383,7 +391,6 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
                     "than max_leaf_runs {} (retries and repeats multiply)",
                     compiled->max_leaf_runs, options.max_leaf_runs));
   }
-
   Program program;
   static_cast<internal::PlanProgram&>(program) = std::move(*compiled);
   std::vector<bool> used(plan.variables.size(), false);
@@ -417,25 +424,37 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
                         NigSampler(success_nig), NigSampler(failure_nig)});
     if (used[v]) program.drawn.push_back(static_cast<int>(v));
   }
+  return program;
+}
 
-  const std::size_t blocks =
-      (options.samples + options.block_size - 1) / options.block_size;
-  std::size_t threads = options.threads == 0
-                            ? std::max(1u, std::thread::hardware_concurrency())
-                            : static_cast<std::size_t>(options.threads);
-  threads = std::min(threads, blocks);
+// What the blocks of one run write: each block its statistics, each worker its
+// state, each sample its duration and outcome (when quantiles are asked).
+struct RunBuffers {
+  std::size_t blocks = 0;
   std::unique_ptr<double[]> durations;  // uninitialised: every sample writes its own
   std::unique_ptr<uint8_t[]> outcomes;  // 1: the sample succeeded
   std::vector<BlockStats> block_stats;
-  std::vector<WorkerState> workers;
+  std::vector<WorkerState> workers;     // one per thread
+};
+
+// The buffers of a run of `options` over `plan` on up to options.threads threads (never
+// more than blocks). Errors: kLimitExceeded when they cannot be allocated.
+Result<RunBuffers> AllocateBuffers(const Plan& plan, const Program& program,
+                                   const MonteCarloOptions& options) {
+  RunBuffers buffers;
+  buffers.blocks = (options.samples + options.block_size - 1) / options.block_size;
+  std::size_t threads = options.threads == 0
+                            ? std::max(1u, std::thread::hardware_concurrency())
+                            : static_cast<std::size_t>(options.threads);
+  threads = std::min(threads, buffers.blocks);
   try {
     if (!options.quantiles.empty()) {
-      durations.reset(new double[options.samples]);
-      outcomes.reset(new uint8_t[options.samples]);
+      buffers.durations.reset(new double[options.samples]);
+      buffers.outcomes.reset(new uint8_t[options.samples]);
     }
-    block_stats.resize(blocks);
-    workers.resize(threads);
-    for (WorkerState& worker : workers) {
+    buffers.block_stats.resize(buffers.blocks);
+    buffers.workers.resize(threads);
+    for (WorkerState& worker : buffers.workers) {
       worker.variables.Assign(plan.variables.size(), VariableState{});
       worker.counters.Assign(static_cast<std::size_t>(program.counter_slots), 0);
       worker.in_progress_epoch.Assign(static_cast<std::size_t>(program.in_progress_slots),
@@ -450,32 +469,70 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
         ErrorCode::kLimitExceeded,
         fmt::format("cannot allocate the buffers of {} samples", options.samples));
   }
+  return buffers;
+}
 
+// Runs every block, the workers pulling the next block from a shared counter; the
+// calling thread is the first worker. A thread that cannot be started leaves its
+// blocks to the others (the result does not depend on who ran a block).
+void RunBlocks(const Program& program, const MonteCarloOptions& options,
+               RunBuffers& buffers) {
   std::atomic<std::size_t> next_block{0};
   const auto work = [&](WorkerState& worker) {
     for (std::size_t block;
-         (block = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-      RunBlock(program, options, block, worker, block_stats[block], durations.get(),
-               outcomes.get());
+         (block = next_block.fetch_add(1, std::memory_order_relaxed)) < buffers.blocks;) {
+      RunBlock(program, options, block, worker, buffers.block_stats[block],
+               buffers.durations.get(), buffers.outcomes.get());
     }
   };
-  {
-    std::vector<std::jthread> pool;
-    for (std::size_t w = 1; w < threads; ++w) {
-      try {
-        pool.emplace_back(work, std::ref(workers[w]));
-      } catch (const std::system_error&) {
-        break;  // fewer threads: the blocks left are pulled by those running
-      }
+  std::vector<std::jthread> pool;
+  for (std::size_t w = 1; w < buffers.workers.size(); ++w) {
+    try {
+      pool.emplace_back(work, std::ref(buffers.workers[w]));
+    } catch (const std::system_error&) {
+      break;  // fewer threads: the blocks left are pulled by those running
     }
-    work(workers[0]);
-  }  // joins
+  }
+  work(buffers.workers[0]);
+  // The pool's threads join as it goes out of scope: every block has then run.
+}
 
+// The quantiles of the successful samples' durations and of all samples'. Errors:
+// kLimitExceeded when the successful durations cannot be gathered.
+Result<void> DurationQuantiles(const MonteCarloOptions& options, const RunBuffers& buffers,
+                               uint64_t successes, MonteCarloResult& result) {
+  std::unique_ptr<double[]> successful;  // successes + 1 slots: see the loop
+  try {
+    successful.reset(new double[successes + 1]);
+  } catch (const std::bad_alloc&) {
+    return MakeError(
+        ErrorCode::kLimitExceeded,
+        fmt::format("cannot allocate the durations of {} successful samples", successes));
+  }
+  // Branch-free: every duration is written at the next free slot, which only a
+  // success claims (the outcomes are coin flips to a branch predictor).
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < options.samples; ++i) {
+    successful[kept] = buffers.durations[i];
+    kept += buffers.outcomes[i];
+  }
+  if (kept > 0) {
+    result.success_duration_quantiles_s =
+        Quantiles(std::span<double>(successful.get(), kept), options.quantiles);
+  }
+  result.duration_quantiles_s = Quantiles(
+      std::span<double>(buffers.durations.get(), options.samples), options.quantiles);
+  return Ok();
+}
+
+// The figures of a run from its blocks, combined in block order.
+Result<MonteCarloResult> CombineBlocks(const Plan& plan, const MonteCarloOptions& options,
+                                       const RunBuffers& buffers) {
   MonteCarloResult result;
   result.samples = options.samples;
   Moments time, success_time, probability;
   uint64_t successes = 0, within = 0, success_within = 0;
-  for (const BlockStats& stats : block_stats) {
+  for (const BlockStats& stats : buffers.block_stats) {
     time.Add(static_cast<double>(stats.count), stats.time);
     success_time.Add(static_cast<double>(stats.successes), stats.success_time);
     probability.Add(static_cast<double>(stats.count), stats.probability);
@@ -491,38 +548,30 @@ Result<MonteCarloResult> SimulatePlan(const Plan& plan,
     result.within_deadline = Proportion(within, options.samples);
     result.success_within_deadline = Proportion(success_within, options.samples);
   }
-  if (durations) {
-    std::unique_ptr<double[]> successful;  // successes + 1 slots: see the loop
-    try {
-      successful.reset(new double[successes + 1]);
-    } catch (const std::bad_alloc&) {
-      return MakeError(
-          ErrorCode::kLimitExceeded,
-          fmt::format("cannot allocate the durations of {} successful samples",
-                      successes));
+  if (buffers.durations) {
+    if (auto gathered = DurationQuantiles(options, buffers, successes, result); !gathered) {
+      return std::unexpected(gathered.error());
     }
-    // Branch-free: every duration is written at the next free slot, which only a
-    // success claims (the outcomes are coin flips to a branch predictor).
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < options.samples; ++i) {
-      successful[kept] = durations[i];
-      kept += outcomes[i];
-    }
-    if (kept > 0) {
-      result.success_duration_quantiles_s =
-          Quantiles(std::span<double>(successful.get(), kept), options.quantiles);
-    }
-    result.duration_quantiles_s =
-        Quantiles(std::span<double>(durations.get(), options.samples), options.quantiles);
   }
   result.failure_share.assign(plan.nodes.size(), 0.0);
   for (std::size_t node = 0; node < plan.nodes.size(); ++node) {
     uint64_t failures = 0;
-    for (const WorkerState& worker : workers) failures += worker.failures[node];
+    for (const WorkerState& worker : buffers.workers) failures += worker.failures[node];
     result.failure_share[node] =
         static_cast<double>(failures) / static_cast<double>(options.samples);
   }
   return result;
+}
+
+}  // namespace
+
+Result<MonteCarloResult> SimulatePlan(const Plan& plan, const MonteCarloOptions& options) {
+  auto program = PrepareProgram(plan, options);
+  if (!program) return std::unexpected(program.error());
+  auto buffers = AllocateBuffers(plan, *program, options);
+  if (!buffers) return std::unexpected(buffers.error());
+  RunBlocks(*program, options, *buffers);
+  return CombineBlocks(plan, options, *buffers);
 }
 
 }  // namespace selfassess

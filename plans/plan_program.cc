@@ -142,6 +142,8 @@ class Compiler {
     program_.probability.push_back({op, variable, count});
   }
 
+  // Emits node `id` (and what it contains), `fail` the label a failure jumps to and
+  // `depth` its nesting; one function per kind of node below.
   Result<void> Emit(PlanNodeId id, int fail, int depth) {
     if (depth > kMaxDepth) {
       return MakeError(ErrorCode::kLimitExceeded,
@@ -149,112 +151,115 @@ class Compiler {
     }
     if (program_.code.size() > kMaxInstructions) return TooLarge();
     const PlanNode& node = plan_.nodes[id];
-    const auto invalid = [id](std::string what) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       fmt::format("plan node {}: {}", id, what));
-    };
-    const auto child = [&](std::size_t index, int child_fail) {
-      return Emit(node.children[index], child_fail, depth + 1);
-    };
     switch (node.kind) {
-      case PlanNode::Kind::kLeaf: {
-        const PlanVariable& variable = plan_.variables[node.variable];
-        if (variable.kind != PlanVariable::Kind::kAction) {
-          return invalid(fmt::format("leaf of condition variable '{}'", variable.name));
-        }
-        if (!std::isfinite(node.elapsed_s) || node.elapsed_s < 0.0) {
-          return invalid(
-              fmt::format("elapsed_s {} must be finite and >= 0", node.elapsed_s));
-        }
-        Instruction leaf{
-            .op = Op::kLeaf, .variable = node.variable, .node = id, .target = fail};
-        if (node.elapsed_s > 0.0) {
-          leaf.op = Op::kLeafInProgress;
-          leaf.slot = program_.in_progress_slots++;
-          leaf.elapsed_s = node.elapsed_s;
-          leaf.log_elapsed = std::log(node.elapsed_s);
-          program_.code.push_back(leaf);
-          program_.probability.push_back({.op = ProbabilityOp::kPushInProgress,
-                                          .variable = node.variable,
-                                          .slot = leaf.slot,
-                                          .log_elapsed = leaf.log_elapsed});
-          return Ok();
-        }
-        program_.code.push_back(leaf);
-        Probability(ProbabilityOp::kPush, node.variable);
-        return Ok();
-      }
-      case PlanNode::Kind::kSequence:
-        if (node.children.empty()) Probability(ProbabilityOp::kOne);
-        for (std::size_t i = 0; i < node.children.size(); ++i) {
-          const std::size_t before = program_.probability.size();
-          if (auto emitted = child(i, fail); !emitted) return emitted;
-          if (i == 0) continue;
-          if (program_.probability.size() == before + 1 &&
-              program_.probability.back().op == ProbabilityOp::kPush) {
-            program_.probability.back().op =
-                ProbabilityOp::kMultiplyBy;  // fuse a leaf's push
-          } else {
-            Probability(ProbabilityOp::kMultiply);
-          }
-        }
-        return Ok();
+      case PlanNode::Kind::kLeaf: return EmitLeaf(id, node, fail);
+      case PlanNode::Kind::kSequence: return EmitSequence(node, fail, depth);
       case PlanNode::Kind::kChoose:
-        return child(static_cast<std::size_t>(node.chosen), fail);
-      case PlanNode::Kind::kIf: {
-        if (node.decided) return child(*node.decided ? 0 : 1, fail);
-        const PlanVariable& condition = plan_.variables[node.condition];
-        if (condition.kind != PlanVariable::Kind::kCondition) {
-          return invalid(fmt::format("if on action variable '{}'", condition.name));
-        }
-        const int otherwise = NewLabel();
-        const int end = NewLabel();
-        program_.code.push_back(
-            {.op = Op::kBranch, .variable = node.condition, .target = otherwise});
-        if (auto emitted = child(0, fail); !emitted) return emitted;
-        program_.code.push_back({.op = Op::kJump, .target = end});
-        Bind(otherwise);
-        if (auto emitted = child(1, fail); !emitted) return emitted;
-        Bind(end);
-        Probability(ProbabilityOp::kMix, node.condition);
-        return Ok();
-      }
-      case PlanNode::Kind::kRetry: {
-        if (node.count == 1) return child(0, fail);
-        const int slot = program_.counter_slots++;
-        const int body = NewLabel();
-        const int handler = NewLabel();
-        const int end = NewLabel();
-        program_.code.push_back(
-            {.op = Op::kSetCounter, .slot = slot, .count = node.count});
-        Bind(body);
-        if (auto emitted = child(0, handler); !emitted) return emitted;
-        program_.code.push_back({.op = Op::kJump, .target = end});
-        Bind(handler);
-        program_.code.push_back(
-            {.op = Op::kRetryFailed, .slot = slot, .target = body, .fail_target = fail});
-        Bind(end);
-        Probability(ProbabilityOp::kRetry, -1, node.count);
-        return Ok();
-      }
-      case PlanNode::Kind::kRepeat: {
-        if (node.count == 0) {
-          Probability(ProbabilityOp::kOne);
-          return Ok();
-        }
-        if (node.count == 1) return child(0, fail);
-        const int slot = program_.counter_slots++;
-        const int body = NewLabel();
-        program_.code.push_back(
-            {.op = Op::kSetCounter, .slot = slot, .count = node.count});
-        Bind(body);
-        if (auto emitted = child(0, fail); !emitted) return emitted;
-        program_.code.push_back({.op = Op::kLoop, .slot = slot, .target = body});
-        Probability(ProbabilityOp::kPower, -1, node.count);
-        return Ok();
+        return Emit(node.children[static_cast<std::size_t>(node.chosen)], fail, depth + 1);
+      case PlanNode::Kind::kIf: return EmitIf(id, node, fail, depth);
+      case PlanNode::Kind::kRetry: return EmitRetry(node, fail, depth);
+      case PlanNode::Kind::kRepeat: return EmitRepeat(node, fail, depth);
+    }
+    return Invalid(id, "unknown node kind");
+  }
+
+  static std::unexpected<Error> Invalid(PlanNodeId id, std::string what) {
+    return MakeError(ErrorCode::kInvalidArgument, fmt::format("plan node {}: {}", id, what));
+  }
+
+  Result<void> EmitLeaf(PlanNodeId id, const PlanNode& node, int fail) {
+    const PlanVariable& variable = plan_.variables[node.variable];
+    if (variable.kind != PlanVariable::Kind::kAction) {
+      return Invalid(id, fmt::format("leaf of condition variable '{}'", variable.name));
+    }
+    if (!std::isfinite(node.elapsed_s) || node.elapsed_s < 0.0) {
+      return Invalid(id, fmt::format("elapsed_s {} must be finite and >= 0", node.elapsed_s));
+    }
+    Instruction leaf{.op = Op::kLeaf, .variable = node.variable, .node = id, .target = fail};
+    if (node.elapsed_s > 0.0) {
+      leaf.op = Op::kLeafInProgress;
+      leaf.slot = program_.in_progress_slots++;
+      leaf.elapsed_s = node.elapsed_s;
+      leaf.log_elapsed = std::log(node.elapsed_s);
+      program_.code.push_back(leaf);
+      program_.probability.push_back({.op = ProbabilityOp::kPushInProgress,
+                                      .variable = node.variable,
+                                      .slot = leaf.slot,
+                                      .log_elapsed = leaf.log_elapsed});
+      return Ok();
+    }
+    program_.code.push_back(leaf);
+    Probability(ProbabilityOp::kPush, node.variable);
+    return Ok();
+  }
+
+  Result<void> EmitSequence(const PlanNode& node, int fail, int depth) {
+    if (node.children.empty()) Probability(ProbabilityOp::kOne);
+    for (std::size_t i = 0; i < node.children.size(); ++i) {
+      const std::size_t before = program_.probability.size();
+      if (auto emitted = Emit(node.children[i], fail, depth + 1); !emitted) return emitted;
+      if (i == 0) continue;
+      if (program_.probability.size() == before + 1 &&
+          program_.probability.back().op == ProbabilityOp::kPush) {
+        program_.probability.back().op = ProbabilityOp::kMultiplyBy;  // fuse a leaf's push
+      } else {
+        Probability(ProbabilityOp::kMultiply);
       }
     }
-    return invalid("unknown node kind");
+    return Ok();
+  }
+
+  Result<void> EmitIf(PlanNodeId id, const PlanNode& node, int fail, int depth) {
+    if (node.decided) return Emit(node.children[*node.decided ? 0 : 1], fail, depth + 1);
+    const PlanVariable& condition = plan_.variables[node.condition];
+    if (condition.kind != PlanVariable::Kind::kCondition) {
+      return Invalid(id, fmt::format("if on action variable '{}'", condition.name));
+    }
+    const int otherwise = NewLabel();
+    const int end = NewLabel();
+    program_.code.push_back(
+        {.op = Op::kBranch, .variable = node.condition, .target = otherwise});
+    if (auto emitted = Emit(node.children[0], fail, depth + 1); !emitted) return emitted;
+    program_.code.push_back({.op = Op::kJump, .target = end});
+    Bind(otherwise);
+    if (auto emitted = Emit(node.children[1], fail, depth + 1); !emitted) return emitted;
+    Bind(end);
+    Probability(ProbabilityOp::kMix, node.condition);
+    return Ok();
+  }
+
+  Result<void> EmitRetry(const PlanNode& node, int fail, int depth) {
+    if (node.count == 1) return Emit(node.children[0], fail, depth + 1);
+    const int slot = program_.counter_slots++;
+    const int body = NewLabel();
+    const int handler = NewLabel();
+    const int end = NewLabel();
+    program_.code.push_back({.op = Op::kSetCounter, .slot = slot, .count = node.count});
+    Bind(body);
+    if (auto emitted = Emit(node.children[0], handler, depth + 1); !emitted) return emitted;
+    program_.code.push_back({.op = Op::kJump, .target = end});
+    Bind(handler);
+    program_.code.push_back(
+        {.op = Op::kRetryFailed, .slot = slot, .target = body, .fail_target = fail});
+    Bind(end);
+    Probability(ProbabilityOp::kRetry, -1, node.count);
+    return Ok();
+  }
+
+  Result<void> EmitRepeat(const PlanNode& node, int fail, int depth) {
+    if (node.count == 0) {
+      Probability(ProbabilityOp::kOne);
+      return Ok();
+    }
+    if (node.count == 1) return Emit(node.children[0], fail, depth + 1);
+    const int slot = program_.counter_slots++;
+    const int body = NewLabel();
+    program_.code.push_back({.op = Op::kSetCounter, .slot = slot, .count = node.count});
+    Bind(body);
+    if (auto emitted = Emit(node.children[0], fail, depth + 1); !emitted) return emitted;
+    program_.code.push_back({.op = Op::kLoop, .slot = slot, .target = body});
+    Probability(ProbabilityOp::kPower, -1, node.count);
+    return Ok();
   }
 
   const Plan& plan_;
