@@ -26,6 +26,9 @@ selfassess_module(goalmgr
     goal.h
     goal_executor.cc
     goal_executor.h
+    goal_executor_conditions.cc
+    goal_executor_control.cc
+    goal_introspection.cc
     goal_manager.cc
     goal_manager.h
     observer.h
