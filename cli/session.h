@@ -29,6 +29,14 @@ struct SessionOptions {
   Context context;                    // the situation of the mission
 };
 
+// One mission of the robot under the command line, from Open to Finish: it owns the
+// library, the store, the model rebuilt from the store, the clock, the simulated Nao,
+// the goal manager and the self-assessment over it, and the observer that records
+// every event into the store as it happens. The mission is begun by Open (with its
+// "before" model snapshot) and ended by Finish (cancels what still runs, saves the
+// "after" snapshot, writes the report); a session destroyed without Finish stops its
+// worker and leaves the mission open in the store. Not copyable; one thread drives it
+// (the goal manager's worker, in real time, runs beside it).
 class Session {
  public:
   // Loads the library, opens the store, rebuilds the model, begins the mission (with

@@ -13,6 +13,13 @@
 
 namespace selfassess {
 
+// One utterance understood: what is asked or ordered (`kind`), about which action
+// (`action`, as a term the library may or may not know, and `phrase`, as it was said),
+// and the few details some kinds carry (the step asked for, the name greeted, the
+// second action of a comparison). A value type: the parser fills it from the words
+// alone, without asking the goal manager; the Conversation decides what it means now
+// (an unknown action is answered "I do not know how to ..."). Fields a kind does not
+// use keep their defaults.
 struct Request {
   enum class Kind {
     kGreet,        // "Hello Dempster."

@@ -50,6 +50,10 @@ struct PlanVariable {
 using PlanNodeId = int;
 inline constexpr PlanNodeId kNoPlanNode = -1;
 
+// One node of a plan's tree, of one `kind` (the semantics above); the fields a kind
+// does not use keep their defaults. Nodes refer to their children and variables by
+// index into the Plan that holds them, so a node means nothing outside its plan;
+// Plan::Validate checks every index and count.
 struct PlanNode {
   enum class Kind { kLeaf, kSequence, kIf, kRetry, kRepeat, kChoose };
   Kind kind = Kind::kSequence;
@@ -68,6 +72,10 @@ struct PlanNode {
   int top_level_step = -1;
 };
 
+// A whole plan: its nodes (children before or after their parents, in any order: the
+// root is named), its unknowns, and the root. A value: built once by the plan builder,
+// read by both engines, copied for what-ifs (a prefix of the root's steps, say). It
+// owns everything it refers to; it is valid when Validate() says so.
 struct Plan {
   std::vector<PlanNode> nodes;
   std::vector<PlanVariable> variables;
