@@ -1,45 +1,20 @@
 #include "dialogue/request.h"
-
-#include <array>
-#include <utility>
+#include "model/enum_names.h"
 
 #include <fmt/format.h>
 
 namespace selfassess {
 namespace {
 
-constexpr std::array<std::pair<Request::Kind, std::string_view>, 14> kKindNames = {{
-    {Request::Kind::kGreet, "greet"},
-    {Request::Kind::kKnowHow, "knowHow"},
-    {Request::Kind::kDescribe, "describe"},
-    {Request::Kind::kProbability, "probabilityOf"},
-    {Request::Kind::kDo, "do"},
-    {Request::Kind::kSuspend, "suspend"},
-    {Request::Kind::kResume, "resume"},
-    {Request::Kind::kCancel, "cancel"},
-    {Request::Kind::kStepOf, "stepOf"},
-    {Request::Kind::kDuration, "durationOf"},
-    {Request::Kind::kConfidence, "confidenceIn"},
-    {Request::Kind::kWeakestStep, "weakestStepOf"},
-    {Request::Kind::kCompare, "compare"},
-    {Request::Kind::kUnknown, "unknown"},
-}};
-
+constexpr EnumNames<Request::Kind, 14> kKindNames{
+    "request kind",
+    "greet|knowHow|describe|probabilityOf|do|suspend|resume|cancel|stepOf|durationOf|"
+    "confidenceIn|weakestStepOf|compare|unknown"};
 }  // namespace
 
-std::string_view ToString(Request::Kind kind) {
-  for (const auto& [value, name] : kKindNames) {
-    if (value == kind) return name;
-  }
-  return "unknown";
-}
+std::string_view ToString(Request::Kind kind) { return kKindNames.Name(kind); }
 
-Result<Request::Kind> ParseRequestKind(std::string_view text) {
-  for (const auto& [value, name] : kKindNames) {
-    if (name == text) return value;
-  }
-  return MakeError(ErrorCode::kParse, fmt::format("unknown request kind '{}'", text));
-}
+Result<Request::Kind> ParseRequestKind(std::string_view text) { return kKindNames.Parse(text); }
 
 std::string ToString(const Request& request) {
   const std::string action = request.action.ToString();

@@ -1,30 +1,21 @@
 #include "estimators/success_estimate.h"
+#include "model/enum_names.h"
 
 #include <fmt/format.h>
 
 namespace selfassess {
 
-std::string_view ToString(EstimateSource source) {
-  switch (source) {
-    case EstimateSource::kContext: return "context";
-    case EstimateSource::kSignature: return "signature";
-    case EstimateSource::kAction: return "action";
-    case EstimateSource::kLogistic: return "logistic";
-    case EstimateSource::kComposed: return "composed";
-    case EstimateSource::kPrior: return "prior";
-    case EstimateSource::kDefault: return "default";
-  }
-  return "default";
-}
+namespace {
+
+constexpr EnumNames<EstimateSource, 7> kSourceNames{
+    "estimate source", "context|signature|action|logistic|composed|prior|default"};
+
+}  // namespace
+
+std::string_view ToString(EstimateSource source) { return kSourceNames.Name(source); }
 
 Result<EstimateSource> ParseEstimateSource(std::string_view text) {
-  for (EstimateSource source :
-       {EstimateSource::kContext, EstimateSource::kSignature, EstimateSource::kAction,
-        EstimateSource::kLogistic, EstimateSource::kComposed, EstimateSource::kPrior,
-        EstimateSource::kDefault}) {
-    if (ToString(source) == text) return source;
-  }
-  return MakeError(ErrorCode::kParse, fmt::format("unknown estimate source '{}'", text));
+  return kSourceNames.Parse(text);
 }
 
 BetaBernoulli SuccessEstimate::distribution() const {

@@ -5,12 +5,7 @@
 namespace selfassess {
 namespace {
 
-constexpr EnumNames<ConditionCheck, 4> kCheckNames{
-    "condition check",
-    {{{ConditionCheck::kPre, "pre"},
-      {ConditionCheck::kOperating, "operating"},
-      {ConditionCheck::kPost, "post"},
-      {ConditionCheck::kIf, "if"}}}};
+constexpr EnumNames<ConditionCheck, 4> kCheckNames{"condition check", "pre|operating|post|if"};
 
 }  // namespace
 

@@ -1,69 +1,43 @@
 #include "goalmgr/execution_tree.h"
+#include "model/enum_names.h"
 
 #include <utility>
 
 #include <fmt/format.h>
 
 namespace selfassess {
+namespace {
 
-std::string_view ToString(ActionStatus status) {
-  switch (status) {
-    case ActionStatus::kPending: return "pending";
-    case ActionStatus::kCheckingPreconditions: return "checking-preconditions";
-    case ActionStatus::kRunning: return "running";
-    case ActionStatus::kPaused: return "paused";
-    case ActionStatus::kSucceeded: return "succeeded";
-    case ActionStatus::kFailed: return "failed";
-    case ActionStatus::kCanceled: return "canceled";
-  }
-  return "pending";
-}
+constexpr EnumNames<ActionStatus, 7> kStatusNames{
+    "action status", "pending|checking-preconditions|running|paused|succeeded|failed|canceled"};
+constexpr EnumNames<Justification::Reason, 12> kReasonNames{
+    "justification",
+    "none|succeeded|precondition-failed|operating-condition-failed|postcondition-failed|"
+    "step-failed|primitive-failed|canceled|not-run|unsupported|condition-false|"
+    "condition-error"};
+constexpr EnumNames<ExecutionNode::Kind, 3> kNodeKindNames{"node kind",
+                                                           "action|condition|control"};
+
+}  // namespace
+
+std::string_view ToString(ActionStatus status) { return kStatusNames.Name(status); }
 
 Result<ActionStatus> ParseActionStatus(std::string_view text) {
-  for (ActionStatus status :
-       {ActionStatus::kPending, ActionStatus::kCheckingPreconditions, ActionStatus::kRunning,
-        ActionStatus::kPaused, ActionStatus::kSucceeded, ActionStatus::kFailed,
-        ActionStatus::kCanceled}) {
-    if (ToString(status) == text) return status;
-  }
-  return MakeError(ErrorCode::kParse, fmt::format("unknown action status '{}'", text));
+  return kStatusNames.Parse(text);
 }
+
+std::string_view ToString(Justification::Reason reason) { return kReasonNames.Name(reason); }
+
+std::string_view ToString(ExecutionNode::Kind kind) { return kNodeKindNames.Name(kind); }
 
 bool IsTerminal(ActionStatus status) {
   return status == ActionStatus::kSucceeded || status == ActionStatus::kFailed ||
          status == ActionStatus::kCanceled;
 }
 
-std::string_view ToString(Justification::Reason reason) {
-  switch (reason) {
-    case Justification::Reason::kNone: return "none";
-    case Justification::Reason::kSucceeded: return "succeeded";
-    case Justification::Reason::kPreconditionFailed: return "precondition-failed";
-    case Justification::Reason::kOperatingConditionFailed: return "operating-condition-failed";
-    case Justification::Reason::kPostconditionFailed: return "postcondition-failed";
-    case Justification::Reason::kStepFailed: return "step-failed";
-    case Justification::Reason::kPrimitiveFailed: return "primitive-failed";
-    case Justification::Reason::kCanceled: return "canceled";
-    case Justification::Reason::kNotRun: return "not-run";
-    case Justification::Reason::kUnsupported: return "unsupported";
-    case Justification::Reason::kConditionFalse: return "condition-false";
-    case Justification::Reason::kConditionError: return "condition-error";
-  }
-  return "none";
-}
-
 Justification Because(Justification::Reason reason, std::string text,
                       std::optional<Term> condition, std::optional<int> step) {
   return Justification{reason, std::move(condition), step, std::move(text)};
-}
-
-std::string_view ToString(ExecutionNode::Kind kind) {
-  switch (kind) {
-    case ExecutionNode::Kind::kAction: return "action";
-    case ExecutionNode::Kind::kCondition: return "condition";
-    case ExecutionNode::Kind::kControl: return "control";
-  }
-  return "action";
 }
 
 NodeId ExecutionTree::Add(ExecutionNode node, NodeId parent) {

@@ -1,27 +1,21 @@
 #include "goalmgr/goal.h"
+#include "model/enum_names.h"
 
 #include <fmt/format.h>
 
 namespace selfassess {
 
-std::string_view ToString(GoalStatus status) {
-  switch (status) {
-    case GoalStatus::kPending: return "pending";
-    case GoalStatus::kActive: return "active";
-    case GoalStatus::kSuspended: return "suspended";
-    case GoalStatus::kCanceled: return "canceled";
-    case GoalStatus::kSatisfied: return "satisfied";
-    case GoalStatus::kFailed: return "failed";
-  }
-  return "pending";
-}
+namespace {
+
+constexpr EnumNames<GoalStatus, 6> kGoalStatusNames{
+    "goal status", "pending|active|suspended|canceled|satisfied|failed"};
+
+}  // namespace
+
+std::string_view ToString(GoalStatus status) { return kGoalStatusNames.Name(status); }
 
 Result<GoalStatus> ParseGoalStatus(std::string_view text) {
-  for (GoalStatus status : {GoalStatus::kPending, GoalStatus::kActive, GoalStatus::kSuspended,
-                            GoalStatus::kCanceled, GoalStatus::kSatisfied, GoalStatus::kFailed}) {
-    if (ToString(status) == text) return status;
-  }
-  return MakeError(ErrorCode::kParse, fmt::format("unknown goal status '{}'", text));
+  return kGoalStatusNames.Parse(text);
 }
 
 bool IsTerminal(GoalStatus status) {

@@ -1,4 +1,5 @@
 #include "goalmgr/goal_manager.h"
+#include "model/enum_names.h"
 
 #include <algorithm>
 #include <chrono>
@@ -37,12 +38,8 @@ Result<void> GoalManagerOptions::Validate() const {
 }
 
 std::string_view ToString(StepLocation location) {
-  switch (location) {
-    case StepLocation::kCurrent: return "current";
-    case StepLocation::kPrevious: return "previous";
-    case StepLocation::kNext: return "next";
-  }
-  return "current";
+  static constexpr EnumNames<StepLocation, 3> kNames{"step location", "current|previous|next"};
+  return kNames.Name(location);
 }
 
 GoalManager::GoalManager(const ActionLibrary& library, BeliefStore beliefs,

@@ -1,4 +1,5 @@
 #include "model/action_script.h"
+#include "model/enum_names.h"
 
 #include <fmt/format.h>
 
@@ -22,31 +23,22 @@ std::string SourceLocation::ToString() const {
   return fmt::format("{}:{}:{}", file, line, column);
 }
 
-std::string_view ToString(ChooseBy by) {
-  switch (by) {
-    case ChooseBy::kSuccess: return "success";
-    case ChooseBy::kDuration: return "duration";
-  }
-  return "success";
-}
+namespace {
+
+constexpr EnumNames<ChooseBy, 2> kChooseByNames{"choose by", "success|duration"};
+constexpr EnumNames<Step::Kind, 5> kStepKindNames{"step kind", "action|if|retry|choose|repeat"};
+
+}  // namespace
+
+std::string_view ToString(ChooseBy by) { return kChooseByNames.Name(by); }
 
 Result<ChooseBy> ParseChooseBy(std::string_view text) {
-  if (text == "success") return ChooseBy::kSuccess;
-  if (text == "duration") return ChooseBy::kDuration;
+  if (auto by = kChooseByNames.Find(text)) return *by;
   return MakeError(ErrorCode::kParse,
                    fmt::format("expected success or duration, got '{}'", text));
 }
 
-std::string_view ToString(Step::Kind kind) {
-  switch (kind) {
-    case Step::Kind::kAction: return "action";
-    case Step::Kind::kIf: return "if";
-    case Step::Kind::kRetry: return "retry";
-    case Step::Kind::kChoose: return "choose";
-    case Step::Kind::kRepeat: return "repeat";
-  }
-  return "action";
-}
+std::string_view ToString(Step::Kind kind) { return kStepKindNames.Name(kind); }
 
 Step Step::Action(Term action, SourceLocation location) {
   Step step;

@@ -1,24 +1,21 @@
 #include "model/error.h"
+#include "model/enum_names.h"
 
 #include <cstdio>
 #include <cstdlib>
 
 namespace selfassess {
 
-std::string_view ToString(ErrorCode code) {
-  switch (code) {
-    case ErrorCode::kInvalidArgument: return "invalid_argument";
-    case ErrorCode::kParse: return "parse";
-    case ErrorCode::kNotFound: return "not_found";
-    case ErrorCode::kUnsupported: return "unsupported";
-    case ErrorCode::kFailedPrecondition: return "failed_precondition";
-    case ErrorCode::kLimitExceeded: return "limit_exceeded";
-    case ErrorCode::kIo: return "io";
-    case ErrorCode::kDatabase: return "database";
-    case ErrorCode::kInternal: return "internal";
-  }
-  return "internal";
-}
+namespace {
+
+constexpr EnumNames<ErrorCode, 9> kErrorCodeNames{
+    "error code",
+    "invalid_argument|parse|not_found|unsupported|failed_precondition|limit_exceeded|io|"
+    "database|internal"};
+
+}  // namespace
+
+std::string_view ToString(ErrorCode code) { return kErrorCodeNames.Name(code); }
 
 bool IsInputError(ErrorCode code) {
   switch (code) {

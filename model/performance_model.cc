@@ -1,4 +1,5 @@
 #include "model/performance_model.h"
+#include "model/enum_names.h"
 
 #include <algorithm>
 #include <cctype>
@@ -8,24 +9,20 @@
 
 namespace selfassess {
 
-std::string_view ToString(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::kSuccess: return "success";
-    case Outcome::kFailure: return "failure";
-    case Outcome::kTimeout: return "timeout";
-    case Outcome::kCanceled: return "canceled";
-  }
-  return "failure";
-}
+namespace {
+
+constexpr EnumNames<Outcome, 4> kOutcomeNames{"outcome", "success|failure|timeout|canceled"};
+
+}  // namespace
+
+std::string_view ToString(Outcome outcome) { return kOutcomeNames.Name(outcome); }
 
 Result<Outcome> ParseOutcome(std::string_view text) {
   std::string lowered(text);
   std::transform(lowered.begin(), lowered.end(), lowered.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (lowered == "success") return Outcome::kSuccess;
-  if (lowered == "failure") return Outcome::kFailure;
-  if (lowered == "timeout") return Outcome::kTimeout;
-  if (lowered == "canceled" || lowered == "cancelled") return Outcome::kCanceled;
+  if (auto outcome = kOutcomeNames.Find(lowered)) return *outcome;
+  if (lowered == "cancelled") return Outcome::kCanceled;
   return MakeError(ErrorCode::kInvalidArgument,
                    fmt::format("unknown outcome '{}': expected success, failure, timeout "
                                "or canceled",

@@ -11,14 +11,9 @@ namespace {
 
 constexpr EnumNames<AssessmentMethod, 8> kMethodNames{
     "assessment method",
-    {{{AssessmentMethod::kOwnModel, "own model"},
-      {AssessmentMethod::kDefault, "default"},
-      {AssessmentMethod::kExactComposition, "exact composition"},
-      {AssessmentMethod::kMonteCarlo, "Monte Carlo"},
-      {AssessmentMethod::kOwnModelScaledByPlan, "own model scaled by the plan"},
-      {AssessmentMethod::kConditionNotMet, "condition not met"},
-      {AssessmentMethod::kInSituOwnModel, "in situ: own model spread over its steps"},
-      {AssessmentMethod::kInSituConditioned, "in situ: conditioned on the steps done"}}}};
+    "own model|default|exact composition|Monte Carlo|own model scaled by the plan|"
+    "condition not met|in situ: own model spread over its steps|"
+    "in situ: conditioned on the steps done"};
 
 }  // namespace
 

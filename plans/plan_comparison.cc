@@ -16,11 +16,7 @@
 namespace selfassess {
 namespace {
 
-constexpr EnumNames<CompareBy, 3> kCompareByNames{
-    "comparison",
-    {{{CompareBy::kSuccess, "success"},
-      {CompareBy::kDuration, "duration"},
-      {CompareBy::kDeadline, "deadline"}}}};
+constexpr EnumNames<CompareBy, 3> kCompareByNames{"comparison", "success|duration|deadline"};
 
 // The compared figure of one assessment.
 double FigureOf(const PlanAssessment& assessment, CompareBy by) {
