@@ -12,8 +12,13 @@
 namespace selfassess {
 namespace {
 
-void BindOptional(SQLite::Statement& statement, int index,
-                  const std::optional<double>& value) {
+// Binds one value to parameter `index`: an unset optional as NULL.
+template <typename T>
+void BindOne(SQLite::Statement& statement, int index, const T& value) {
+  statement.bind(index, value);
+}
+template <typename T>
+void BindOne(SQLite::Statement& statement, int index, const std::optional<T>& value) {
   if (value) {
     statement.bind(index, *value);
   } else {
@@ -21,13 +26,23 @@ void BindOptional(SQLite::Statement& statement, int index,
   }
 }
 
-void BindOptional(SQLite::Statement& statement, int index,
-                  const std::optional<int64_t>& value) {
-  if (value) {
-    statement.bind(index, *value);
-  } else {
-    statement.bind(index);
-  }
+// Binds `values` to the statement's parameters 1, 2, ... in order.
+template <typename... Values>
+void BindAll(SQLite::Statement& statement, const Values&... values) {
+  int index = 0;
+  (BindOne(statement, ++index, values), ...);
+}
+
+// A uint64 seed stored bit for bit in SQLite's int64, NULL when unset.
+std::optional<int64_t> SeedColumn(const std::optional<uint64_t>& seed) {
+  if (!seed) return std::nullopt;
+  return static_cast<int64_t>(*seed);
+}
+
+// An outcome as the store keeps it (internal::OutcomeCode), NULL when unset.
+std::optional<int64_t> OutcomeColumn(const std::optional<Outcome>& outcome) {
+  if (!outcome) return std::nullopt;
+  return internal::OutcomeCode(*outcome);
 }
 
 Error Invalid(std::string message) {
@@ -55,8 +70,7 @@ int64_t SqliteExperienceStore::Impl::SignatureId(const Signature& signature) {
   } else {
     SQLite::Statement& insert =
         Statement("INSERT INTO signatures (key, action) VALUES (?, ?)");
-    insert.bind(1, signature.key());
-    insert.bind(2, signature.action());
+    BindAll(insert, signature.key(), signature.action());
     insert.exec();
     id = db.getLastInsertRowid();
     new_signatures.emplace_back(signature.key(), id);
@@ -114,13 +128,10 @@ int64_t SqliteExperienceStore::Impl::InsertExecution(SQLite::Statement& insert,
   const int64_t signature_id = SignatureId(execution.observation.signature);
   const int64_t context_id = ContextId(execution.observation.context);
   insert.tryReset();
-  insert.bind(1, signature_id);
-  insert.bind(2, context_id);
-  insert.bind(3, internal::OutcomeCode(execution.observation.outcome));
-  BindOptional(insert, 4, execution.observation.duration_s);
-  BindOptional(insert, 5, execution.mission_id);
-  BindOptional(insert, 6, execution.node_id);
-  insert.bind(7, recorded_at);
+  BindAll(insert, signature_id, context_id,
+          internal::OutcomeCode(execution.observation.outcome),
+          execution.observation.duration_s, execution.mission_id, execution.node_id,
+          recorded_at);
   insert.exec();
   return db.getLastInsertRowid();
 }
@@ -133,16 +144,8 @@ Result<int64_t> SqliteExperienceStore::BeginMission(const MissionRecord& mission
     SQLite::Statement& insert = impl_->Statement(
         "INSERT INTO missions (kind, robot, library_path, context, seed, started_at) "
         "VALUES (?, ?, ?, ?, ?, ?)");
-    insert.bind(1, mission.kind);
-    insert.bind(2, mission.robot);
-    insert.bind(3, mission.library_path);
-    insert.bind(4, mission.context.ToString());
-    // A uint64 seed is stored bit for bit in SQLite's int64.
-    BindOptional(insert, 5,
-                 mission.seed
-                     ? std::optional<int64_t>(static_cast<int64_t>(*mission.seed))
-                     : std::nullopt);
-    insert.bind(6, NowUtcTimestamp());
+    BindAll(insert, mission.kind, mission.robot, mission.library_path,
+            mission.context.ToString(), SeedColumn(mission.seed), NowUtcTimestamp());
     insert.exec();
     return impl_->db.getLastInsertRowid();
   });
@@ -152,8 +155,7 @@ Result<void> SqliteExperienceStore::EndMission(int64_t mission_id) {
   return impl_->Write("end mission", [&]() -> Result<void> {
     SQLite::Statement& update =
         impl_->Statement("UPDATE missions SET ended_at = ? WHERE id = ?");
-    update.bind(1, NowUtcTimestamp());
-    update.bind(2, mission_id);
+    BindAll(update, NowUtcTimestamp(), mission_id);
     if (update.exec() == 0) {
       return MakeError(
           ErrorCode::kNotFound,
@@ -174,14 +176,8 @@ Result<int64_t> SqliteExperienceStore::InsertGoal(const GoalRecord& goal) {
     SQLite::Statement& insert = impl_->Statement(
         "INSERT INTO goals (mission_id, goal, priority, status, submitted_s, started_s, "
         "ended_s, justification) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    insert.bind(1, goal.mission_id);
-    insert.bind(2, goal.goal);
-    insert.bind(3, goal.priority);
-    insert.bind(4, goal.status);
-    insert.bind(5, goal.submitted_s);
-    BindOptional(insert, 6, goal.started_s);
-    BindOptional(insert, 7, goal.ended_s);
-    insert.bind(8, goal.justification);
+    BindAll(insert, goal.mission_id, goal.goal, goal.priority, goal.status,
+            goal.submitted_s, goal.started_s, goal.ended_s, goal.justification);
     insert.exec();
     return impl_->db.getLastInsertRowid();
   });
@@ -196,12 +192,8 @@ Result<void> SqliteExperienceStore::UpdateGoal(const GoalRecord& goal) {
     SQLite::Statement& update = impl_->Statement(
         "UPDATE goals SET priority = ?, status = ?, started_s = ?, ended_s = ?, "
         "justification = ? WHERE id = ?");
-    update.bind(1, goal.priority);
-    update.bind(2, goal.status);
-    BindOptional(update, 3, goal.started_s);
-    BindOptional(update, 4, goal.ended_s);
-    update.bind(5, goal.justification);
-    update.bind(6, goal.id);
+    BindAll(update, goal.priority, goal.status, goal.started_s, goal.ended_s,
+            goal.justification, goal.id);
     if (update.exec() == 0) {
       return MakeError(ErrorCode::kNotFound, fmt::format("goal {} does not exist in '{}'",
                                                          goal.id, impl_->path));
@@ -245,22 +237,10 @@ Result<int64_t> SqliteExperienceStore::InsertNode(const NodeRecord& node) {
         "INSERT INTO nodes (goal_id, parent_id, ordinal, kind, signature, arguments, "
         "context, status, outcome, start_s, end_s, duration_s, justification) "
         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    insert.bind(1, node.goal_id);
-    BindOptional(insert, 2, node.parent_id);
-    insert.bind(3, node.ordinal);
-    insert.bind(4, node.kind);
-    insert.bind(5, node.signature);
-    insert.bind(6, StoredArguments(node));
-    insert.bind(7, node.context.ToString());
-    insert.bind(8, node.status);
-    BindOptional(insert, 9,
-                 node.outcome
-                     ? std::optional<int64_t>(internal::OutcomeCode(*node.outcome))
-                     : std::nullopt);
-    BindOptional(insert, 10, node.start_s);
-    BindOptional(insert, 11, node.end_s);
-    BindOptional(insert, 12, node.duration_s);
-    insert.bind(13, node.justification);
+    BindAll(insert, node.goal_id, node.parent_id, node.ordinal, node.kind, node.signature,
+            StoredArguments(node), node.context.ToString(), node.status,
+            OutcomeColumn(node.outcome), node.start_s, node.end_s, node.duration_s,
+            node.justification);
     insert.exec();
     return impl_->db.getLastInsertRowid();
   });
@@ -277,18 +257,9 @@ Result<void> SqliteExperienceStore::UpdateNode(const NodeRecord& node) {
         "UPDATE nodes SET status = ?, outcome = ?, start_s = ?, end_s = ?, duration_s = "
         "?, "
         "justification = ?, arguments = ?, context = ? WHERE id = ?");
-    update.bind(1, node.status);
-    BindOptional(update, 2,
-                 node.outcome
-                     ? std::optional<int64_t>(internal::OutcomeCode(*node.outcome))
-                     : std::nullopt);
-    BindOptional(update, 3, node.start_s);
-    BindOptional(update, 4, node.end_s);
-    BindOptional(update, 5, node.duration_s);
-    update.bind(6, node.justification);
-    update.bind(7, StoredArguments(node));
-    update.bind(8, node.context.ToString());
-    update.bind(9, node.id);
+    BindAll(update, node.status, OutcomeColumn(node.outcome), node.start_s, node.end_s,
+            node.duration_s, node.justification, StoredArguments(node),
+            node.context.ToString(), node.id);
     if (update.exec() == 0) {
       return MakeError(ErrorCode::kNotFound, fmt::format("node {} does not exist in '{}'",
                                                          node.id, impl_->path));
@@ -313,23 +284,11 @@ Result<int64_t> SqliteExperienceStore::RecordPrediction(
         "clock_s, "
         "made_at, mean, sd, level, lower, upper, alpha, beta, source, n, model_state) "
         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    BindOptional(insert, 1, prediction.mission_id);
-    BindOptional(insert, 2, prediction.goal_id);
-    BindOptional(insert, 3, prediction.node_id);
-    insert.bind(4, prediction.signature);
-    insert.bind(5, prediction.context.ToString());
-    insert.bind(6, prediction.clock_s);
-    insert.bind(7, NowUtcTimestamp());
-    insert.bind(8, prediction.mean);
-    insert.bind(9, prediction.sd);
-    insert.bind(10, prediction.level);
-    insert.bind(11, prediction.lower);
-    insert.bind(12, prediction.upper);
-    insert.bind(13, prediction.alpha);
-    insert.bind(14, prediction.beta);
-    insert.bind(15, prediction.source);
-    insert.bind(16, prediction.n);
-    insert.bind(17, prediction.model_state);
+    BindAll(insert, prediction.mission_id, prediction.goal_id, prediction.node_id,
+            prediction.signature, prediction.context.ToString(), prediction.clock_s,
+            NowUtcTimestamp(), prediction.mean, prediction.sd, prediction.level,
+            prediction.lower, prediction.upper, prediction.alpha, prediction.beta,
+            prediction.source, prediction.n, prediction.model_state);
     insert.exec();
     return impl_->db.getLastInsertRowid();
   });
@@ -414,19 +373,9 @@ Result<void> SqliteExperienceStore::SaveModelSnapshot(
         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const ModelSnapshotRow& row : rows) {
       insert.tryReset();
-      insert.bind(1, row.mission_id);
-      insert.bind(2, row.phase);
-      insert.bind(3, row.signature);
-      insert.bind(4, row.context.ToString());
-      insert.bind(5, row.mean);
-      insert.bind(6, row.sd);
-      insert.bind(7, row.lower);
-      insert.bind(8, row.upper);
-      insert.bind(9, row.level);
-      insert.bind(10, row.alpha);
-      insert.bind(11, row.beta);
-      insert.bind(12, row.n);
-      insert.bind(13, row.source);
+      BindAll(insert, row.mission_id, row.phase, row.signature, row.context.ToString(),
+              row.mean, row.sd, row.lower, row.upper, row.level, row.alpha, row.beta,
+              row.n, row.source);
       insert.exec();
     }
     return Ok();
