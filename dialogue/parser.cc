@@ -1,6 +1,8 @@
 #include "dialogue/parser.h"
 
 #include <array>
+#include <span>
+#include <string_view>
 #include <utility>
 
 namespace selfassess {
@@ -40,9 +42,8 @@ std::optional<std::size_t> MatchAt(const std::vector<Word>& words, std::size_t p
 }
 
 // The first of `patterns` that matches at `pos`.
-template <std::size_t N>
 std::optional<std::size_t> MatchAny(const std::vector<Word>& words, std::size_t pos,
-                                    const std::array<std::string_view, N>& patterns) {
+                                    std::span<const std::string_view> patterns) {
   for (std::string_view pattern : patterns) {
     if (auto end = MatchAt(words, pos, pattern)) return end;
   }
@@ -358,9 +359,7 @@ std::optional<Request> UtteranceParser::ParseDuration(const std::vector<Word>& w
       "how much time do|would|will you need to",
       "how long will|would|does|do ~it take ~you to",
   };
-  auto pos = MatchAny(words, 0, kPatterns);
-  if (!pos) return std::nullopt;
-  return About(Request::Kind::kDuration, words, *pos);
+  return AboutAfterAny(Request::Kind::kDuration, words, kPatterns);
 }
 
 std::optional<Request> UtteranceParser::ParseConfidence(const std::vector<Word>& words) const {
@@ -452,9 +451,7 @@ std::optional<Request> UtteranceParser::ParseDescribe(const std::vector<Word>& w
       "~can|could ~you describe|explain",
       "what would you do to",
   };
-  auto pos = MatchAny(words, 0, kPatterns);
-  if (!pos) return std::nullopt;
-  return About(Request::Kind::kDescribe, words, *pos);
+  return AboutAfterAny(Request::Kind::kDescribe, words, kPatterns);
 }
 
 std::optional<Request> UtteranceParser::ParseKnowHow(const std::vector<Word>& words,
@@ -466,7 +463,7 @@ std::optional<Request> UtteranceParser::ParseKnowHow(const std::vector<Word>& wo
       "is it possible for you to",
       "do you have the ability to",
   };
-  if (auto pos = MatchAny(words, 0, kPatterns)) return About(Request::Kind::kKnowHow, words, *pos);
+  if (auto known = AboutAfterAny(Request::Kind::kKnowHow, words, kPatterns)) return known;
   if (auto pos = MatchAt(words, 0, "can|could you")) {
     return About(polite ? Request::Kind::kDo : Request::Kind::kKnowHow, words, *pos);
   }
@@ -482,8 +479,15 @@ std::optional<Request> UtteranceParser::ParseDo(const std::vector<Word>& words) 
       "try to",
       "you should|may|must",
   };
-  if (auto pos = MatchAny(words, 0, kPatterns)) return About(Request::Kind::kDo, words, *pos);
-  return std::nullopt;
+  return AboutAfterAny(Request::Kind::kDo, words, kPatterns);
+}
+
+std::optional<Request> UtteranceParser::AboutAfterAny(
+    Request::Kind kind, const std::vector<Word>& words,
+    std::span<const std::string_view> patterns) const {
+  auto pos = MatchAny(words, 0, patterns);
+  if (!pos) return std::nullopt;
+  return About(kind, words, *pos);
 }
 
 std::optional<Request> UtteranceParser::About(Request::Kind kind, const std::vector<Word>& words,

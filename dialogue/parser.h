@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -74,6 +75,10 @@ class UtteranceParser {
   // The request of `kind` about the action phrase words[begin...]; nullopt when empty.
   std::optional<Request> About(Request::Kind kind, const std::vector<Word>& words,
                                std::size_t begin) const;
+  // The request of `kind` about the words after the first of `patterns` that matches at
+  // the start; nullopt when none matches (or nothing follows). The shape of most forms.
+  std::optional<Request> AboutAfterAny(Request::Kind kind, const std::vector<Word>& words,
+                                       std::span<const std::string_view> patterns) const;
   PhraseMatch MatchPhrase(std::vector<Word> words) const;
   bool IsRobotName(const std::vector<Word>& words, std::size_t begin, std::size_t& end) const;
 

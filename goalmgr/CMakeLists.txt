@@ -13,13 +13,11 @@ selfassess_module(goalmgr
     control/control_runner.cc
     control/control_runner.h
     control/if_runner.cc
-    control/if_runner.h
     control/loop_runner.cc
     control/loop_runner.h
     control/repeat_runner.cc
-    control/repeat_runner.h
     control/retry_runner.cc
-    control/retry_runner.h
+    control/runners.h
     execution_tree.cc
     execution_tree.h
     goal.cc

@@ -24,6 +24,19 @@ Json ArgumentsJson(const std::string& arguments) {
   return parsed.is_discarded() ? Json(arguments) : parsed;
 }
 
+// The success distribution a prediction or a model snapshot records: mean, sd, the
+// interval at its level, the Beta.
+template <typename Record>
+void AddDistribution(const Record& record, Json& json) {
+  json["mean"] = record.mean;
+  json["sd"] = record.sd;
+  json["level"] = record.level;
+  json["lower"] = record.lower;
+  json["upper"] = record.upper;
+  json["alpha"] = record.alpha;
+  json["beta"] = record.beta;
+}
+
 Json PredictionJson(const PredictionRecord* prediction) {
   if (prediction == nullptr) return nullptr;
   Json json;
@@ -32,13 +45,7 @@ Json PredictionJson(const PredictionRecord* prediction) {
   json["context"] = prediction->context.ToString();
   json["clock_s"] = prediction->clock_s;
   json["made_at"] = prediction->made_at;
-  json["mean"] = prediction->mean;
-  json["sd"] = prediction->sd;
-  json["level"] = prediction->level;
-  json["lower"] = prediction->lower;
-  json["upper"] = prediction->upper;
-  json["alpha"] = prediction->alpha;
-  json["beta"] = prediction->beta;
+  AddDistribution(*prediction, json);
   json["source"] = prediction->source;
   json["n"] = prediction->n;
   return json;
@@ -46,13 +53,7 @@ Json PredictionJson(const PredictionRecord* prediction) {
 
 Json SnapshotJson(const ModelSnapshotRow& row) {
   Json json;
-  json["mean"] = row.mean;
-  json["sd"] = row.sd;
-  json["level"] = row.level;
-  json["lower"] = row.lower;
-  json["upper"] = row.upper;
-  json["alpha"] = row.alpha;
-  json["beta"] = row.beta;
+  AddDistribution(row, json);
   json["n"] = row.n;
   json["source"] = row.source;
   return json;

@@ -1,8 +1,14 @@
 #include "goalmgr/control/choose_runner.h"
+
+#include "goalmgr/control/loop_runner.h"
+#include "goalmgr/control/runners.h"
 #include "model/number_format.h"
 
 #include <cmath>
 #include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -30,6 +36,26 @@ Result<AlternativeChoice> ChooseByAssessment(const Step& choose_step, const Bind
                            fmt::format("by {}: {}", ToString(ranking->by), figures)};
 }
 
+namespace {
+
+class ChooseRunner : public LoopRunner {
+ public:
+  void Start(ControlHost& host, NodeId node) override;
+
+ private:
+  void Ended(ControlHost& host, NodeId node, bool succeeded, const std::string& reason) override;
+  // One group: the chosen alternative.
+  std::string GroupLabel(int) const override {
+    return fmt::format("alternative {}", alternative_ + 1);
+  }
+  const std::vector<Step>& GroupSteps(const Step& step) const override {
+    return step.alternatives[alternative_];
+  }
+
+  int alternative_ = 0;
+  std::string choice_;  // "alternative 2 of 2 (by success: 0.45 vs 0.81)"
+};
+
 void ChooseRunner::Start(ControlHost& host, NodeId node) {
   const ExecutionNode& control = host.execution_tree().node(node);
   const Step& step = *control.step;
@@ -56,11 +82,6 @@ void ChooseRunner::Start(ControlHost& host, NodeId node) {
   StartNextGroup(host, node);
 }
 
-std::string ChooseRunner::GroupLabel(int run) const {
-  (void)run;  // one group: the chosen alternative
-  return fmt::format("alternative {}", alternative_ + 1);
-}
-
 void ChooseRunner::Ended(ControlHost& host, NodeId node, bool succeeded,
                          const std::string& reason) {
   if (succeeded) {
@@ -72,5 +93,9 @@ void ChooseRunner::Ended(ControlHost& host, NodeId node, bool succeeded,
                      std::nullopt, 0));
   }
 }
+
+}  // namespace
+
+std::unique_ptr<ControlRunner> MakeChooseRunner() { return std::make_unique<ChooseRunner>(); }
 
 }  // namespace selfassess

@@ -13,27 +13,10 @@
 #ifndef SELFASSESS_GOALMGR_CONTROL_CHOOSE_RUNNER_H_
 #define SELFASSESS_GOALMGR_CONTROL_CHOOSE_RUNNER_H_
 
-#include <string>
-
-#include "goalmgr/control/loop_runner.h"
+#include "goalmgr/control/control_runner.h"
 #include "plans/plan_assessor.h"
 
 namespace selfassess {
-
-class ChooseRunner : public LoopRunner {
- public:
-  void Start(ControlHost& host, NodeId node) override;
-
- private:
-  void Ended(ControlHost& host, NodeId node, bool succeeded, const std::string& reason) override;
-  std::string GroupLabel(int run) const override;
-  const std::vector<Step>& GroupSteps(const Step& step) const override {
-    return step.alternatives[alternative_];
-  }
-
-  int alternative_ = 0;
-  std::string choice_;  // "alternative 2 of 2 (by success: 0.45 vs 0.81)"
-};
 
 // The default choice for a `choose` step: the alternative `assessor` prefers now, in
 // `context` (PlanAssessor::RankAlternatives): by success the highest P(success) of the

@@ -1,34 +1,55 @@
-#include "goalmgr/control/retry_runner.h"
-
+// `retry: STEPS, attempts: N`: runs the steps up to N times, until an attempt succeeds.
+//
+//   - retry: grasp(cup)        retry 3 ─┬─ attempt 1 ── grasp(cup)   failed
+//     attempts: 3                       └─ attempt 2 ── grasp(cup)   succeeded
+//
+// The node succeeds with the first attempt that does ("attempt 2 of 3 succeeded") and
+// fails when the last fails ("all 3 attempts failed; the last: ..."). A failed
+// attempt's failure post-conditions stay applied when the next one starts.
 #include <algorithm>
+#include <memory>
 
 #include <fmt/format.h>
 
+#include "goalmgr/control/loop_runner.h"
+#include "goalmgr/control/runners.h"
+
 namespace selfassess {
+namespace {
 
-void RetryRunner::Start(ControlHost& host, NodeId node) {
-  attempts_ = std::max(host.execution_tree().node(node).step->attempts, 1);
-  StartNextGroup(host, node);
-}
-
-std::string RetryRunner::GroupLabel(int run) const { return fmt::format("attempt {}", run); }
-
-void RetryRunner::Ended(ControlHost& host, NodeId node, bool succeeded,
-                        const std::string& reason) {
-  if (succeeded) {
-    host.End(node, ActionStatus::kSucceeded,
-             Because(Justification::Reason::kSucceeded,
-                     fmt::format("attempt {} of {} succeeded", runs(), attempts_)));
-  } else if (runs() < attempts_) {
+class RetryRunner : public LoopRunner {
+ public:
+  void Start(ControlHost& host, NodeId node) override {
+    attempts_ = std::max(host.execution_tree().node(node).step->attempts, 1);
     StartNextGroup(host, node);
-  } else {
-    host.End(node, ActionStatus::kFailed,
-             Because(Justification::Reason::kStepFailed,
-                     attempts_ == 1 ? fmt::format("its only attempt failed: {}", reason)
-                                    : fmt::format("all {} attempts failed; the last: {}",
-                                                  attempts_, reason),
-                     std::nullopt, runs() - 1));
   }
-}
+
+ private:
+  std::string GroupLabel(int run) const override { return fmt::format("attempt {}", run); }
+  const std::vector<Step>& GroupSteps(const Step& step) const override { return step.body; }
+
+  void Ended(ControlHost& host, NodeId node, bool succeeded, const std::string& reason) override {
+    if (succeeded) {
+      host.End(node, ActionStatus::kSucceeded,
+               Because(Justification::Reason::kSucceeded,
+                       fmt::format("attempt {} of {} succeeded", runs(), attempts_)));
+      return;
+    }
+    if (runs() < attempts_) return StartNextGroup(host, node);
+    // The last attempt failed: its reason is the step's.
+    const std::string text = attempts_ == 1
+                                 ? fmt::format("its only attempt failed: {}", reason)
+                                 : fmt::format("all {} attempts failed; the last: {}",
+                                               attempts_, reason);
+    host.End(node, ActionStatus::kFailed,
+             Because(Justification::Reason::kStepFailed, text, std::nullopt, runs() - 1));
+  }
+
+  int attempts_ = 1;
+};
+
+}  // namespace
+
+std::unique_ptr<ControlRunner> MakeRetryRunner() { return std::make_unique<RetryRunner>(); }
 
 }  // namespace selfassess
