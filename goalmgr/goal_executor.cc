@@ -166,10 +166,15 @@ void GoalExecutor::Start(NodeId id, std::unique_lock<std::mutex>& lock) {
   tree_.node(id).status = ActionStatus::kRunning;
   tree_.node(id).ran = true;
   NotifyNode(id);
+  PushStepsFrame(Frame::Kind::kScript, id);
+}
+
+void GoalExecutor::PushStepsFrame(Frame::Kind kind, NodeId node, std::string why) {
   Frame frame;
-  frame.kind = Frame::Kind::kScript;
-  frame.node = id;
-  frame.steps = tree_.StepChildren(id);
+  frame.kind = kind;
+  frame.node = node;
+  frame.steps = tree_.StepChildren(node);
+  frame.why = std::move(why);
   frames_.push_back(std::move(frame));
 }
 

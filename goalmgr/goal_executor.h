@@ -149,6 +149,8 @@ class GoalExecutor : private ControlHost {
   Result<AlternativeChoice> ChooseAlternative(const Step& choose, const Bindings& bindings,
                                               const Context& context) override;
 
+  // Pushes a kScript or kGroup frame over node `node`'s step children.
+  void PushStepsFrame(Frame::Kind kind, NodeId node, std::string why = {});
   // Adds a pending node under `parent` for each of `steps`, under the parent's
   // arguments (a script's own bindings; a control or group node carries its script's).
   void AddStepNodes(NodeId parent, const std::vector<Step>& steps);

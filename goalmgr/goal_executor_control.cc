@@ -32,12 +32,7 @@ void GoalExecutor::RunBranch(NodeId node, const std::vector<Step>& steps, std::s
   tree_.node(node).justification = Because(Justification::Reason::kNone, why);  // while it runs
   NotifyNode(node);
   AddStepNodes(node, steps);
-  Frame frame;
-  frame.kind = Frame::Kind::kGroup;
-  frame.node = node;
-  frame.steps = tree_.StepChildren(node);
-  frame.why = std::move(why);
-  frames_.push_back(std::move(frame));
+  PushStepsFrame(Frame::Kind::kGroup, node, std::move(why));
 }
 
 NodeId GoalExecutor::StartGroup(NodeId node, std::string label, const std::vector<Step>& steps) {
@@ -53,11 +48,7 @@ NodeId GoalExecutor::StartGroup(NodeId node, std::string label, const std::vecto
   const NodeId group_id = tree_.Add(std::move(group), node);
   NotifyNode(group_id);
   AddStepNodes(group_id, steps);
-  Frame frame;
-  frame.kind = Frame::Kind::kGroup;
-  frame.node = group_id;
-  frame.steps = tree_.StepChildren(group_id);
-  frames_.push_back(std::move(frame));
+  PushStepsFrame(Frame::Kind::kGroup, group_id);
   return group_id;
 }
 
