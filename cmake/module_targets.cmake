@@ -29,6 +29,9 @@ function(selfassess_module name)
   endforeach()
   target_link_libraries(${target} PUBLIC ${module_links} ${ARG_PUBLIC_LIBS}
                         PRIVATE ${ARG_PRIVATE_LIBS})
+  # The headers use C++23 (std::expected): whoever includes them, a project that
+  # imports the installed package too, compiles as C++23.
+  target_compile_features(${target} PUBLIC cxx_std_23)
 
   selfassess_module_closure(${name} closure)
   set(root "${PROJECT_BINARY_DIR}/include-roots/${name}")
