@@ -54,6 +54,22 @@ add_subdirectory(dialogue)
 add_subdirectory(notebooks-free-reports)
 add_subdirectory(cli)
 
+# The CMake package of `make install`: find_package(selfassess) in another project
+# imports the module libraries as selfassess::NAME (the program's own library,
+# selfassess::cli, is not installed), with their headers and third-party dependencies.
+# CMake refuses to generate when an exported module links one that is not exported.
+include(CMakePackageConfigHelpers)
+set(SELFASSESS_PACKAGE_DIR lib/cmake/selfassess)
+install(EXPORT selfassessTargets NAMESPACE selfassess:: DESTINATION ${SELFASSESS_PACKAGE_DIR})
+configure_package_config_file(cmake/selfassessConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/selfassessConfig.cmake"
+  INSTALL_DESTINATION ${SELFASSESS_PACKAGE_DIR})
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/selfassessConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/selfassessConfig.cmake"
+              "${PROJECT_BINARY_DIR}/selfassessConfigVersion.cmake"
+        DESTINATION ${SELFASSESS_PACKAGE_DIR})
+
 if(SELFASSESS_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

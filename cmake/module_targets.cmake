@@ -11,8 +11,10 @@
 #    module passes the source tree on to the modules that link it; tests, benchmarks
 #    and the program see the whole tree (SELFASSESS_SOURCE_INCLUDE below).
 #  - Its headers are installed under include/selfassess/FOLDER, and the installed
-#    target finds them there (`#include "plans/plan_assessor.h"`); not for an INTERNAL
-#    module (the program's own library), which is not installed.
+#    target finds them there (`#include "plans/plan_assessor.h"`); the library goes to
+#    lib and into the export set selfassessTargets (the package of the top-level
+#    CMakeLists.txt). Not for an INTERNAL module (the program's own library), which is
+#    not installed and which no installed module may use.
 include("${CMAKE_CURRENT_LIST_DIR}/modules.cmake")
 
 function(selfassess_module name)
