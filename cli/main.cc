@@ -53,7 +53,9 @@ int main(int argc, char** argv) {
                  "Experience database (default: $SELFASSESS_DB, else "
                  "$XDG_DATA_HOME/selfassess/experience.db)");
   app.add_option("--library", global.library,
-                 "Action library YAML (default: $SELFASSESS_LIBRARY, else nao/library/nao.yaml)");
+                 "Action library YAML (default: $SELFASSESS_LIBRARY, else the installed "
+                 "PREFIX/share/selfassess/nao/library/nao.yaml, else nao/library/nao.yaml "
+                 "of the source tree)");
 
   DemoFlags demo_flags;
   CLI::App* demo = app.add_subcommand(

@@ -14,6 +14,21 @@ std::string Env(const char* name) {
   return value == nullptr ? std::string() : std::string(value);
 }
 
+// The installed copy of a data file, PREFIX/share/selfassess/RELATIVE for the program
+// installed as PREFIX/bin/selfassess (found through /proc/self/exe, which names the
+// program itself even when it was started through a symbolic link), else the copy of
+// this source tree: a program that runs from its build tree has no installed copy.
+std::string DataFile(const std::filesystem::path& relative) {
+  std::error_code error;
+  const std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed =
+        program.parent_path().parent_path() / SELFASSESS_INSTALL_DATA_DIR / relative;
+    if (std::filesystem::is_regular_file(installed, error)) return installed.string();
+  }
+  return (std::filesystem::path(SELFASSESS_SOURCE_DIR) / relative).string();
+}
+
 }  // namespace
 
 Result<std::string> ResolveDatabasePath(const std::string& flag) {
@@ -42,12 +57,10 @@ Result<std::string> ResolveDatabasePath(const std::string& flag) {
 std::string ResolveLibraryPath(const std::string& flag) {
   if (!flag.empty()) return flag;
   if (std::string env = Env("SELFASSESS_LIBRARY"); !env.empty()) return env;
-  return std::string(SELFASSESS_SOURCE_DIR) + "/nao/library/nao.yaml";
+  return DataFile("nao/library/nao.yaml");
 }
 
-std::string DefaultDemoScriptPath() {
-  return std::string(SELFASSESS_SOURCE_DIR) + "/nao/demo.script";
-}
+std::string DefaultDemoScriptPath() { return DataFile("nao/demo.script"); }
 
 std::string ReportDirectoryFor(const std::string& database_path) {
   const std::filesystem::path database(database_path);

@@ -1,7 +1,7 @@
 // Where the command line finds its files: the experience database (--db, else
 // $SELFASSESS_DB, else $XDG_DATA_HOME/selfassess/experience.db, else
-// ~/.local/share/selfassess/experience.db) and the action library (--library, else
-// $SELFASSESS_LIBRARY, else the Nao library of this source tree).
+// ~/.local/share/selfassess/experience.db), the action library (--library, else
+// $SELFASSESS_LIBRARY, else the Nao library) and the demonstration script.
 #ifndef SELFASSESS_CLI_PATHS_H_
 #define SELFASSESS_CLI_PATHS_H_
 
@@ -17,10 +17,16 @@ namespace selfassess::cli {
 // be created or neither $XDG_DATA_HOME nor $HOME is set.
 [[nodiscard]] Result<std::string> ResolveDatabasePath(const std::string& flag);
 
-// Resolves the action library path (never fails; the loader reports a bad path).
+// Resolves the action library path (never fails; the loader reports a bad path): the
+// flag, else $SELFASSESS_LIBRARY, else the Nao library installed with the program
+// (PREFIX/share/selfassess/nao/library/nao.yaml for PREFIX/bin/selfassess) when it
+// exists, else that of this source tree (nao/library/nao.yaml), which the program of
+// a build tree reads.
 std::string ResolveLibraryPath(const std::string& flag);
 
-// The demonstration chat script of this source tree (nao/demo.script).
+// The demonstration chat script: the one installed with the program
+// (PREFIX/share/selfassess/nao/demo.script) when it exists, else that of this source
+// tree (nao/demo.script).
 std::string DefaultDemoScriptPath();
 
 // The directory mission reports go to for a database: "<db dir>/<db stem>-reports"
