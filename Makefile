@@ -1,8 +1,14 @@
-# The two commands of README.md:
-#   make demo   installs missing Debian packages, builds, runs the paper's demonstration
-#   make test   installs missing Debian packages, builds, runs every test with ctest
+# The commands of README.md:
+#   make demo     installs missing Debian packages, builds, runs the paper's demonstration
+#   make test     installs missing Debian packages, builds, runs every test with ctest
+#   make install  builds, then installs into PREFIX the program (bin/selfassess), the
+#                 libraries (lib), their headers (include/selfassess), the CMake package
+#                 (lib/cmake/selfassess) and the Nao library and demo script
+#                 (share/selfassess/nao)
 # Variables: BUILD (build directory), BUILD_TYPE, WERROR=ON (warnings as errors),
-# SANITIZE=ON (address + undefined behaviour sanitizers, in build-asan by default).
+# SANITIZE=ON (address + undefined behaviour sanitizers, in build-asan by default),
+# PREFIX (where make install installs: /usr/local by default, which needs root;
+# make install PREFIX=$HOME/.local does not).
 
 BUILD ?= build
 BUILD_TYPE ?= RelWithDebInfo
@@ -10,8 +16,9 @@ WERROR ?= OFF
 SANITIZE ?= OFF
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= out/demo
+PREFIX ?= /usr/local
 
-.PHONY: all deps configure build demo test bench asan clean
+.PHONY: all deps configure build demo test bench asan install clean
 
 all: build
 
@@ -37,6 +44,9 @@ bench: build
 
 asan:
 	$(MAKE) test BUILD=build-asan BUILD_TYPE=Debug SANITIZE=ON
+
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 clean:
 	rm -rf $(BUILD) build-asan out
