@@ -1,6 +1,7 @@
 # GoogleTest suites mirroring the module folders, end-to-end CLI tests and the
 # statistical tests of the estimators. Each suite is one executable registered with
-# gtest_discover_tests, so ctest runs (and reports) every TEST separately.
+# gtest_discover_tests, so ctest runs (and reports) every TEST separately. install/
+# installs the build tree and builds a project against it (CMake scripts).
 include(GoogleTest)
 
 # selfassess_test(NAME SOURCES a.cc b.cc LIBS selfassess::model ...)
@@ -17,7 +18,8 @@ endfunction()
 
 # SELFASSESS_TEST_SUITES narrows the folders built (e.g. "model;plans") while
 # working on one module; every folder by default.
-set(SELFASSESS_TEST_SUITES "model;estimators;plans;goalmgr;data;nao;dialogue;reports;cli;statistical"
+set(SELFASSESS_TEST_SUITES
+    "model;estimators;plans;goalmgr;data;nao;dialogue;reports;cli;statistical;install"
     CACHE STRING "Test folders to build (all by default)")
 foreach(suite ${SELFASSESS_TEST_SUITES})
   add_subdirectory(${suite})
