@@ -11,8 +11,10 @@
 #    module passes the source tree on to the modules that link it; tests, benchmarks
 #    and the program see the whole tree (SELFASSESS_SOURCE_INCLUDE below).
 #  - Its headers are installed under include/selfassess/FOLDER, and the installed
-#    target finds them there (`#include "plans/plan_assessor.h"`); not for an INTERNAL
-#    module (the program's own library), which is not installed.
+#    target finds them there (`#include "plans/plan_assessor.h"`); the library goes to
+#    lib and into the export set selfassessTargets (the package of the top-level
+#    CMakeLists.txt). Not for an INTERNAL module (the program's own library), which is
+#    not installed and which no installed module may use.
 include("${CMAKE_CURRENT_LIST_DIR}/modules.cmake")
 
 function(selfassess_module name)
@@ -29,6 +31,9 @@ function(selfassess_module name)
   endforeach()
   target_link_libraries(${target} PUBLIC ${module_links} ${ARG_PUBLIC_LIBS}
                         PRIVATE ${ARG_PRIVATE_LIBS})
+  # The headers use C++23 (std::expected): whoever includes them, a project that
+  # imports the installed package too, compiles as C++23.
+  target_compile_features(${target} PUBLIC cxx_std_23)
 
   selfassess_module_closure(${name} closure)
   set(root "${PROJECT_BINARY_DIR}/include-roots/${name}")
