@@ -17,10 +17,15 @@ function(selfassess_test name)
 endfunction()
 
 # SELFASSESS_TEST_SUITES narrows the folders built (e.g. "model;plans") while
-# working on one module; every folder by default.
-set(SELFASSESS_TEST_SUITES
-    "model;estimators;plans;goalmgr;data;nao;dialogue;reports;cli;statistical;layering;install"
-    CACHE STRING "Test folders to build (all by default)")
-foreach(suite ${SELFASSESS_TEST_SUITES})
+# working on one module; empty (the default) builds every folder, so that a build
+# directory configured before a folder was added still builds it.
+set(SELFASSESS_ALL_TEST_SUITES
+    model estimators plans goalmgr data nao dialogue reports cli statistical layering install)
+set(SELFASSESS_TEST_SUITES "" CACHE STRING "Test folders to build (empty: all)")
+set(suites ${SELFASSESS_TEST_SUITES})
+if(NOT suites)
+  set(suites ${SELFASSESS_ALL_TEST_SUITES})
+endif()
+foreach(suite ${suites})
   add_subdirectory(${suite})
 endforeach()
