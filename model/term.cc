@@ -217,19 +217,16 @@ bool UnifyInPlace(const Term& a, const Term& b, Bindings& bindings) {
 
 Term::Term() : kind_(Kind::kConstant), name_("nil") {}
 
-Term Term::Constant(std::string name) {
+Term Term::Named(Kind kind, std::string name) {
   Term term;
-  term.kind_ = Kind::kConstant;
+  term.kind_ = kind;
   term.name_ = std::move(name);
   return term;
 }
 
-Term Term::Variable(std::string name) {
-  Term term;
-  term.kind_ = Kind::kVariable;
-  term.name_ = std::move(name);
-  return term;
-}
+Term Term::Constant(std::string name) { return Named(Kind::kConstant, std::move(name)); }
+
+Term Term::Variable(std::string name) { return Named(Kind::kVariable, std::move(name)); }
 
 Term Term::Number(double value) {
   Term term;
@@ -239,12 +236,7 @@ Term Term::Number(double value) {
   return term;
 }
 
-Term Term::String(std::string value) {
-  Term term;
-  term.kind_ = Kind::kString;
-  term.name_ = std::move(value);
-  return term;
-}
+Term Term::String(std::string value) { return Named(Kind::kString, std::move(value)); }
 
 Term Term::Compound(std::string functor, std::vector<Term> args) {
   if (args.empty()) return Constant(std::move(functor));

@@ -67,6 +67,9 @@ class Term {
   friend std::strong_ordering operator<=>(const Term& a, const Term& b);
 
  private:
+  // A term of `kind` (a constant, a variable or a string) with no arguments.
+  static Term Named(Kind kind, std::string name);
+
   Kind kind_ = Kind::kConstant;
   std::string name_;
   double number_ = 0.0;

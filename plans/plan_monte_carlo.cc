@@ -131,21 +131,26 @@ struct Sampler {
   const Program& program;
   WorkerState& worker;
 
-  // Draw the sample's success (failure) duration parameters of a variable when it has
-  // not yet.
+  // Draws the sample's duration parameters (mu, sigma) of one outcome of a variable from
+  // `nig` when they have not been drawn in this sample (epoch) yet.
+  SELFASSESS_HOT_INLINE static void DrawOnce(Xoshiro256PlusPlus& rng, uint64_t epoch,
+                                             const NigSampler& nig, uint64_t& drawn_epoch,
+                                             double& mu, double& sigma) {
+    if (drawn_epoch == epoch) return;
+    nig.Draw(rng, mu, sigma);
+    drawn_epoch = epoch;
+  }
   SELFASSESS_HOT_INLINE static void DrawSuccess(Xoshiro256PlusPlus& rng, uint64_t epoch,
                                                 const VariableSampler& sampler,
                                                 VariableState& state) {
-    if (state.success_epoch == epoch) return;
-    sampler.success.Draw(rng, state.success_mu, state.success_sigma);
-    state.success_epoch = epoch;
+    DrawOnce(rng, epoch, sampler.success, state.success_epoch, state.success_mu,
+             state.success_sigma);
   }
   SELFASSESS_HOT_INLINE static void DrawFailure(Xoshiro256PlusPlus& rng, uint64_t epoch,
                                                 const VariableSampler& sampler,
                                                 VariableState& state) {
-    if (state.failure_epoch == epoch) return;
-    sampler.failure.Draw(rng, state.failure_mu, state.failure_sigma);
-    state.failure_epoch = epoch;
+    DrawOnce(rng, epoch, sampler.failure, state.failure_epoch, state.failure_mu,
+             state.failure_sigma);
   }
   void DrawBoth(Xoshiro256PlusPlus& rng, uint64_t epoch, int variable) {
     DrawSuccess(rng, epoch, program.samplers[variable], worker.variables[variable]);
