@@ -1,11 +1,18 @@
 // Conversation: the answers of every request kind against the real GoalManager on a
-// FakeRobot, before, while and after a goal runs; and fuzzing with random bytes.
+// FakeRobot, before, while and after a goal runs; and fuzzing with random bytes, words
+// and questions, checking every answer is one line and every question changes nothing.
 #include "dialogue/conversation.h"
 
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <cstdint>
 #include <random>
+#include <set>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "tests/dialogue/dialogue_world.h"
 
@@ -334,7 +341,93 @@ TEST(ConversationControlSteps, DescribesControlStepsInWords) {
             "The next step of get coffee is that I grasp the cup (trying up to 3 times).");
 }
 
-TEST(ConversationFuzz, RandomBytesAndLongStringsNeverCrash) {
+// What a question must leave as it found it: the goals (ids and statuses, active and
+// past), the beliefs, and the performance model.
+struct ObservableState {
+  std::vector<std::pair<GoalId, GoalStatus>> active_goals;
+  std::vector<std::pair<GoalId, GoalStatus>> past_goals;
+  std::vector<Term> facts;
+  std::uint64_t model_version = 0;
+  std::size_t model_size = 0;
+  friend bool operator==(const ObservableState&, const ObservableState&) = default;
+};
+
+ObservableState StateOf(const World& world) {
+  ObservableState state;
+  for (const Goal& goal : world.manager->ActiveGoals())
+    state.active_goals.emplace_back(goal.id, goal.status);
+  for (const Goal& goal : world.manager->PastGoals())
+    state.past_goals.emplace_back(goal.id, goal.status);
+  state.facts = world.manager->Beliefs().facts();
+  state.model_version = world.model.version();
+  state.model_size = world.model.size();
+  return state;
+}
+
+// The request kinds that only ask: answering them must change nothing.
+bool IsQuestion(Request::Kind kind) {
+  switch (kind) {
+    case Request::Kind::kGreet:
+    case Request::Kind::kKnowHow:
+    case Request::Kind::kDescribe:
+    case Request::Kind::kProbability:
+    case Request::Kind::kStepOf:
+    case Request::Kind::kDuration:
+    case Request::Kind::kConfidence:
+    case Request::Kind::kWeakestStep:
+    case Request::Kind::kCompare:
+    case Request::Kind::kUnknown:
+      return true;
+    case Request::Kind::kDo:
+    case Request::Kind::kSuspend:
+    case Request::Kind::kResume:
+    case Request::Kind::kCancel:
+      return false;
+  }
+  return false;
+}
+
+// The lower-cased words (runs of letters) of `text`.
+std::set<std::string> WordsOf(std::string_view text) {
+  std::set<std::string> words;
+  std::string word;
+  for (char c : text) {
+    if (std::isalpha(static_cast<unsigned char>(c))) {
+      word.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    } else if (!word.empty()) {
+      words.insert(std::exchange(word, {}));
+    }
+  }
+  if (!word.empty()) words.insert(word);
+  return words;
+}
+
+// Responds to `utterance` and checks the answer is one non-empty line, with no NaN or
+// infinity printed as a number (a word "nan" or "inf" may only be the utterance's own,
+// echoed back as an unknown action), and, when the utterance was a question, that the
+// answer changed nothing.
+void ExpectWellFormedAnswer(Conversation& conversation, const World& world,
+                            const std::string& utterance) {
+  const ObservableState before = StateOf(world);
+  const std::string answer = conversation.Respond(utterance);
+  // Print only the start of the long inputs.
+  const std::string shown = utterance.substr(0, 80);
+  EXPECT_FALSE(answer.empty()) << shown;
+  EXPECT_EQ(answer.find('\n'), std::string::npos) << shown << " -> " << answer;
+  EXPECT_EQ(answer.rfind("Sorry, something went wrong", 0), std::string::npos) << shown;
+  const std::set<std::string> said = WordsOf(utterance);
+  for (const std::string& word : WordsOf(answer)) {
+    if (word != "nan" && word != "inf" && word != "infinity") continue;
+    EXPECT_TRUE(said.contains(word)) << shown << " -> " << answer;
+  }
+  const Request::Kind kind = conversation.last_request().kind;
+  if (IsQuestion(kind)) {
+    EXPECT_TRUE(StateOf(world) == before)
+        << "a " << ToString(kind) << " question changed the state: " << shown;
+  }
+}
+
+TEST(ConversationFuzz, AnswersAreOneLineAndQuestionsChangeNothing) {
   auto world = MakeWorld();
   ASSERT_TRUE(world);
   Conversation conversation(*world->manager, *world->assessment);
@@ -361,9 +454,43 @@ TEST(ConversationFuzz, RandomBytesAndLongStringsNeverCrash) {
         default: utterance += fragments[fragment(rng)] + " "; break;
       }
     }
-    const std::string answer = conversation.Respond(utterance);
-    EXPECT_FALSE(answer.empty()) << utterance;
-    EXPECT_EQ(answer.rfind("Sorry, something went wrong", 0), std::string::npos) << utterance;
+    ExpectWellFormedAnswer(conversation, *world, utterance);
+  }
+  // Random bytes and words seldom make a question of self-assessment: the questions'
+  // openings followed by random fragments, so that every kind is asked with odd
+  // actions (fixed seed of its own, so the loop above draws as it always did).
+  const std::vector<std::pair<std::string, std::string>> questions = {
+      {"what is the probability that you can", ""},
+      {"how likely are you to", ""},
+      {"how long will it take you to", ""},
+      {"how sure are you that you can", ""},
+      {"which step of", " is most likely to fail"},
+      {"what is the current step of", ""},
+      {"what is the next step of", ""},
+      {"what is the previous step of", ""},
+      {"which is more likely to succeed,", ""},
+      {"which is faster,", ""},
+      {"describe how to", ""},
+      {"do you know how to", ""},
+      {"hello", ""}};
+  // Asked while a goal runs: the loop above stopped the first dance looking left, so
+  // the robot looks forward (the dance's pre-condition) and dances again.
+  ASSERT_EQ(conversation.Respond("Please look forward."), "Okay.");
+  world->manager->RunUntilIdle();
+  ASSERT_EQ(conversation.Respond("Please dance."), "Okay.");
+  ASSERT_TRUE(world->manager->RunUntilFinished(*Term::Parse("look(left)")));
+  ASSERT_TRUE(world->manager->CurrentGoal());
+  std::mt19937 question_rng(20240612);
+  std::uniform_int_distribution<std::size_t> question(0, questions.size() - 1);
+  std::uniform_int_distribution<int> words(0, 6);
+  for (int i = 0; i < 1500; ++i) {
+    const auto& [opening, ending] = questions[question(question_rng)];
+    std::string utterance = opening;
+    const int n = words(question_rng);
+    for (int j = 0; j < n; ++j) utterance += " " + fragments[fragment(question_rng)];
+    if (i % 2 == 0) utterance += " or " + fragments[fragment(question_rng)];
+    utterance += ending + "?";
+    ExpectWellFormedAnswer(conversation, *world, utterance);
   }
   const std::vector<std::string> long_inputs = {
       std::string(200000, 'a'),
@@ -394,8 +521,7 @@ TEST(ConversationFuzz, RandomBytesAndLongStringsNeverCrash) {
       }(),
   };
   for (const std::string& input : long_inputs) {
-    const std::string answer = conversation.Respond(input);
-    EXPECT_FALSE(answer.empty());
+    ExpectWellFormedAnswer(conversation, *world, input);
   }
   // The conversation still works afterwards.
   EXPECT_EQ(conversation.Respond("Hello Dempster."), "Hello Tyler.");
