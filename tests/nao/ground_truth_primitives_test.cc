@@ -14,14 +14,7 @@ namespace {
 using nao_test_support::Sig;
 using nao_test_support::Ctx;
 
-class NewPrimitiveTruthTest : public testing::Test {
- protected:
-  double P(const char* primitive, std::vector<std::string> context = {}) const {
-    return truth_.SuccessProbability(Sig(primitive), Ctx(std::move(context)));
-  }
-
-  GroundTruth truth_{SimulatedNaoOptions{}};
-};
+class NewPrimitiveTruthTest : public nao_test_support::GroundTruthTest {};
 
 TEST_F(NewPrimitiveTruthTest, EmptyContextValues) {
   EXPECT_DOUBLE_EQ(P("turn(left)"), 0.97);

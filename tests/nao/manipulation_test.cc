@@ -18,14 +18,19 @@
 namespace selfassess {
 namespace {
 
-using nao_test_support::NoiseOfCallAfter;
-using nao_test_support::Sig;
-using nao_test_support::T;
+using nao_test_support::CallRecord;
+using nao_test_support::CountDifferentDurations;
+using nao_test_support::CountFailures;
 using nao_test_support::Ctx;
 using nao_test_support::Exact;
+using nao_test_support::ExpectSameRecords;
 using nao_test_support::ExpectSuccessRateMatchesTruth;
 using nao_test_support::ExpectWithinLimitsThroughout;
+using nao_test_support::NoiseOfCallAfter;
 using nao_test_support::PlanOf;
+using nao_test_support::RunMission;
+using nao_test_support::Sig;
+using nao_test_support::T;
 
 constexpr double kArm = 0.3 * 8.26797;      // shoulder pitch at 0.3 of max
 constexpr double kArmRoll = 0.3 * 7.19407;  // elbow roll, head pitch
@@ -276,43 +281,20 @@ TEST(SimulatedNaoManipulation, GraspAndReleaseTakeTheSameDraws) {
   }
 }
 
-struct CallRecord {
-  Outcome outcome;
-  double duration_s;
-  std::string justification;
-  JointState joints;
-  friend bool operator==(const CallRecord&, const CallRecord&) = default;
-};
-
+// 320 calls of grasp and release among other primitives, without observations.
 std::vector<CallRecord> Mission(std::uint64_t seed) {
-  VirtualClock clock;
-  SimulatedNao::Options options;
-  options.seed = seed;
-  SimulatedNao nao(clock, options, Ctx({"battery=0.2", "clutter=medium", "light=dim"}));
-  const char* plan[] = {"grasp(cup)", "release(cup)", "look(left)", "grasp(ball)",
-                        "wave(leftarm)", "release(ball)", "grasp(toy)", "release(toy)"};
-  std::vector<CallRecord> runs;
-  for (int i = 0; i < 320; ++i) {
-    const PrimitiveResult result = nao.Execute(Sig(plan[i % std::size(plan)]), {});
-    runs.push_back({result.outcome, result.duration_s, result.justification,
-                    nao.joint_state()});
-  }
-  return runs;
+  static constexpr const char* kPlan[] = {"grasp(cup)",  "release(cup)",  "look(left)",
+                                          "grasp(ball)", "wave(leftarm)", "release(ball)",
+                                          "grasp(toy)",  "release(toy)"};
+  return RunMission(seed, Ctx({"battery=0.2", "clutter=medium", "light=dim"}), kPlan, {},
+                    320);
 }
 
 TEST(SimulatedNaoManipulation, SameSeedReproducesEveryResultExactly) {
   const std::vector<CallRecord> first = Mission(61);
-  const std::vector<CallRecord> second = Mission(61);
-  ASSERT_EQ(first.size(), second.size());
-  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i], second[i]) << i;
-  int failures = 0;
-  for (const CallRecord& run : first) failures += run.outcome == Outcome::kFailure;
-  EXPECT_GT(failures, 20);  // grasps fail about 40 % of the time here
-  const std::vector<CallRecord> other = Mission(62);
-  int different = 0;
-  for (std::size_t i = 0; i < first.size(); ++i)
-    different += first[i].duration_s != other[i].duration_s;
-  EXPECT_GT(different, 300);
+  ExpectSameRecords(first, Mission(61));
+  EXPECT_GT(CountFailures(first), 20);  // grasps fail about 40 % of the time here
+  EXPECT_GT(CountDifferentDurations(first, Mission(62)), 300);
 }
 
 TEST(SimulatedNaoManipulation, EmpiricalSuccessRatesMatchGroundTruth) {

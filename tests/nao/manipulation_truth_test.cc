@@ -19,14 +19,7 @@ namespace {
 using nao_test_support::Sig;
 using nao_test_support::Ctx;
 
-class ManipulationTruthTest : public testing::Test {
- protected:
-  double P(const char* primitive, std::vector<std::string> context = {}) const {
-    return truth_.SuccessProbability(Sig(primitive), Ctx(std::move(context)));
-  }
-
-  GroundTruth truth_{SimulatedNaoOptions{}};
-};
+class ManipulationTruthTest : public nao_test_support::GroundTruthTest {};
 
 TEST_F(ManipulationTruthTest, EmptyContextValues) {
   EXPECT_DOUBLE_EQ(P("grasp(cup)"), 0.85);

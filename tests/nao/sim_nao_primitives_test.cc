@@ -17,12 +17,18 @@
 namespace selfassess {
 namespace {
 
-using nao_test_support::NoiseOfCallAfter;
-using nao_test_support::Sig;
-using nao_test_support::T;
+using nao_test_support::CallRecord;
+using nao_test_support::CountDifferentDurations;
+using nao_test_support::CountFailures;
 using nao_test_support::Ctx;
 using nao_test_support::Exact;
+using nao_test_support::ExpectDurationsFollowTruthLogNormal;
+using nao_test_support::ExpectSameRecords;
 using nao_test_support::ExpectSuccessRateMatchesTruth;
+using nao_test_support::NoiseOfCallAfter;
+using nao_test_support::RunMission;
+using nao_test_support::Sig;
+using nao_test_support::T;
 
 constexpr const char* kNewPrimitives[] = {
     "turn(left)",    "turn(right)",    "walk(forward)",   "walk(closer)", "kick(ball)",
@@ -180,57 +186,33 @@ TEST(SimulatedNaoPrimitives, EveryCallTakesTheSameDraws) {
   }
 }
 
-struct CallRecord {
-  Outcome outcome;
-  double duration_s;
-  std::string justification;
-  std::optional<bool> observed;
-  friend bool operator==(const CallRecord&, const CallRecord&) = default;
-};
-
+// 480 calls of every new primitive and the posture changes, each followed by an
+// observation of the world.
 std::vector<CallRecord> Mission(std::uint64_t seed, const Context& context) {
-  VirtualClock clock;
-  SimulatedNao::Options options;
-  options.seed = seed;
-  SimulatedNao nao(clock, options, context);
-  const char* plan[] = {"detect(ball)",
-                        "turn(left)",
-                        "walk(closer)",
-                        "kick(ball)",
-                        "detect(person)",
-                        "wave(rightarm)",
-                        "speak(greeting)",
-                        "speak(name)",
-                        "turn(right)",
-                        "walk(forward)",
-                        "sit",
-                        "stand"};
-  const char* observations[] = {"detected(ball)", "far(person)", "near(person)",
-                                "detected(person)"};
-  std::vector<CallRecord> runs;
-  for (int i = 0; i < 480; ++i) {
-    const PrimitiveResult result = nao.Execute(Sig(plan[i % std::size(plan)]), {});
-    runs.push_back({result.outcome, result.duration_s, result.justification,
-                    nao.Observe(T(observations[i % std::size(observations)]))});
-  }
-  return runs;
+  static constexpr const char* kPlan[] = {"detect(ball)",
+                                          "turn(left)",
+                                          "walk(closer)",
+                                          "kick(ball)",
+                                          "detect(person)",
+                                          "wave(rightarm)",
+                                          "speak(greeting)",
+                                          "speak(name)",
+                                          "turn(right)",
+                                          "walk(forward)",
+                                          "sit",
+                                          "stand"};
+  static constexpr const char* kObservations[] = {"detected(ball)", "far(person)",
+                                                  "near(person)", "detected(person)"};
+  return RunMission(seed, context, kPlan, kObservations, 480);
 }
 
 TEST(SimulatedNaoPrimitives, SameSeedReproducesEveryResultExactly) {
   const Context context =
       Ctx({"battery=0.2", "clutter=high", "floor=grass", "light=dark"});
   const std::vector<CallRecord> first = Mission(31, context);
-  const std::vector<CallRecord> second = Mission(31, context);
-  ASSERT_EQ(first.size(), second.size());
-  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i], second[i]) << i;
-  int failures = 0;
-  for (const CallRecord& run : first) failures += run.outcome == Outcome::kFailure;
-  EXPECT_GT(failures, 50);
-  const std::vector<CallRecord> other = Mission(32, context);
-  int different = 0;
-  for (std::size_t i = 0; i < first.size(); ++i)
-    different += first[i].duration_s != other[i].duration_s;
-  EXPECT_GT(different, 400);
+  ExpectSameRecords(first, Mission(31, context));
+  EXPECT_GT(CountFailures(first), 50);
+  EXPECT_GT(CountDifferentDurations(first, Mission(32, context)), 400);
 }
 
 TEST(SimulatedNaoPrimitives, EmpiricalSuccessRatesMatchGroundTruth) {
@@ -246,36 +228,13 @@ TEST(SimulatedNaoPrimitives, EmpiricalSuccessRatesMatchGroundTruth) {
   ExpectSuccessRateMatchesTruth("speak(greeting)", Ctx({"battery=0"}), 209);
 }
 
-// Successful durations are log-normal around the ground truth's median from the start
-// state: z = (log d - log median) / sd has mean 0 (standard error 1/sqrt(n)) and
-// variance 1 (standard error about sqrt(2/n)); 4 of each allowed.
+// Successful durations of the new primitives are log-normal around the ground truth
+// (ExpectDurationsFollowTruthLogNormal states the tolerance).
 TEST(SimulatedNaoPrimitives, DurationsFollowTheGroundTruthLogNormal) {
-  const Context context = Ctx({"battery=0.2", "floor=grass"});
-  VirtualClock clock;
-  SimulatedNao::Options options;
-  options.seed = 17;
-  SimulatedNao nao(clock, options, context);
-  const GroundTruth& truth = nao.ground_truth();
-  const char* plan[] = {"turn(left)", "walk(closer)", "kick(ball)", "wave(leftarm)",
-                        "speak(name)"};
-  double sum = 0.0;
-  double squares = 0.0;
-  int n = 0;
-  for (int i = 0; i < 10000; ++i) {
-    const Signature signature = Sig(plan[i % std::size(plan)]);
-    const double median_s = truth.MedianDurationS(signature, context, nao.joint_state());
-    const double sd = truth.DurationLogSd(signature, context);
-    const PrimitiveResult result = nao.Execute(signature, {});
-    if (result.outcome != Outcome::kSuccess) continue;
-    const double z = (std::log(result.duration_s) - std::log(median_s)) / sd;
-    sum += z;
-    squares += z * z;
-    ++n;
-  }
-  ASSERT_GT(n, 6000);
-  const double mean = sum / n;
-  EXPECT_NEAR(mean, 0.0, 4.0 / std::sqrt(n));
-  EXPECT_NEAR(squares / n - mean * mean, 1.0, 4.0 * std::sqrt(2.0 / n));
+  static constexpr const char* kPlan[] = {"turn(left)", "walk(closer)", "kick(ball)",
+                                          "wave(leftarm)", "speak(name)"};
+  ExpectDurationsFollowTruthLogNormal(kPlan, Ctx({"battery=0.2", "floor=grass"}), 17,
+                                      10000, 6000);
 }
 
 TEST(SimulatedNaoPrimitives, ObservationsFollowTheContext) {

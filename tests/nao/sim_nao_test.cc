@@ -15,11 +15,17 @@
 namespace selfassess {
 namespace {
 
-using nao_test_support::Sig;
-using nao_test_support::T;
+using nao_test_support::CallRecord;
+using nao_test_support::CountDifferentDurations;
+using nao_test_support::CountFailures;
 using nao_test_support::Ctx;
 using nao_test_support::Exact;
+using nao_test_support::ExpectDurationsFollowTruthLogNormal;
+using nao_test_support::ExpectSameRecords;
 using nao_test_support::ExpectSuccessRateMatchesTruth;
+using nao_test_support::RunMission;
+using nao_test_support::Sig;
+using nao_test_support::T;
 
 TEST(SimulatedNao, StartsAtRestAsTheDanceNeeds) {
   VirtualClock clock;
@@ -130,50 +136,26 @@ TEST(SimulatedNao, DetectTakesItsTimeAndMovesNothing) {
   EXPECT_EQ(nao.joint_state(), before);
 }
 
-struct CallRecord {
-  Outcome outcome;
-  double duration_s;
-  std::string justification;
-  std::optional<bool> observed;
-  friend bool operator==(const CallRecord&, const CallRecord&) = default;
-};
-
+// 400 calls of the arm, head and posture primitives, each followed by an observation.
 std::vector<CallRecord> Mission(std::uint64_t seed, const Context& context) {
-  VirtualClock clock;
-  SimulatedNao::Options options;
-  options.seed = seed;
-  SimulatedNao nao(clock, options, context);
-  const char* plan[] = {"raise(arms)",   "lower(arms)",  "look(left)", "look(right)",
-                        "look(forward)", "detect(ball)", "sit",        "stand"};
-  std::vector<CallRecord> runs;
-  for (int i = 0; i < 400; ++i) {
-    const PrimitiveResult result = nao.Execute(Sig(plan[i % std::size(plan)]), {});
-    runs.push_back({result.outcome, result.duration_s, result.justification,
-                    nao.Observe(T(i % 2 == 0 ? "detected(ball)" : "far(person)"))});
-  }
-  return runs;
+  static constexpr const char* kPlan[] = {"raise(arms)", "lower(arms)",   "look(left)",
+                                          "look(right)", "look(forward)", "detect(ball)",
+                                          "sit",         "stand"};
+  static constexpr const char* kObservations[] = {"detected(ball)", "far(person)"};
+  return RunMission(seed, context, kPlan, kObservations, 400);
 }
 
 TEST(SimulatedNao, SameSeedReproducesEveryResultExactly) {
   const Context context = Ctx({"battery=0.2", "clutter=high", "light=dim"});
   const std::vector<CallRecord> first = Mission(11, context);
-  const std::vector<CallRecord> second = Mission(11, context);
-  ASSERT_EQ(first.size(), second.size());
-  for (std::size_t i = 0; i < first.size(); ++i) {
-    EXPECT_EQ(first[i], second[i]) << "call " << i;
-  }
-  int failures = 0;
-  for (const CallRecord& run : first) failures += run.outcome == Outcome::kFailure;
-  EXPECT_GT(failures, 0);  // the context is bad enough that failures are reproduced too
+  ExpectSameRecords(first, Mission(11, context));
+  // The context is bad enough that failures are reproduced too.
+  EXPECT_GT(CountFailures(first), 0);
 }
 
 TEST(SimulatedNao, DifferentSeedsGiveDifferentDurations) {
-  const std::vector<CallRecord> a = Mission(1, {});
-  const std::vector<CallRecord> b = Mission(2, {});
-  int different = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    different += a[i].duration_s != b[i].duration_s;
-  EXPECT_GT(different, 390);  // continuous noise: every duration differs
+  // Continuous noise: every duration differs.
+  EXPECT_GT(CountDifferentDurations(Mission(1, {}), Mission(2, {})), 390);
 }
 
 TEST(SimulatedNao, EmpiricalSuccessRateMatchesGroundTruth) {
@@ -185,37 +167,13 @@ TEST(SimulatedNao, EmpiricalSuccessRateMatchesGroundTruth) {
   ExpectSuccessRateMatchesTruth("look(left)", Ctx({"battery=0.05"}), 105);
 }
 
-// Successful durations are log-normal around the ground truth's median from the start
-// state: z = (log d - log median) / sd is standard normal. With n successes its mean
-// has standard error 1/sqrt(n) and its variance about sqrt(2/n); 4 of each allowed.
+// Successful durations of the arm, head and posture primitives are log-normal around
+// the ground truth (ExpectDurationsFollowTruthLogNormal states the tolerance).
 TEST(SimulatedNao, DurationsFollowTheGroundTruthLogNormal) {
-  const Context context = Ctx({"battery=0.2", "floor=grass"});
-  VirtualClock clock;
-  SimulatedNao::Options options;
-  options.seed = 7;
-  SimulatedNao nao(clock, options, context);
-  const GroundTruth& truth = nao.ground_truth();
-  const char* plan[] = {"raise(arms)",   "lower(arms)", "look(left)",
-                        "look(forward)", "sit",         "stand"};
-  double sum = 0.0;
-  double squares = 0.0;
-  int n = 0;
-  for (int i = 0; i < 12000; ++i) {
-    const Signature signature = Sig(plan[i % std::size(plan)]);
-    const JointState from = nao.joint_state();
-    const double median_s = truth.MedianDurationS(signature, context, from);
-    const double sd = truth.DurationLogSd(signature, context);
-    const PrimitiveResult result = nao.Execute(signature, {});
-    if (result.outcome != Outcome::kSuccess) continue;
-    const double z = (std::log(result.duration_s) - std::log(median_s)) / sd;
-    sum += z;
-    squares += z * z;
-    ++n;
-  }
-  ASSERT_GT(n, 9000);
-  const double mean = sum / n;
-  EXPECT_NEAR(mean, 0.0, 4.0 / std::sqrt(n));
-  EXPECT_NEAR(squares / n - mean * mean, 1.0, 4.0 * std::sqrt(2.0 / n));
+  static constexpr const char* kPlan[] = {"raise(arms)",   "lower(arms)", "look(left)",
+                                          "look(forward)", "sit",         "stand"};
+  ExpectDurationsFollowTruthLogNormal(kPlan, Ctx({"battery=0.2", "floor=grass"}), 7,
+                                      12000, 9000);
 }
 
 TEST(SimulatedNao, FailedMotionStallsPartWayWithAJustification) {
