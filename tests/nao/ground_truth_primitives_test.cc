@@ -24,7 +24,8 @@ TEST_F(NewPrimitiveTruthTest, EmptyContextValues) {
   // The kick sees the ball with q = 0.95 * 0.9 and otherwise connects 30 % as often.
   const double q_ball = 0.95 * 0.9;
   EXPECT_NEAR(P("kick(ball)"), 0.92 * (0.3 + 0.7 * q_ball), 1e-12);
-  EXPECT_NEAR(P("kick(ball)"), 0.827, 0.001);
+  // 0.92 * 0.8985 = 0.82662, the 0.827 nao/ground_truth.h quotes to three decimals.
+  EXPECT_NEAR(P("kick(ball)"), 0.827, 0.0005);
   EXPECT_DOUBLE_EQ(P("wave(leftarm)"), 0.99);
   EXPECT_DOUBLE_EQ(P("wave(rightarm)"), 0.99);
   EXPECT_DOUBLE_EQ(P("speak(greeting)"), 0.998);
@@ -138,12 +139,13 @@ TEST_F(NewPrimitiveTruthTest, FactorsMultiply) {
 
 TEST_F(NewPrimitiveTruthTest, MediansAreTheKinematicDurationsFromStanding) {
   const Context empty;
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("turn(left)"), empty), 3.08, 0.01);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("turn(right)"), empty), 3.08, 0.01);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("walk(forward)"), empty), 4.97, 0.01);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("walk(closer)"), empty), 4.97, 0.01);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("kick(ball)"), empty), 2.39, 0.01);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("wave(leftarm)"), empty), 2.17, 0.01);
+  // The figures nao/library/nao.yaml quotes, to two decimals: half a unit, 0.005.
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("turn(left)"), empty), 3.08, 0.005);
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("turn(right)"), empty), 3.08, 0.005);
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("walk(forward)"), empty), 4.97, 0.005);
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("walk(closer)"), empty), 4.97, 0.005);
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("kick(ball)"), empty), 2.39, 0.005);
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("wave(leftarm)"), empty), 2.17, 0.005);
   EXPECT_DOUBLE_EQ(truth_.MedianDurationS(Sig("speak(greeting)"), empty), 1.5);
   EXPECT_NEAR(truth_.MedianDurationS(Sig("walk(forward)"), Ctx({"floor=grass"})),
               1.3 * truth_.MedianDurationS(Sig("walk(forward)"), empty), 1e-12);

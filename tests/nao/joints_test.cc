@@ -19,8 +19,9 @@ TEST(Joints, DocumentedLimitsAndSpeeds) {
   EXPECT_DOUBLE_EQ(SpecOf(Joint::kLElbowRoll).max_rad, -0.0349);
   EXPECT_DOUBLE_EQ(SpecOf(Joint::kRElbowRoll).min_rad, 0.0349);
   EXPECT_DOUBLE_EQ(SpecOf(Joint::kLWristYaw).max_rad, 1.8238);
-  EXPECT_NEAR(SpecOf(Joint::kHeadYaw).max_speed_rad_s, 8.27, 0.01);
-  EXPECT_NEAR(SpecOf(Joint::kHeadPitch).max_speed_rad_s, 7.19, 0.01);
+  // The speeds nao/library/nao.yaml quotes, to two decimals: half a unit, 0.005.
+  EXPECT_NEAR(SpecOf(Joint::kHeadYaw).max_speed_rad_s, 8.27, 0.005);
+  EXPECT_NEAR(SpecOf(Joint::kHeadPitch).max_speed_rad_s, 7.19, 0.005);
   for (const JointSpec& spec : AllJoints()) {
     EXPECT_LT(spec.min_rad, spec.max_rad) << spec.name;
     EXPECT_GT(spec.max_speed_rad_s, 1.0) << spec.name;

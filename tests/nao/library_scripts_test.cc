@@ -185,7 +185,9 @@ TEST_F(NaoScriptsTest, TheScriptsUseEveryControlStep) {
 }
 
 // Each whole-body primitive is in the library, with its say template and a duration
-// prior whose median is within 5 % of the ground truth's kinematic median.
+// prior whose median is within 5 % of the ground truth's kinematic median (the bound
+// of NaoLibraryYaml.PrimitivesMatchTheSimulatedBody, which says why; these are within
+// 0.13 %).
 TEST_F(NaoScriptsTest, NewPrimitivesMatchTheSimulatedBody) {
   const GroundTruth truth{SimulatedNaoOptions{}};
   struct Case {

@@ -97,7 +97,11 @@ TEST(NaoLibraryYaml, SayTemplatesGiveThePapersDescription) {
 }
 
 // Every primitive of the library is one the simulated body runs, and its
-// duration_prior median is within 5 % of the ground truth's kinematic median.
+// duration_prior median is within 5 % of the ground truth's kinematic median. Why 5 %:
+// each prior is the kinematic median from the action's usual start, rounded (stand
+// and sit 2.0 s for 2.014 s: 0.7 %), and one prior serves every argument of an action
+// (grasp's 3.07 s is the cup's, 1.8 % off the toy's; release's 1.53 s is 3.7 % off
+// the toy's). 5 % in log seconds is a sixth of the priors' spread 0.3.
 TEST(NaoLibraryYaml, PrimitivesMatchTheSimulatedBody) {
   const YAML::Node root = LoadLibraryYaml();
   const GroundTruth truth{SimulatedNaoOptions{}};

@@ -98,7 +98,7 @@ TEST_F(ManipulationPlanTest, GraspOpensTheHandOnTheReachAndClosesItOnTheObject) 
   EXPECT_TRUE(plan.segments[1].targets.empty());  // the camera locates the cup
   EXPECT_DOUBLE_EQ(plan.segments[1].move_s, 1.0);
   EXPECT_NEAR(plan.DurationS(), GraspFromRestS(0.35), 1e-12);
-  EXPECT_NEAR(plan.DurationS(), 3.07, 0.01);
+  EXPECT_NEAR(plan.DurationS(), 3.07, 0.005);  // nao.yaml's figure, to 2 decimals
 
   // After look, locate and reach: the arm forward and the hand wide open.
   double reached_s = 0.0;
@@ -133,8 +133,9 @@ TEST_F(ManipulationPlanTest, EachObjectHasItsGripAndDuration) {
     EXPECT_NEAR(plan.DurationS(), GraspFromRestS(GripOpeningOf(object)), 1e-12) << object;
     EXPECT_DOUBLE_EQ(plan.StateAt(rest_, 1.0).angle(Joint::kRHand), GripOpeningOf(object));
   }
-  EXPECT_NEAR(Plan("grasp(ball)", rest_).DurationS(), 3.03, 0.01);
-  EXPECT_NEAR(Plan("grasp(toy)", rest_).DurationS(), 3.13, 0.01);
+  // The figures nao/library/nao.yaml quotes, to two decimals: half a unit, 0.005.
+  EXPECT_NEAR(Plan("grasp(ball)", rest_).DurationS(), 3.03, 0.005);
+  EXPECT_NEAR(Plan("grasp(toy)", rest_).DurationS(), 3.13, 0.005);
 }
 
 TEST_F(ManipulationPlanTest, GraspReturnsTheHeadWhereItWas) {
@@ -155,7 +156,7 @@ TEST_F(ManipulationPlanTest, ReleasePutsTheObjectDownAndTheArmBackAtRest) {
   const double expected = (0.30 - 0.10) / kArm + 0.2 + (1.0 - 0.35) / kHand +
                           (1.00 - 0.30) / kArmRoll + (1.45 - 0.30) / kArm + 0.2;
   EXPECT_NEAR(plan.DurationS(), expected, 1e-12);
-  EXPECT_NEAR(plan.DurationS(), 1.53, 0.01);
+  EXPECT_NEAR(plan.DurationS(), 1.53, 0.005);  // nao.yaml's figure, to 2 decimals
   // The hand is open once the cup is down, closed again at rest.
   const double opened_s = plan.segments[0].move_s + plan.segments[0].settle_s +
                           plan.segments[1].move_s;

@@ -77,14 +77,16 @@ TEST_F(ManipulationTruthTest, FactorsMultiply) {
 TEST_F(ManipulationTruthTest, MediansAreTheKinematicDurations) {
   const JointState rest = RestPosture(PrimitiveTargets{}, true);
   EXPECT_EQ(truth_.CanonicalStart(Sig("grasp(cup)")), rest);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("grasp(cup)"), {}), 3.07, 0.01);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("grasp(ball)"), {}), 3.03, 0.01);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("grasp(toy)"), {}), 3.13, 0.01);
+  // The figures nao/library/nao.yaml quotes, to two decimals: half a unit, 0.005.
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("grasp(cup)"), {}), 3.07, 0.005);
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("grasp(ball)"), {}), 3.03, 0.005);
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("grasp(toy)"), {}), 3.13, 0.005);
   // release starts where a successful grasp of the same object ends.
   const JointState holding = truth_.CanonicalStart(Sig("release(cup)"));
   EXPECT_DOUBLE_EQ(holding.angle(Joint::kRHand), GripOpeningOf("cup"));
   EXPECT_DOUBLE_EQ(holding.angle(Joint::kRShoulderPitch), kGraspLiftShoulderPitchRad);
-  EXPECT_NEAR(truth_.MedianDurationS(Sig("release(cup)"), {}), 1.53, 0.01);
+  // nao.yaml's figure, to two decimals.
+  EXPECT_NEAR(truth_.MedianDurationS(Sig("release(cup)"), {}), 1.53, 0.005);
   EXPECT_NEAR(truth_.MedianDurationS(Sig("grasp(cup)"), Ctx({"battery=0.15"})),
               1.75 * truth_.MedianDurationS(Sig("grasp(cup)"), {}), 1e-12);
   // From rest, release has further to lower the arm first.
@@ -148,7 +150,9 @@ TEST_F(ManipulationLibraryTest, GraspAndReleaseAreLibraryPrimitives) {
   EXPECT_FALSE(nao.CanExecute(Sig("grasp(table)")));
 }
 
-// Each duration_prior median is within 5 % of the ground truth's kinematic median.
+// Each duration_prior median is within 5 % of the ground truth's kinematic median: one
+// prior serves every object, the cup's (3.07 s and 1.53 s), 1.8 % and 3.7 % off the
+// toy's grasp and release (NaoLibraryYaml.PrimitivesMatchTheSimulatedBody says more).
 TEST_F(ManipulationLibraryTest, DurationPriorsMatchTheKinematics) {
   const GroundTruth truth{SimulatedNaoOptions{}};
   for (const char* text : {"grasp(cup)", "grasp(ball)", "grasp(toy)", "release(cup)",

@@ -246,18 +246,31 @@ TEST(SimulatedNaoPrimitives, ObservationsFollowTheContext) {
         *nao.ground_truth().ObservationProbability(T(condition), nao.CurrentContext());
     int seen = 0;
     for (int i = 0; i < kDraws; ++i) seen += nao.Observe(T(condition)).value();
+    // 4 binomial standard deviations, as for the success rates.
     EXPECT_NEAR(static_cast<double>(seen) / kDraws, p,
                 4 * std::sqrt(p * (1 - p) / kDraws))
         << condition;
   }
-  // Switching the light on changes what the same robot sees.
+  // Switching the light on changes what the same robot sees: each rate of 2,000 draws
+  // within 4 binomial standard deviations of its own context's probability (p = 0.214
+  // dark, 0.855 bright: +-0.037 and +-0.031), bands 0.57 apart.
   VirtualClock clock;
   SimulatedNao nao(clock, SimulatedNao::Options{}, Ctx({"light=dark"}));
-  int dark = 0;
-  for (int i = 0; i < 2000; ++i) dark += nao.Observe(T("detected(ball)")).value();
+  constexpr int kSwitchDraws = 2000;
+  const auto rate_in_context = [&nao] {
+    const double p = *nao.ground_truth().ObservationProbability(T("detected(ball)"),
+                                                                nao.CurrentContext());
+    int seen = 0;
+    for (int i = 0; i < kSwitchDraws; ++i)
+      seen += nao.Observe(T("detected(ball)")).value();
+    EXPECT_NEAR(static_cast<double>(seen) / kSwitchDraws, p,
+                4 * std::sqrt(p * (1 - p) / kSwitchDraws))
+        << nao.CurrentContext().ToString();
+    return seen;
+  };
+  const int dark = rate_in_context();
   ASSERT_TRUE(nao.SetContext(Ctx({"light=bright"})));
-  int bright = 0;
-  for (int i = 0; i < 2000; ++i) bright += nao.Observe(T("detected(ball)")).value();
+  const int bright = rate_in_context();
   EXPECT_LT(dark, 700);     // p = 0.214
   EXPECT_GT(bright, 1600);  // p = 0.855
 }

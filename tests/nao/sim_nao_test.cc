@@ -103,8 +103,9 @@ TEST(SimulatedNao, EachPrimitiveMovesItsJointsAndTakesItsKinematicTime) {
     EXPECT_EQ(nao.Observe(T(step.holds)), true) << step.primitive;
   }
   EXPECT_EQ(nao.execution_count(), std::size(steps));
-  // The dance's raise(arms) from rest takes (1.45 + 1.2) / (0.3 * 8.27) + 0.2 s.
-  EXPECT_NEAR(truth.MedianDurationS(Sig("raise(arms)"), {}), 1.2684, 1e-3);
+  // The dance's raise(arms) from rest takes (1.45 + 1.2) / (0.3 * 8.26797) + 0.2 s =
+  // 1.26838 s: 1.2684 to four decimals, half a unit 5e-5.
+  EXPECT_NEAR(truth.MedianDurationS(Sig("raise(arms)"), {}), 1.2684, 5e-5);
 }
 
 // The demo (nao/demo.script) relies on this: with the default options the seven
@@ -309,10 +310,15 @@ TEST(SimulatedNao, ObservesTheWorldWithSeededDraws) {
   // 4 binomial standard deviations, as for the success rates.
   EXPECT_NEAR(static_cast<double>(seen) / kDraws, p, 4 * std::sqrt(p * (1 - p) / kDraws));
 
-  // The person stands 2 m away; the near/far threshold is 1.5 m.
+  // The person stands 2 m away; the near/far threshold is 1.5 m: p(far) = 0.998, and
+  // 1,000 draws lie within 4 binomial standard deviations (+-0.0057) of it.
+  const double p_far =
+      *nao.ground_truth().ObservationProbability(T("far(person)"), nao.CurrentContext());
+  EXPECT_GT(p_far, 0.99);
   int far = 0;
   for (int i = 0; i < 1000; ++i) far += nao.Observe(T("far(person)")).value();
   EXPECT_GT(far, 980);
+  EXPECT_NEAR(far / 1000.0, p_far, 4 * std::sqrt(p_far * (1 - p_far) / 1000));
   EXPECT_FALSE(nao.Observe(T("raining")));
   EXPECT_FALSE(nao.Observe(T("detected(unicorn)")));
   EXPECT_FALSE(nao.Observe(T("standing(someone_else)")));

@@ -72,7 +72,7 @@ TEST_F(WholeBodyMotionTest, TurnIsFourGaitStepsPacedByTheHipYawPitch) {
     ASSERT_EQ(plan.segments.size(), 4u * kTurnSteps) << text;
     const double step = 2 * kGaitShiftRollRad / kRoll + 2 * 0.35 / kRoll;
     EXPECT_NEAR(plan.DurationS(), kTurnSteps * step + 0.2, 1e-12) << text;
-    EXPECT_NEAR(plan.DurationS(), 3.08, 0.01) << text;
+    EXPECT_NEAR(plan.DurationS(), 3.08, 0.005) << text;  // nao.yaml's figure, 2 decimals
     // The body ends standing, feet together, and it passed through a lifted leg.
     EXPECT_TRUE(LegsAt(plan.StateAt(standing_, 1.0), kStandingLegs, 0.0)) << text;
     ExpectWithinLimitsThroughout(plan, standing_);
@@ -92,7 +92,7 @@ TEST_F(WholeBodyMotionTest, WalkIsSevenGaitStepsPacedByTheKnee) {
   ASSERT_EQ(forward.segments.size(), 4u * kWalkSteps);
   const double step = 2 * kGaitShiftRollRad / kRoll + 2 * 0.5 / kPitch;
   EXPECT_NEAR(forward.DurationS(), kWalkSteps * step + 0.2, 1e-12);
-  EXPECT_NEAR(forward.DurationS(), 4.97, 0.01);
+  EXPECT_NEAR(forward.DurationS(), 4.97, 0.005);  // nao.yaml's figure, to 2 decimals
   EXPECT_DOUBLE_EQ(closer.DurationS(), forward.DurationS());
   EXPECT_TRUE(LegsAt(forward.StateAt(standing_, 1.0), kStandingLegs, 0.0));
   ExpectWithinLimitsThroughout(forward, standing_);
@@ -109,7 +109,7 @@ TEST_F(WholeBodyMotionTest, KickBalancesOnTheLeftLegAndKicksWithTheRight) {
   const double expected = kKickShiftRollRad / kRoll + 0.2 + 1.0 / kPitch + 1.3 / kPitch +
                           0.75 / kPitch + kKickShiftRollRad / kRoll + 0.2;
   EXPECT_NEAR(plan.DurationS(), expected, 1e-12);
-  EXPECT_NEAR(plan.DurationS(), 2.39, 0.01);
+  EXPECT_NEAR(plan.DurationS(), 2.39, 0.005);  // nao.yaml's figure, to 2 decimals
   ExpectWithinLimitsThroughout(plan, standing_);
   // After the chamber and the kick: right leg extended, left leg still standing.
   const double kicked_at = (plan.segments[0].move_s + plan.segments[0].settle_s +
@@ -129,7 +129,7 @@ TEST_F(WholeBodyMotionTest, WaveMovesShoulderAndElbowAndReturnsTheArm) {
   const double up = (1.45 - kWaveShoulderPitchRad) / kArm;  // the shoulder paces it
   const double stroke = (kWaveElbowRollHighRad - kWaveElbowRollLowRad) / kArmRoll;
   EXPECT_NEAR(right.DurationS(), 2 * up + 2 * stroke + 0.2, 1e-12);
-  EXPECT_NEAR(right.DurationS(), 2.17, 0.01);
+  EXPECT_NEAR(right.DurationS(), 2.17, 0.005);  // nao.yaml's figure, to 2 decimals
   ExpectWithinLimitsThroughout(right, standing_);
   const double raised_at = right.segments[0].move_s / right.DurationS();
   const JointState raised = right.StateAt(standing_, raised_at);
