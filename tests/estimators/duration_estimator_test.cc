@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <regex>
 #include <string>
@@ -16,6 +18,43 @@ namespace {
 using testing_support::LoadTestLibrary;
 
 Term T(std::string_view text) { return *Term::Parse(text); }
+
+// The conjugate update of model/duration_model.h by n runs that all took exp(x)
+// seconds (sample mean x, S = 0): kappa_n = kappa + n, m_n = (kappa m + n x) / kappa_n,
+// a_n = a + n / 2, b_n = b + kappa n (x - m)^2 / (2 kappa_n). Written out here so the
+// tests check the estimator against the formula, not against the model's own code.
+NormalInverseGamma UpdatedByEqualRuns(const NormalInverseGamma& prior, int n, double x) {
+  const double kappa = prior.kappa + n;
+  return NormalInverseGamma{(prior.kappa * prior.mean + n * x) / kappa, kappa,
+                            prior.shape + n / 2.0,
+                            prior.scale + prior.kappa * n * (x - prior.mean) *
+                                              (x - prior.mean) / (2.0 * kappa)};
+}
+
+// raise's duration_prior {median_s: 1.0, spread: 0.3}: m = log 1 = 0, kappa = 1 (the
+// median worth one run), a = 2, b = 0.3^2 (LogNormalDurationModel::FromPrior).
+constexpr NormalInverseGamma kRaisePrior{0.0, 1.0, 2.0, 0.09};
+// The weak default of an action without duration_prior (lower, look): m = 0,
+// kappa = 0.1, a = 1.25, b = 0.125.
+constexpr NormalInverseGamma kWeakDefault{0.0, 0.1, 1.25, 0.125};
+
+// The log-normal (median exp(m), sd s of log seconds) the composition matches to a
+// step's predictive: its median, and s from its 10-90% range, (log q90 - log q10) /
+// (2 z_0.9). The predictive of log seconds is a Student-t with 2a degrees of freedom,
+// location m and scale sqrt(b (kappa + 1) / (a kappa)), symmetric about m, so
+// s = t_2a^-1(0.9) scale / z_0.9.
+struct StepLogNormal {
+  double m = 0.0;
+  double s = 0.0;
+};
+StepLogNormal MatchedLogNormal(const NormalInverseGamma& posterior) {
+  const double scale = std::sqrt(posterior.scale * (posterior.kappa + 1.0) /
+                                 (posterior.shape * posterior.kappa));
+  const boost::math::students_t_distribution<double> t(2.0 * posterior.shape);
+  const boost::math::normal_distribution<double> normal(0.0, 1.0);
+  return {posterior.mean,
+          boost::math::quantile(t, 0.9) * scale / boost::math::quantile(normal, 0.9)};
+}
 
 class DurationEstimatorTest : public testing::Test {
  protected:
@@ -60,7 +99,12 @@ TEST_F(DurationEstimatorTest, RunsMoveTheSignatureLevel) {
   DurationEstimate estimate = EstimateOrDie("raise(arms)");
   EXPECT_EQ(estimate.source, EstimateSource::kSignature);
   EXPECT_EQ(estimate.n, 20.0);
-  EXPECT_NEAR(estimate.median_s, 2.0, 0.1);
+  // The prior's m = log 1 s = 0 is worth kappa = 1 run; 20 runs at log 2 give
+  // m_20 = (1 * 0 + 20 log 2) / 21, and the predictive median (exp of the location of
+  // a symmetric t) is exp(m_20) = 2^(20/21) = 1.9351 s. A dropped prior would give
+  // 2 s, 3.4% higher; the bound is rounding only.
+  const double expected_s = std::pow(2.0, 20.0 / 21.0);
+  EXPECT_NEAR(estimate.median_s, expected_s, 1e-12 * expected_s);
 }
 
 TEST_F(DurationEstimatorTest, FailedRunsAreKeptApart) {
@@ -68,8 +112,14 @@ TEST_F(DurationEstimatorTest, FailedRunsAreKeptApart) {
   for (int i = 0; i < 10; ++i) Run("raise(arms)", Outcome::kFailure, 5.0);
   DurationOptions failures;
   failures.failures = true;
-  EXPECT_LT(EstimateOrDie("raise(arms)").median_s, 1.2);
-  EXPECT_GT(EstimateOrDie("raise(arms)", {}, failures).median_s, 4.0);
+  // Each kind on raise's prior (m = 0, worth kappa = 1 run) alone: the successes at
+  // log 1 = 0 leave m at 0, a median of exactly 1 s (20 runs mixed would give
+  // 5^(10/21) = 2.15 s); the failures give m = 10 log 5 / 11, a median of 5^(10/11) =
+  // 4.3194 s (5 s without the prior). The bounds are rounding only.
+  EXPECT_NEAR(EstimateOrDie("raise(arms)").median_s, 1.0, 1e-12);
+  const double failure_s = std::pow(5.0, 10.0 / 11.0);
+  EXPECT_NEAR(EstimateOrDie("raise(arms)", {}, failures).median_s, failure_s,
+              1e-12 * failure_s);
 }
 
 TEST_F(DurationEstimatorTest, TimeoutsAreCensoredNotDropped) {
@@ -103,7 +153,11 @@ TEST_F(DurationEstimatorTest, AnUnseenArgumentUsesItsAction) {
   for (int i = 0; i < 5; ++i) Run("look(left)", Outcome::kSuccess, 0.5);
   DurationEstimate estimate = EstimateOrDie("look(up)");
   EXPECT_EQ(estimate.source, EstimateSource::kAction);
-  EXPECT_NEAR(estimate.median_s, 0.5, 0.2);
+  // One recorded signature is not pooled: the action's 5 runs at log 0.5 on look's
+  // weak default (m = 0, kappa = 0.1): m = 5 log 0.5 / 5.1, a median of 0.5^(50/51) =
+  // 0.50684 s (0.5 s without the prior). The bound is rounding only.
+  const double expected_s = std::pow(0.5, 50.0 / 51.0);
+  EXPECT_NEAR(estimate.median_s, expected_s, 1e-12 * expected_s);
 }
 
 TEST_F(DurationEstimatorTest, AScriptSumsItsSteps) {
@@ -117,14 +171,39 @@ TEST_F(DurationEstimatorTest, AScriptSumsItsSteps) {
   options.within_s = 3.5;
   DurationEstimate estimate = EstimateOrDie("wave", {}, options);
   EXPECT_EQ(estimate.source, EstimateSource::kComposed);
-  EXPECT_NEAR(estimate.median_s, 3.0, 0.2);
+  // The exact composition (Fenton–Wilkinson): each step's posterior predictive is
+  // matched to a log-normal (MatchedLogNormal), whose mean is exp(m + s^2 / 2) and
+  // variance (exp(s^2) - 1) mean^2; the sum's mean M and variance V are matched to a
+  // log-normal with s_w^2 = log(1 + V / M^2): mean M = 3.0081 s, median
+  // M exp(-s_w^2 / 2) = 3.00056 s, where steps without their priors (exactly 1 s and
+  // 2 s, no spread) would give 3 s. The bounds are rounding only.
+  double mean_s = 0.0;
+  double variance = 0.0;
+  for (const StepLogNormal step :
+       {MatchedLogNormal(UpdatedByEqualRuns(kRaisePrior, 30, 0.0)),
+        MatchedLogNormal(UpdatedByEqualRuns(kWeakDefault, 30, std::log(2.0)))}) {
+    const double step_mean_s = std::exp(step.m + step.s * step.s / 2.0);
+    mean_s += step_mean_s;
+    variance += std::expm1(step.s * step.s) * step_mean_s * step_mean_s;
+  }
+  const double s_squared = std::log1p(variance / (mean_s * mean_s));
+  const double median_s = mean_s * std::exp(-s_squared / 2.0);
+  EXPECT_NEAR(estimate.median_s, median_s, 1e-9 * median_s);
+  EXPECT_NEAR(estimate.mean_s, mean_s, 1e-9 * mean_s);
   ASSERT_TRUE(estimate.probability_within);
-  EXPECT_GT(*estimate.probability_within, 0.5);
-  // After runs of its own, the script's composed duration is only its prior.
+  // P(sum <= 3.5 s) = Phi(log(3.5 / median) / s_w) = 0.98505.
+  const boost::math::normal_distribution<double> normal(0.0, 1.0);
+  EXPECT_NEAR(*estimate.probability_within,
+              boost::math::cdf(normal, std::log(3.5 / median_s) / std::sqrt(s_squared)),
+              1e-9);
+  // After runs of its own, the script's composed duration is only its prior: that
+  // median worth one run (kappa = 1), then 10 runs at log 6: the median is
+  // exp((log composed + 10 log 6) / 11) = 5.6337 s (6 s without the prior).
   for (int i = 0; i < 10; ++i) Run("wave", Outcome::kSuccess, 6.0);
   DurationEstimate own = EstimateOrDie("wave");
   EXPECT_EQ(own.source, EstimateSource::kSignature);
-  EXPECT_GT(own.median_s, 5.0);
+  const double own_s = std::exp((std::log(median_s) + 10.0 * std::log(6.0)) / 11.0);
+  EXPECT_NEAR(own.median_s, own_s, 1e-9 * own_s);
 }
 
 TEST_F(DurationEstimatorTest, BadOptionsAndTermsAreErrors) {
@@ -189,7 +268,11 @@ TEST_F(DurationEstimatorTest, AFailedFitWalksThroughTheActionLevel) {
   DurationEstimate right = EstimateOrDie("look(right)", {}, failing);
   EXPECT_EQ(right.source, EstimateSource::kSignature);
   EXPECT_THAT(right.note, testing::HasSubstr("is not pooled towards them"));
-  EXPECT_NEAR(right.median_s, 0.5, 0.1);
+  // Its own prior is look's weak default (m = 0, kappa = 0.1): runs of 0.5, 0.6 and
+  // 0.4 s give m = log(0.5 * 0.6 * 0.4) / 3.1, a median of 0.12^(1/3.1) = 0.50462 s (the
+  // runs' geometric mean 0.49324 s without the prior). The bound is rounding only.
+  const double right_s = std::pow(0.12, 1.0 / 3.1);
+  EXPECT_NEAR(right.median_s, right_s, 1e-12 * right_s);
 }
 
 TEST_F(DurationEstimatorTest, ContextCellsArePooledTowardsTheCensoredSignatureLevel) {
@@ -209,7 +292,13 @@ TEST_F(DurationEstimatorTest, ContextCellsArePooledTowardsTheCensoredSignatureLe
   ASSERT_EQ(cell.source, EstimateSource::kContext);
   EXPECT_TRUE(cell.censored_fit);
   EXPECT_GT(overall.median_s, 1.1);
-  EXPECT_NEAR(cell.median_s, overall.median_s, 0.03 * overall.median_s)
+  // Identical cells: the cell agrees with its censoring-aware centre. Both medians come
+  // from censored fits, each within 1e-3 of its posterior's
+  // (CensoredDurationFit.WithoutCensoringEqualsTheClosedForm), and the posteriors differ
+  // only through the cell's prior on sigma^2 (worth 4 runs against its 20): 1% covers
+  // both (0.1% here), while the old centre on the uncensored runs (1 s, 16% below)
+  // fails it.
+  EXPECT_NEAR(cell.median_s, overall.median_s, 0.01 * overall.median_s)
       << "identical cells: the cell agrees with its censoring-aware centre";
   EXPECT_THAT(cell.prior, testing::HasSubstr("over 4 floor values"));
   // The prior is never worth more runs than the signature level has (80 runs, 40 of
@@ -264,7 +353,12 @@ TEST_F(DurationEstimatorTest, ASignatureIsPooledTowardsItsAction) {
   auto unseen = estimator.Estimate(T("look(up)"));
   ASSERT_TRUE(unseen);
   EXPECT_EQ(unseen->source, EstimateSource::kAction);
-  EXPECT_NEAR(unseen->median_s, 0.5, 0.05);
+  // The pooled prior is centred on the action level: the 20 runs (ten each at 0.45 s
+  // and 0.55 s) on look's weak default (m = 0, kappa = 0.1) give m = 10 log(0.45 *
+  // 0.55) / 20.1, a median of 0.2475^(10/20.1) = 0.49922 s (the runs' geometric mean
+  // 0.49749 s without the prior). The bound is rounding only.
+  const double pooled_s = std::pow(0.2475, 10.0 / 20.1);
+  EXPECT_NEAR(unseen->median_s, pooled_s, 1e-12 * pooled_s);
   EXPECT_THAT(unseen->note, testing::HasSubstr("pooled over the signatures of look"));
   EXPECT_GT(Quantile(*unseen, 0.9) / Quantile(*unseen, 0.1), 1.0);
 }
@@ -295,18 +389,25 @@ TEST(CensoredCellMean, IsTheSampleMeanWithoutCensoringAndHigherWithIt) {
 }
 
 TEST(FitBetweenCellSd, RecoversASpreadOfCellMeans) {
-  // Cell means spread with sd 1 around 0 and tiny within-cell noise: tau is about 1.
+  // Cell means spread with sd 1 around 0 and tiny within-cell noise: each mean is
+  // Normal(0, tau^2 + 0.01 / 100), and the marginal likelihood is maximal where
+  // tau^2 + 1e-4 is the means' mean square (2.25 + 1 + 0.25) * 2 / 7 = 1:
+  // tau = sqrt(0.9999). Brent's method finds a minimum to about sqrt(machine epsilon)
+  // (1.5e-8) in log tau; 1e-6 still tells sqrt(0.9999) from 1 (5e-5 apart).
   std::vector<CellMean> cells;
   for (double mean : {-1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5})
     cells.push_back({mean, 100.0});
   auto tau = FitBetweenCellSd(cells, 0.0, 0.01);
   ASSERT_TRUE(tau);
-  EXPECT_NEAR(*tau, 1.0, 0.1);
+  EXPECT_NEAR(*tau, std::sqrt(0.9999), 1e-6);
   EXPECT_FALSE(FitBetweenCellSd({{0.0, 3.0}}, 0.0, 1.0));
+  // The means' mean square 6.7e-5 is below the noise 1 / 10 of each: the likelihood
+  // falls with tau everywhere, so tau is the search's lower bound 1e-4 (to Brent's
+  // precision, relative 1.5e-8 in log tau).
   auto homogeneous =
       FitBetweenCellSd({{0.0, 10.0}, {0.01, 10.0}, {-0.01, 10.0}}, 0.0, 1.0);
   ASSERT_TRUE(homogeneous);
-  EXPECT_LT(*homogeneous, 0.05) << "no spread beyond the noise: pool strongly";
+  EXPECT_NEAR(*homogeneous, 1e-4, 1e-8) << "no spread beyond the noise: pool strongly";
 }
 
 }  // namespace
