@@ -100,6 +100,7 @@ TEST(CensoredDurationFit, WithoutCensoringEqualsTheClosedForm) {
         ExpectRelativelyNear(fit->PredictiveQuantileS(q), exact.PredictiveQuantileS(q),
                              1e-3, what + " q " + std::to_string(q));
       }
+      // mu is log seconds: 1e-3 on it is the 1e-3 relative on the median exp(mu).
       EXPECT_NEAR(fit->PosteriorMeanMu(), exact.PosteriorMeanMu(), 1e-3) << what;
       ExpectRelativelyNear(fit->PosteriorVarianceMu(), exact.PosteriorVarianceMu(), 1e-3,
                            what);
@@ -149,22 +150,33 @@ TEST(CensoredDurationFit, HeavyCensoringMovesTheMedianUp) {
 }
 
 TEST(CensoredDurationFit, DrawsFollowTheGrid) {
-  // The draws' mean of mu and of sigma^2 match the grid's moments: 100,000 draws; the
-  // posterior sds are below 0.2 (mu) and 0.1 (sigma^2) here, so 4 se < 3e-3.
+  // The draws' mean of mu and of sigma^2 match the grid's moments: 100,000 draws, each
+  // mean within 4 of its standard errors, sd / sqrt(100000) with sd the draws' own
+  // (0.14 for mu, 0.096 for sigma^2 here: 4 se = 1.8e-3 and 1.2e-3).
   const LogDurationStats stats = StatsOf({0.5, 0.8, 1.1, 0.7, 0.9});
   const std::vector<double> censored = {1.0, 1.2};
   auto fit = CensoredDurationPosterior::Fit(LibraryPrior(2.0, 0.5), stats, censored);
   ASSERT_TRUE(fit);
   std::mt19937_64 rng(99);
   double sum_mu = 0.0, sum_sigma_squared = 0.0;
+  double squares_mu = 0.0, squares_sigma_squared = 0.0;
   const int draws = 100000;
   for (int i = 0; i < draws; ++i) {
     const LogDurationDraw draw = fit->Draw(rng);
     sum_mu += draw.mu;
     sum_sigma_squared += draw.sigma_squared;
+    squares_mu += draw.mu * draw.mu;
+    squares_sigma_squared += draw.sigma_squared * draw.sigma_squared;
   }
-  EXPECT_NEAR(sum_mu / draws, fit->PosteriorMeanMu(), 3e-3);
-  EXPECT_NEAR(sum_sigma_squared / draws, fit->PosteriorMeanSigmaSquared(), 3e-3);
+  const double mean_mu = sum_mu / draws;
+  const double mean_sigma_squared = sum_sigma_squared / draws;
+  const double se_mu = std::sqrt((squares_mu / draws - mean_mu * mean_mu) / draws);
+  const double se_sigma_squared = std::sqrt(
+      (squares_sigma_squared / draws - mean_sigma_squared * mean_sigma_squared) / draws);
+  EXPECT_LT(4 * se_mu, 3e-3);  // never looser than the bound this test had
+  EXPECT_LT(4 * se_sigma_squared, 3e-3);
+  EXPECT_NEAR(mean_mu, fit->PosteriorMeanMu(), 4 * se_mu);
+  EXPECT_NEAR(mean_sigma_squared, fit->PosteriorMeanSigmaSquared(), 4 * se_sigma_squared);
 }
 
 TEST(CensoredDurationFit, RejectsBadInputAndOptions) {

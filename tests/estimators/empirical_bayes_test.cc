@@ -339,7 +339,10 @@ TEST(EmpiricalBayes, JointFitMeanPriorPullsTheMeanOfFewCells) {
   auto confident =
       FitMeanAndConcentration(cells, BetaBernoulli::FromAlphaBeta(90, 10).value());
   ASSERT_TRUE(flat && confident);
-  EXPECT_NEAR(flat->mean, 0.5, 0.1);
+  // The cells (1, 2), (2, 1), (1, 1) are the same set with successes and failures
+  // swapped, and the flat prior is symmetric too: the fitted mean is 1/2 exactly, up
+  // to the optimizer's tolerance (the confident prior's pull is what is tested).
+  EXPECT_NEAR(flat->mean, 0.5, 1e-9);
   EXPECT_GT(confident->mean, 0.8);
 }
 

@@ -88,7 +88,17 @@ TEST_F(SuccessEstimatorTest, AContextCellBorrowsStrengthFromItsSiblings) {
   EXPECT_EQ(sparse.n, 1.0);
   EXPECT_GT(sparse.mean, 0.6) << "no pooling would give Beta(1, 2): mean 1/3";
   SuccessEstimate rich = EstimateOrDie("raise(arms)", {"floor=a"});
-  EXPECT_NEAR(rich.mean, 0.8, 0.03);
+  // Both cells update the same pooled prior, Beta(kappa m, kappa (1 - m)) with m the
+  // signature level's mean (1 + 112) / (2 + 141) = 113/143 = 0.7902 (Beta(1, 1) and all
+  // 141 runs): their posteriors differ by their own counts exactly, and a posterior
+  // mean lies between the prior's m and the cell's own rate 16/20 = 0.8.
+  EXPECT_NEAR(rich.alpha - 16.0, sparse.alpha, 1e-12);
+  EXPECT_NEAR(rich.beta - 4.0, sparse.beta - 1.0, 1e-12);
+  const double kappa = sparse.alpha + sparse.beta - 1.0;  // sparse: 0 of 1
+  EXPECT_NEAR(sparse.alpha / kappa, 113.0 / 143.0, 1e-12)
+      << "the prior is centred on the signature level";
+  EXPECT_GT(rich.mean, 113.0 / 143.0);
+  EXPECT_LT(rich.mean, 0.8);
   EXPECT_THAT(sparse.prior, testing::HasSubstr("empirical Bayes"));
 }
 
@@ -125,7 +135,9 @@ TEST_F(SuccessEstimatorTest, AnUnseenArgumentIsAnsweredByItsPooledAction) {
   RecordN("raise(leftarm)", 17, 3);
   SuccessEstimate unseen = EstimateOrDie("raise(rightarm)");
   EXPECT_EQ(unseen.source, EstimateSource::kAction);
-  EXPECT_NEAR(unseen.mean, 36.0 / 42.0, 0.01) << "the pooled mean, on a Beta(1, 1) base";
+  // The pooled prior's mean is (1 + 35) / (2 + 40) on a Beta(1, 1) base, exactly: only
+  // its concentration is fitted. The bound is rounding only.
+  EXPECT_NEAR(unseen.mean, 36.0 / 42.0, 1e-12) << "the pooled mean, on a Beta(1, 1) base";
   EXPECT_EQ(unseen.n, 40.0);
   EXPECT_THAT(unseen.prior, testing::HasSubstr("pooled over 2 signatures"));
   // The seen ones are their own data on the pooled prior.
