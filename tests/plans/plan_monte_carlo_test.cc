@@ -123,7 +123,13 @@ TEST(PlanMonteCarlo, SuccessVarianceOfASharedVariableAndOfAKnownP) {
   const MonteCarloResult sure = Simulate(known.plan(), {.samples = 200000, .seed = 21});
   EXPECT_NEAR(sure.success_variance.value, 2.1e-7,
               kSe * sure.success_variance.standard_error);
+  // That SE is the sample variance's of 200,000 nearly normal p: Var[p] sqrt(2 / n) =
+  // 6.6e-10 (an SE from the 0/1 outcomes would be near 1e-3). The SE estimate itself
+  // comes from the sample fourth moment, relative sd sqrt(96 / n) / 2 / 2 = 0.55%, and
+  // the variance's, 0.32%: 3% is over 4 of their combined sd.
+  const double variance_se = 2.1e-7 * std::sqrt(2.0 / 200000);
   EXPECT_LT(sure.success_variance.standard_error, 0.005);
+  EXPECT_NEAR(sure.success_variance.standard_error, variance_se, 0.03 * variance_se);
 }
 
 TEST(PlanMonteCarlo, OccurrencesOfOneVariableShareItsP) {

@@ -254,7 +254,7 @@ TEST(RandomGamma, LogSampleAgreesAndNeverUnderflows) {
     EXPECT_TRUE(std::isfinite(tiny.LogSample(rng)));
     EXPECT_GE(tiny(rng), 0.0);
   }
-  EXPECT_NEAR(Gamma(rng, 1e6), 1e6, 10 * 1e3);  // sd 1e3
+  EXPECT_NEAR(Gamma(rng, 1e6), 1e6, kSe * 1e3);  // one draw: sd sqrt(a) = 1e3
 }
 
 TEST(RandomBeta, MeansMatchAcrossShapes) {
