@@ -122,6 +122,9 @@ TEST(SimulatedNao, TheDemoDanceSucceedsWithTheDefaultSeed) {
   }
   EXPECT_EQ(nao.Observe(T("down(arms)")), true);
   EXPECT_EQ(nao.Observe(T("looking(forward)")), true);
+  // The seven kinematic medians add to 7.28 s and the noise (sd 0.1 in log seconds per
+  // step) moves the total by about 0.3 s: (5 s, 10 s) only says the clock ran for about
+  // one dance (that each step ran and succeeded is checked above).
   EXPECT_GT(clock.NowS(), 5.0);
   EXPECT_LT(clock.NowS(), 10.0);
 }

@@ -180,6 +180,10 @@ TEST_F(PlanTest, APlanTakesTheTimeOfItsSuccessfulRuns) {
   // as for an action's own model; the all-runs figures stay in the simulation.
   RecordFlaky(model_);
   PlanAssessment plan = AssessOrDie("flaky_then_slow");
+  // The band: the steps' medians add to 4 + 3 = 7 s; the median of the sum differs from
+  // that only through the skew of two spread-0.2 log-normals (7.07 s here), and its
+  // Monte Carlo error over the ~3,400 successes is about 0.02 s. A plan that dropped a
+  // step (4 s or 3 s) or counted failed runs (median 0.34 s) falls outside it.
   EXPECT_GT(plan.duration.median_s, 6.0);
   EXPECT_LT(plan.duration.median_s, 8.0);
   ASSERT_EQ(plan.duration.quantiles.size(), 3u);
@@ -318,6 +322,10 @@ TEST_F(PlanTest, AStepWithControlStepsAndOnlyASuccessPriorGetsASimulatedDuration
   // duration_prior: its duration is its plan's, look(left) once or twice (0.5 s each).
   PlanAssessment plan = AssessOrDie("search_and_grasp");
   EXPECT_NEAR(plan.success.mean, 0.8 * 0.5, 1e-12);
+  // The band: a mixture of 0.5 s + 1 s and 1 s + 1 s (a second look after a failed
+  // first), each with spread 0.2, so the median lies between 1.5 s and 2 s up to the
+  // spread (1.58 s here); dropping grasp (0.5 s or 1 s) or the search (1 s) falls
+  // below it, a third look above.
   EXPECT_GT(plan.duration.median_s, 1.4) << "about 0.5 s (or 1 s) and grasp's 1 s";
   EXPECT_LT(plan.duration.median_s, 2.2);
 }
