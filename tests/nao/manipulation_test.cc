@@ -18,14 +18,19 @@
 namespace selfassess {
 namespace {
 
-using nao_test_support::NoiseOfCallAfter;
-using nao_test_support::Sig;
-using nao_test_support::T;
+using nao_test_support::CallRecord;
+using nao_test_support::CountDifferentDurations;
+using nao_test_support::CountFailures;
 using nao_test_support::Ctx;
 using nao_test_support::Exact;
+using nao_test_support::ExpectSameRecords;
 using nao_test_support::ExpectSuccessRateMatchesTruth;
 using nao_test_support::ExpectWithinLimitsThroughout;
+using nao_test_support::NoiseOfCallAfter;
 using nao_test_support::PlanOf;
+using nao_test_support::RunMission;
+using nao_test_support::Sig;
+using nao_test_support::T;
 
 constexpr double kArm = 0.3 * 8.26797;      // shoulder pitch at 0.3 of max
 constexpr double kArmRoll = 0.3 * 7.19407;  // elbow roll, head pitch
@@ -93,7 +98,7 @@ TEST_F(ManipulationPlanTest, GraspOpensTheHandOnTheReachAndClosesItOnTheObject) 
   EXPECT_TRUE(plan.segments[1].targets.empty());  // the camera locates the cup
   EXPECT_DOUBLE_EQ(plan.segments[1].move_s, 1.0);
   EXPECT_NEAR(plan.DurationS(), GraspFromRestS(0.35), 1e-12);
-  EXPECT_NEAR(plan.DurationS(), 3.07, 0.01);
+  EXPECT_NEAR(plan.DurationS(), 3.07, 0.005);  // nao.yaml's figure, to 2 decimals
 
   // After look, locate and reach: the arm forward and the hand wide open.
   double reached_s = 0.0;
@@ -128,8 +133,9 @@ TEST_F(ManipulationPlanTest, EachObjectHasItsGripAndDuration) {
     EXPECT_NEAR(plan.DurationS(), GraspFromRestS(GripOpeningOf(object)), 1e-12) << object;
     EXPECT_DOUBLE_EQ(plan.StateAt(rest_, 1.0).angle(Joint::kRHand), GripOpeningOf(object));
   }
-  EXPECT_NEAR(Plan("grasp(ball)", rest_).DurationS(), 3.03, 0.01);
-  EXPECT_NEAR(Plan("grasp(toy)", rest_).DurationS(), 3.13, 0.01);
+  // The figures nao/library/nao.yaml quotes, to two decimals: half a unit, 0.005.
+  EXPECT_NEAR(Plan("grasp(ball)", rest_).DurationS(), 3.03, 0.005);
+  EXPECT_NEAR(Plan("grasp(toy)", rest_).DurationS(), 3.13, 0.005);
 }
 
 TEST_F(ManipulationPlanTest, GraspReturnsTheHeadWhereItWas) {
@@ -150,7 +156,7 @@ TEST_F(ManipulationPlanTest, ReleasePutsTheObjectDownAndTheArmBackAtRest) {
   const double expected = (0.30 - 0.10) / kArm + 0.2 + (1.0 - 0.35) / kHand +
                           (1.00 - 0.30) / kArmRoll + (1.45 - 0.30) / kArm + 0.2;
   EXPECT_NEAR(plan.DurationS(), expected, 1e-12);
-  EXPECT_NEAR(plan.DurationS(), 1.53, 0.01);
+  EXPECT_NEAR(plan.DurationS(), 1.53, 0.005);  // nao.yaml's figure, to 2 decimals
   // The hand is open once the cup is down, closed again at rest.
   const double opened_s = plan.segments[0].move_s + plan.segments[0].settle_s +
                           plan.segments[1].move_s;
@@ -276,43 +282,20 @@ TEST(SimulatedNaoManipulation, GraspAndReleaseTakeTheSameDraws) {
   }
 }
 
-struct CallRecord {
-  Outcome outcome;
-  double duration_s;
-  std::string justification;
-  JointState joints;
-  friend bool operator==(const CallRecord&, const CallRecord&) = default;
-};
-
+// 320 calls of grasp and release among other primitives, without observations.
 std::vector<CallRecord> Mission(std::uint64_t seed) {
-  VirtualClock clock;
-  SimulatedNao::Options options;
-  options.seed = seed;
-  SimulatedNao nao(clock, options, Ctx({"battery=0.2", "clutter=medium", "light=dim"}));
-  const char* plan[] = {"grasp(cup)", "release(cup)", "look(left)", "grasp(ball)",
-                        "wave(leftarm)", "release(ball)", "grasp(toy)", "release(toy)"};
-  std::vector<CallRecord> runs;
-  for (int i = 0; i < 320; ++i) {
-    const PrimitiveResult result = nao.Execute(Sig(plan[i % std::size(plan)]), {});
-    runs.push_back({result.outcome, result.duration_s, result.justification,
-                    nao.joint_state()});
-  }
-  return runs;
+  static constexpr const char* kPlan[] = {"grasp(cup)",  "release(cup)",  "look(left)",
+                                          "grasp(ball)", "wave(leftarm)", "release(ball)",
+                                          "grasp(toy)",  "release(toy)"};
+  return RunMission(seed, Ctx({"battery=0.2", "clutter=medium", "light=dim"}), kPlan, {},
+                    320);
 }
 
 TEST(SimulatedNaoManipulation, SameSeedReproducesEveryResultExactly) {
   const std::vector<CallRecord> first = Mission(61);
-  const std::vector<CallRecord> second = Mission(61);
-  ASSERT_EQ(first.size(), second.size());
-  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i], second[i]) << i;
-  int failures = 0;
-  for (const CallRecord& run : first) failures += run.outcome == Outcome::kFailure;
-  EXPECT_GT(failures, 20);  // grasps fail about 40 % of the time here
-  const std::vector<CallRecord> other = Mission(62);
-  int different = 0;
-  for (std::size_t i = 0; i < first.size(); ++i)
-    different += first[i].duration_s != other[i].duration_s;
-  EXPECT_GT(different, 300);
+  ExpectSameRecords(first, Mission(61));
+  EXPECT_GT(CountFailures(first), 20);  // grasps fail about 40 % of the time here
+  EXPECT_GT(CountDifferentDurations(first, Mission(62)), 300);
 }
 
 TEST(SimulatedNaoManipulation, EmpiricalSuccessRatesMatchGroundTruth) {
