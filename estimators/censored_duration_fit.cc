@@ -175,6 +175,161 @@ double RowHalfWidth(const PosteriorData& data, double tau, const RowMode& mode,
 
 double StandardNormalCdf(double z) { return 0.5 * std::erfc(-z * kSqrtHalf); }
 
+// Errors (kInvalidArgument) unless the statistics are finite with a non-negative count
+// and every censored log duration is finite.
+Result<void> ValidateCellData(const LogDurationStats& uncensored,
+                              std::span<const double> censored_log_durations) {
+  if (!std::isfinite(uncensored.count) || uncensored.count < 0.0 ||
+      !std::isfinite(uncensored.sum) || !std::isfinite(uncensored.sum_squares)) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format("censored fit: log-duration statistics (count {}, sum {}, sum "
+                    "of squares {}) must be finite with a non-negative count",
+                    uncensored.count, uncensored.sum, uncensored.sum_squares));
+  }
+  for (double c : censored_log_durations) {
+    if (!std::isfinite(c)) {
+      return MakeError(
+          ErrorCode::kInvalidArgument,
+          fmt::format("censored fit: censored log duration {} must be finite", c));
+    }
+  }
+  return Ok();
+}
+
+// Where the Newton polish of the MAP ended: (mu, tau) is in `theta`.
+struct PolishedMode {
+  bool converged = false;  // the decrement fell below kNewtonDecrementTolerance
+  Evaluation at;           // L and its derivatives at theta
+};
+
+// Newton steps with the analytic Hessian and backtracking from `theta` (updated in
+// place), which also confirm a line search that stopped on rounding.
+PolishedMode PolishMode(const PosteriorData& data, double* theta) {
+  PolishedMode polished;
+  Evaluation& at = polished.at;
+  at = Evaluate(data, theta[0], theta[1]);
+  for (int iteration = 0; iteration < kNewtonPolishIterations && std::isfinite(at.value);
+       ++iteration) {
+    const double p_mm = -at.d_mu_mu, p_mt = -at.d_mu_tau, p_tt = -at.d_tau_tau;
+    const double determinant = p_mm * p_tt - p_mt * p_mt;
+    if (!(p_mm > 0.0 && determinant > 0.0)) break;
+    const double step_mu = (p_tt * at.d_mu - p_mt * at.d_tau) / determinant;
+    const double step_tau = (p_mm * at.d_tau - p_mt * at.d_mu) / determinant;
+    const double decrement = at.d_mu * step_mu + at.d_tau * step_tau;
+    if (decrement < kNewtonDecrementTolerance) {
+      polished.converged = true;
+      break;
+    }
+    double t = 1.0;
+    Evaluation next = Evaluate(data, theta[0] + step_mu, theta[1] + step_tau);
+    while (!(next.value >= at.value) && t > 1e-12) {
+      t *= 0.5;
+      next = Evaluate(data, theta[0] + t * step_mu, theta[1] + t * step_tau);
+    }
+    if (!(next.value >= at.value)) break;
+    theta[0] += t * step_mu;
+    theta[1] += t * step_tau;
+    at = next;
+  }
+  return polished;
+}
+
+// The confirmed MAP in (mu, tau = log sigma), with L's derivatives there.
+struct PosteriorMode {
+  double mu;
+  double tau;
+  Evaluation at;
+};
+
+// Step 1 of the fit: the MAP by Ceres' L-BFGS from the closed form with every censored
+// run taken as observed, then confirmed by PolishMode. Records the search in `summary`
+// (iterations, termination, map_mu, map_sigma). Errors (kInternal) when Ceres does not
+// converge or the polish confirms no mode.
+Result<PosteriorMode> FindPosteriorMode(const LogNormalDurationModel& prior,
+                                        const LogDurationStats& uncensored,
+                                        std::span<const double> censored_log_durations,
+                                        const PosteriorData& data, int max_iterations,
+                                        CensoredFitSummary& summary) {
+  LogDurationStats as_observed = uncensored;
+  for (double c : censored_log_durations) as_observed.Add(c);
+  const NormalInverseGamma start = prior.Updated(as_observed).parameters();
+  double theta[2] = {start.mean, 0.5 * std::log(start.scale / start.shape)};
+
+  ceres::GradientProblemSolver::Options solver_options;
+  solver_options.max_num_iterations = max_iterations;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  solver_options.function_tolerance = 1e-12;
+  solver_options.gradient_tolerance = 1e-9;
+  solver_options.parameter_tolerance = 1e-12;
+  ceres::GradientProblem problem(new NegativeLogPosterior(data));
+  ceres::GradientProblemSolver::Summary solver_summary;
+  ceres::Solve(solver_options, problem, theta, &solver_summary);
+
+  summary.iterations = static_cast<int>(solver_summary.iterations.size());
+  summary.termination = solver_summary.BriefReport();
+  if (solver_summary.termination_type == ceres::NO_CONVERGENCE) {
+    return MakeError(
+        ErrorCode::kInternal,
+        fmt::format("censored duration fit: the MAP search did not converge in {} "
+                    "iterations ({})",
+                    max_iterations, solver_summary.message));
+  }
+  const PolishedMode polished = PolishMode(data, theta);
+  if (!polished.converged) {
+    return MakeError(
+        ErrorCode::kInternal,
+        fmt::format("censored duration fit: no confirmed posterior mode near mu {}, "
+                    "log sigma {} ({})",
+                    theta[0], theta[1], solver_summary.message));
+  }
+  summary.map_mu = theta[0];
+  summary.map_sigma = std::exp(theta[1]);
+  return PosteriorMode{theta[0], theta[1], polished.at};
+}
+
+// log of the integral of exp(L(., tau)) over mu by Laplace's method at a row's mode,
+// up to a constant: L(row mode) - log(curvature) / 2.
+double LaplaceProfile(const RowMode& mode) {
+  return mode.value - 0.5 * std::log(mode.curvature);
+}
+
+// The grid's range in tau and the row through the MAP.
+struct LogSigmaRange {
+  RowMode centre;  // the row mode at the MAP's tau
+  double lower;
+  double upper;
+};
+
+// The tau range of the grid: from the MAP's tau in steps of half a Laplace sd
+// (`sd_tau`), each way until the row's LaplaceProfile falls `drop` below the centre's
+// (upwards until the sigma^2-weighted profile does too), at most kMaxRangeSteps.
+LogSigmaRange FindLogSigmaRange(const PosteriorData& data, double map_mu, double map_tau,
+                                double sd_tau, double drop) {
+  const RowMode centre = FindRowMode(data, map_tau, map_mu);
+  const double reference = LaplaceProfile(centre);
+  // Upwards the range also covers the sigma^2-weighted profile (+ 2 tau), so that
+  // E[sigma^2] and mean_s converge even when the posterior shape is small (the weak
+  // default with only censored runs has a tail in sigma^2 like s^-2.25).
+  double bounds[2] = {map_tau, map_tau};
+  for (int side = 0; side < 2; ++side) {
+    const double direction = side == 0 ? -1.0 : 1.0;
+    double mu = centre.mu;
+    for (int k = 1; k <= kMaxRangeSteps; ++k) {
+      const double tau = map_tau + direction * k * 0.5 * sd_tau;
+      const RowMode mode = FindRowMode(data, tau, mu);
+      mu = mode.mu;
+      bounds[side] = tau;
+      const double log_density = LaplaceProfile(mode);
+      const double weighted =
+          side == 0 ? log_density : log_density + 2.0 * (tau - map_tau);
+      if (!(std::max(log_density, weighted) >= reference - drop)) break;
+    }
+  }
+  return {centre, bounds[0], bounds[1]};
+}
+
 }  // namespace
 
 Result<void> CensoredFitOptions::Validate() const {
@@ -223,136 +378,46 @@ Result<CensoredDurationPosterior> CensoredDurationPosterior::Fit(
     const LogNormalDurationModel& prior, const LogDurationStats& uncensored,
     std::span<const double> censored_log_durations, const CensoredFitOptions& options) {
   if (auto valid = options.Validate(); !valid) return std::unexpected(valid.error());
-  if (!std::isfinite(uncensored.count) || uncensored.count < 0.0 ||
-      !std::isfinite(uncensored.sum) || !std::isfinite(uncensored.sum_squares)) {
-    return MakeError(
-        ErrorCode::kInvalidArgument,
-        fmt::format("censored fit: log-duration statistics (count {}, sum {}, sum "
-                    "of squares {}) must be finite with a non-negative count",
-                    uncensored.count, uncensored.sum, uncensored.sum_squares));
-  }
-  for (double c : censored_log_durations) {
-    if (!std::isfinite(c)) {
-      return MakeError(
-          ErrorCode::kInvalidArgument,
-          fmt::format("censored fit: censored log duration {} must be finite", c));
-    }
+  if (auto valid = ValidateCellData(uncensored, censored_log_durations); !valid) {
+    return std::unexpected(valid.error());
   }
   const PosteriorData data =
       MakeData(prior.parameters(), uncensored, censored_log_durations);
 
-  // 1. The MAP. Start: the closed form with every censored run taken as observed.
-  LogDurationStats as_observed = uncensored;
-  for (double c : censored_log_durations) as_observed.Add(c);
-  const NormalInverseGamma start = prior.Updated(as_observed).parameters();
-  double theta[2] = {start.mean, 0.5 * std::log(start.scale / start.shape)};
-
-  ceres::GradientProblemSolver::Options solver_options;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.function_tolerance = 1e-12;
-  solver_options.gradient_tolerance = 1e-9;
-  solver_options.parameter_tolerance = 1e-12;
-  ceres::GradientProblem problem(new NegativeLogPosterior(data));
-  ceres::GradientProblemSolver::Summary solver_summary;
-  ceres::Solve(solver_options, problem, theta, &solver_summary);
-
+  // 1. The MAP.
   CensoredDurationPosterior posterior;
   CensoredFitSummary& summary = posterior.summary_;
-  summary.iterations = static_cast<int>(solver_summary.iterations.size());
-  summary.termination = solver_summary.BriefReport();
-  if (solver_summary.termination_type == ceres::NO_CONVERGENCE) {
-    return MakeError(
-        ErrorCode::kInternal,
-        fmt::format("censored duration fit: the MAP search did not converge in {} "
-                    "iterations ({})",
-                    options.max_iterations, solver_summary.message));
-  }
-  // Newton polish, which also confirms a line search that stopped on rounding.
-  bool converged = false;
-  Evaluation at = Evaluate(data, theta[0], theta[1]);
-  for (int iteration = 0; iteration < kNewtonPolishIterations && std::isfinite(at.value);
-       ++iteration) {
-    const double p_mm = -at.d_mu_mu, p_mt = -at.d_mu_tau, p_tt = -at.d_tau_tau;
-    const double determinant = p_mm * p_tt - p_mt * p_mt;
-    if (!(p_mm > 0.0 && determinant > 0.0)) break;
-    const double step_mu = (p_tt * at.d_mu - p_mt * at.d_tau) / determinant;
-    const double step_tau = (p_mm * at.d_tau - p_mt * at.d_mu) / determinant;
-    const double decrement = at.d_mu * step_mu + at.d_tau * step_tau;
-    if (decrement < kNewtonDecrementTolerance) {
-      converged = true;
-      break;
-    }
-    double t = 1.0;
-    Evaluation next = Evaluate(data, theta[0] + step_mu, theta[1] + step_tau);
-    while (!(next.value >= at.value) && t > 1e-12) {
-      t *= 0.5;
-      next = Evaluate(data, theta[0] + t * step_mu, theta[1] + t * step_tau);
-    }
-    if (!(next.value >= at.value)) break;
-    theta[0] += t * step_mu;
-    theta[1] += t * step_tau;
-    at = next;
-  }
-  if (!converged) {
-    return MakeError(
-        ErrorCode::kInternal,
-        fmt::format("censored duration fit: no confirmed posterior mode near mu {}, "
-                    "log sigma {} ({})",
-                    theta[0], theta[1], solver_summary.message));
-  }
-  const double map_mu = theta[0];
-  const double map_tau = theta[1];
-  summary.map_mu = map_mu;
-  summary.map_sigma = std::exp(map_tau);
+  const auto map = FindPosteriorMode(prior, uncensored, censored_log_durations, data,
+                                     options.max_iterations, summary);
+  if (!map) return std::unexpected(map.error());
+  const double map_mu = map->mu;
+  const double map_tau = map->tau;
+  const Evaluation& at = map->at;
 
   // 2. The grid. The tau range: where the Laplace profile of each row,
   // log of the integral over mu ≈ L(row mode) - log(curvature) / 2, stays within `drop`.
   const double drop = options.log_density_drop;
   const double p_mm = -at.d_mu_mu, p_mt = -at.d_mu_tau, p_tt = -at.d_tau_tau;
   const double sd_tau = std::sqrt(p_mm / (p_mm * p_tt - p_mt * p_mt));
-  auto profile = [&](const RowMode& mode) {
-    return mode.value - 0.5 * std::log(mode.curvature);
-  };
-  const RowMode centre = FindRowMode(data, map_tau, map_mu);
-  const double reference = profile(centre);
-  // Upwards the range also covers the sigma^2-weighted profile (+ 2 tau), so that
-  // E[sigma^2] and mean_s converge even when the posterior shape is small (the weak
-  // default with only censored runs has a tail in sigma^2 like s^-2.25).
-  double bounds[2] = {map_tau, map_tau};
-  for (int side = 0; side < 2; ++side) {
-    const double direction = side == 0 ? -1.0 : 1.0;
-    double mu = centre.mu;
-    for (int k = 1; k <= kMaxRangeSteps; ++k) {
-      const double tau = map_tau + direction * k * 0.5 * sd_tau;
-      const RowMode mode = FindRowMode(data, tau, mu);
-      mu = mode.mu;
-      bounds[side] = tau;
-      const double log_density = profile(mode);
-      const double weighted =
-          side == 0 ? log_density : log_density + 2.0 * (tau - map_tau);
-      if (!(std::max(log_density, weighted) >= reference - drop)) break;
-    }
-  }
-  summary.log_sigma_lower = bounds[0];
-  summary.log_sigma_upper = bounds[1];
+  const LogSigmaRange range = FindLogSigmaRange(data, map_mu, map_tau, sd_tau, drop);
+  summary.log_sigma_lower = range.lower;
+  summary.log_sigma_upper = range.upper;
   // At least log_sigma_points rows, more (up to 4x) when the range is so wide that
   // rows would lie more than half a Laplace sd of tau apart.
-  const int rows =
-      std::clamp(static_cast<int>(std::ceil((bounds[1] - bounds[0]) / (0.5 * sd_tau))),
-                 options.log_sigma_points, 4 * options.log_sigma_points);
+  const int rows = std::clamp(
+      static_cast<int>(std::ceil((range.upper - range.lower) / (0.5 * sd_tau))),
+      options.log_sigma_points, 4 * options.log_sigma_points);
   const int columns = options.mu_points;
-  posterior.log_sigma_width_ = (bounds[1] - bounds[0]) / rows;
+  posterior.log_sigma_width_ = (range.upper - range.lower) / rows;
 
   std::vector<Cell> cells;
   std::vector<double> log_weights;
   cells.reserve(static_cast<std::size_t>(rows) * columns);
   log_weights.reserve(cells.capacity());
-  double mu_start = centre.mu;
+  double mu_start = range.centre.mu;
   bool mu_start_set = false;
   for (int row = 0; row < rows; ++row) {
-    const double tau = bounds[0] + (row + 0.5) * posterior.log_sigma_width_;
+    const double tau = range.lower + (row + 0.5) * posterior.log_sigma_width_;
     const RowMode mode = FindRowMode(
         data, tau, mu_start_set ? mu_start : map_mu + (p_mt / p_mm) * (map_tau - tau));
     mu_start = mode.mu;
@@ -366,6 +431,17 @@ Result<CensoredDurationPosterior> CensoredDurationPosterior::Fit(
       log_weights.push_back(Evaluate(data, mu, tau).value + std::log(width));
     }
   }
+  const auto total = posterior.KeepWeightiestCells(cells, log_weights);
+  if (!total) return std::unexpected(total.error());
+  summary.grid_cells = static_cast<int>(posterior.cells_.size());
+  if (auto normalised = posterior.Normalise(*total); !normalised) {
+    return std::unexpected(normalised.error());
+  }
+  return posterior;
+}
+
+Result<double> CensoredDurationPosterior::KeepWeightiestCells(
+    const std::vector<Cell>& cells, const std::vector<double>& log_weights) {
   double max_log_weight = -std::numeric_limits<double>::infinity();
   for (double w : log_weights) {
     if (std::isfinite(w)) max_log_weight = std::max(max_log_weight, w);
@@ -378,47 +454,49 @@ Result<CensoredDurationPosterior> CensoredDurationPosterior::Fit(
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const double relative = log_weights[k] - max_log_weight;
     if (!(relative > kPruneLogRatio)) continue;  // also drops NaN and -inf
-    posterior.cells_.push_back(cells[k]);
-    posterior.weights_.push_back(std::exp(relative));
-    total += posterior.weights_.back();
+    cells_.push_back(cells[k]);
+    weights_.push_back(std::exp(relative));
+    total += weights_.back();
   }
-  summary.grid_cells = static_cast<int>(posterior.cells_.size());
+  return total;
+}
 
+Result<void> CensoredDurationPosterior::Normalise(double total) {
   // Normalise; moments; brackets for the predictive quantile search.
   double mean_mu = 0.0, mean_sigma_squared = 0.0, running = 0.0;
-  posterior.min_mu_ = std::numeric_limits<double>::infinity();
-  posterior.max_mu_ = -std::numeric_limits<double>::infinity();
-  posterior.max_sigma_ = 0.0;
-  posterior.cumulative_.reserve(posterior.cells_.size());
-  for (std::size_t k = 0; k < posterior.cells_.size(); ++k) {
-    const Cell& cell = posterior.cells_[k];
-    double& weight = posterior.weights_[k];
+  min_mu_ = std::numeric_limits<double>::infinity();
+  max_mu_ = -std::numeric_limits<double>::infinity();
+  max_sigma_ = 0.0;
+  cumulative_.reserve(cells_.size());
+  for (std::size_t k = 0; k < cells_.size(); ++k) {
+    const Cell& cell = cells_[k];
+    double& weight = weights_[k];
     weight /= total;
     running += weight;
-    posterior.cumulative_.push_back(running);
+    cumulative_.push_back(running);
     mean_mu += weight * cell.mu;
     mean_sigma_squared += weight * cell.sigma * cell.sigma;
-    posterior.min_mu_ = std::min(posterior.min_mu_, cell.mu);
-    posterior.max_mu_ = std::max(posterior.max_mu_, cell.mu);
-    posterior.max_sigma_ = std::max(posterior.max_sigma_, cell.sigma);
+    min_mu_ = std::min(min_mu_, cell.mu);
+    max_mu_ = std::max(max_mu_, cell.mu);
+    max_sigma_ = std::max(max_sigma_, cell.sigma);
   }
   double variance_mu = 0.0;
-  for (std::size_t k = 0; k < posterior.cells_.size(); ++k) {
-    const double deviation = posterior.cells_[k].mu - mean_mu;
-    variance_mu += posterior.weights_[k] * deviation * deviation;
+  for (std::size_t k = 0; k < cells_.size(); ++k) {
+    const double deviation = cells_[k].mu - mean_mu;
+    variance_mu += weights_[k] * deviation * deviation;
   }
-  posterior.mean_mu_ = mean_mu;
-  posterior.variance_mu_ = variance_mu;
-  posterior.mean_sigma_squared_ = mean_sigma_squared;
+  mean_mu_ = mean_mu;
+  variance_mu_ = variance_mu;
+  mean_sigma_squared_ = mean_sigma_squared;
   if (!std::isfinite(mean_mu) || !std::isfinite(variance_mu) ||
-      !std::isfinite(mean_sigma_squared) || !std::isfinite(posterior.max_sigma_)) {
+      !std::isfinite(mean_sigma_squared) || !std::isfinite(max_sigma_)) {
     return MakeError(
         ErrorCode::kInternal,
         fmt::format("censored duration fit: non-finite posterior moments on the grid "
                     "(log sigma from {} to {})",
-                    bounds[0], bounds[1]));
+                    summary_.log_sigma_lower, summary_.log_sigma_upper));
   }
-  return posterior;
+  return Ok();
 }
 
 double CensoredDurationPosterior::PredictiveCdf(double x, double* density) const {

@@ -139,6 +139,15 @@ class CensoredDurationPosterior {
   CensoredDurationPosterior() = default;
   // The predictive CDF of log duration at x; the density at x into *density if given.
   double PredictiveCdf(double x, double* density) const;
+  // Fit's last steps, on a posterior being built. KeepWeightiestCells appends to cells_
+  // and weights_ the grid cells whose log weight lies within log(1e-16) of the largest
+  // finite one, weighted relative to it, and returns the sum of those weights; error
+  // (kInternal) when no weight is finite. Normalise divides the weights by that sum
+  // and sets cumulative_, the moments and the brackets from them; error (kInternal)
+  // when a moment is not finite.
+  Result<double> KeepWeightiestCells(const std::vector<Cell>& cells,
+                                     const std::vector<double>& log_weights);
+  Result<void> Normalise(double total);
 
   CensoredFitSummary summary_;
   std::vector<Cell> cells_;
