@@ -38,6 +38,38 @@ std::pair<double, double> LogNormalOf(const DurationEstimate& estimate) {
   return {m, s};
 }
 
+// Appends `why` (when not empty) to the estimate's note.
+void AddNote(DurationEstimate& estimate, const std::string& why) {
+  if (why.empty()) return;
+  estimate.note = estimate.note.empty() ? why : estimate.note + "; " + why;
+}
+
+// The cell asked for and its siblings: one feature's values, or every exact context.
+struct ContextCells {
+  const CellStats* cell = nullptr;  // nullptr when the context was never recorded
+  std::vector<const CellStats*> siblings;
+  std::string what;  // what the siblings are, for the notes: "floor values", "contexts"
+};
+
+ContextCells FindContextCells(const SignatureCells& cells, const Context& context) {
+  ContextCells found;
+  if (context.size() == 1) {
+    const Feature& feature = context.features().front();
+    auto it = cells.by_feature.find(feature);
+    if (it != cells.by_feature.end()) found.cell = &it->second;
+    for (const auto& [other, stats] : cells.by_feature) {
+      if (other.name == feature.name) found.siblings.push_back(&stats);
+    }
+    found.what = fmt::format("{} values", feature.name);
+  } else {
+    auto it = cells.by_context.find(context);
+    if (it != cells.by_context.end()) found.cell = &it->second;
+    for (const auto& [other, stats] : cells.by_context) found.siblings.push_back(&stats);
+    found.what = "contexts";
+  }
+  return found;
+}
+
 }  // namespace
 
 Result<void> DurationOptions::Validate() const {
@@ -278,104 +310,64 @@ Result<DurationEstimator::SignaturePrior> DurationEstimator::SignaturePriorOf(
       ""};
 }
 
-Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
-    const Signature& signature, const Context& context) const {
-  auto base = BasePriorOf(signature);
-  if (!base) return std::unexpected(base.error());
-  auto prior = SignaturePriorOf(signature, *base);
-  if (!prior) return std::unexpected(prior.error());
-  auto add_note = [](DurationEstimate& estimate, const std::string& why) {
-    if (why.empty()) return;
-    estimate.note = estimate.note.empty() ? why : estimate.note + "; " + why;
-  };
-  auto runs = [&](const CellStats& cell) {
-    return Uncensored(cell).count + static_cast<double>(Censored(cell).size());
-  };
-  // The parent of the signature level: the action (its pooled prior, or the runs of
-  // every signature of the action on this one's prior), else the prior alone.
-  // `failed` says why the signature level did not answer, for the note.
-  auto parent_level =
-      [&](const std::string& failed) -> Result<std::optional<DurationEstimate>> {
-    auto prior_alone =
-        [&](const SignaturePrior& which,
-            const std::string& why) -> Result<std::optional<DurationEstimate>> {
-      auto estimate = PriorOnly(which);
-      if (!estimate) return std::unexpected(estimate.error());
-      add_note(*estimate, why);
-      return std::optional<DurationEstimate>(std::move(*estimate));
-    };
-    if (prior->source == EstimateSource::kAction) {
-      return prior_alone(*prior,
-                         failed.empty()
-                             ? fmt::format("no runs of {} itself: its prior pooled over "
-                                           "the signatures of {}",
+double DurationEstimator::RunCount(const CellStats& cell) const {
+  return Uncensored(cell).count + static_cast<double>(Censored(cell).size());
+}
+
+Result<std::optional<DurationEstimate>> DurationEstimator::PriorAlone(
+    const SignaturePrior& prior, const std::string& why) const {
+  auto estimate = PriorOnly(prior);
+  if (!estimate) return std::unexpected(estimate.error());
+  AddNote(*estimate, why);
+  return std::optional<DurationEstimate>(std::move(*estimate));
+}
+
+Result<std::optional<DurationEstimate>> DurationEstimator::ParentLevel(
+    const Signature& signature, const SignaturePrior& base, const SignaturePrior& prior,
+    const std::string& failed) const {
+  if (prior.source == EstimateSource::kAction) {
+    return PriorAlone(
+        prior, failed.empty() ? fmt::format("no runs of {} itself: its prior pooled over "
+                                            "the signatures of {}",
+                                            signature.key(), signature.action())
+                              : failed + ": answered by the action level");
+  }
+  const CellStats* action = model_.FindAction(signature.action());
+  const SignatureCells* own = model_.Find(signature);
+  const double own_runs = own != nullptr ? RunCount(own->total) : 0.0;
+  // The action's runs answer only when they hold more than the signature's own.
+  if (signature.arity() > 0 && action != nullptr && RunCount(*action) > own_runs) {
+    auto estimate = FromCell(base.model, *action, EstimateSource::kAction);
+    if (!estimate) return std::unexpected(estimate.error());
+    if (!estimate->fit_failed) {
+      AddNote(*estimate, failed.empty()
+                             ? fmt::format("no runs of {} itself: the runs of every {} "
+                                           "signature",
                                            signature.key(), signature.action())
-                             : failed + ": answered by the action level");
+                             : failed + ": answered by the runs of every " +
+                                   signature.action() + " signature");
+      return std::optional<DurationEstimate>(std::move(*estimate));
     }
-    const CellStats* action = model_.FindAction(signature.action());
-    const SignatureCells* own = model_.Find(signature);
-    const double own_runs = own != nullptr ? runs(own->total) : 0.0;
-    // The action's runs answer only when they hold more than the signature's own.
-    if (signature.arity() > 0 && action != nullptr && runs(*action) > own_runs) {
-      auto estimate = FromCell(base->model, *action, EstimateSource::kAction);
-      if (!estimate) return std::unexpected(estimate.error());
-      if (!estimate->fit_failed) {
-        add_note(*estimate,
-                 failed.empty()
-                     ? fmt::format("no runs of {} itself: the runs of every {} "
-                                   "signature",
-                                   signature.key(), signature.action())
-                     : failed + ": answered by the runs of every " + signature.action() +
-                           " signature");
-        return std::optional<DurationEstimate>(std::move(*estimate));
-      }
-      const std::string why = fmt::format(
-          "{}{}the censored fit of every {} signature's runs failed too: answered by the "
-          "prior alone",
-          failed, failed.empty() ? "" : "; ", signature.action());
-      return prior_alone(*base, why);
-    }
-    if (failed.empty()) return std::optional<DurationEstimate>();
-    return prior_alone(*base, failed + ": answered by the prior alone");
-  };
-
-  const SignatureCells* cells = model_.Find(signature);
-  if (cells == nullptr || !HasRuns(Uncensored(cells->total), Censored(cells->total))) {
-    return parent_level("");
+    const std::string why = fmt::format(
+        "{}{}the censored fit of every {} signature's runs failed too: answered by the "
+        "prior alone",
+        failed, failed.empty() ? "" : "; ", signature.action());
+    return PriorAlone(base, why);
   }
-  auto signature_level = FromCell(prior->model, cells->total, EstimateSource::kSignature);
-  if (!signature_level) return std::unexpected(signature_level.error());
-  if (signature_level->fit_failed) {
-    return parent_level(fmt::format("the censored fit of {} failed ({})", signature.key(),
-                                    signature_level->note));
-  }
-  signature_level->prior = prior->description;
-  add_note(*signature_level, prior->note);
-  if (context.empty())
-    return std::optional<DurationEstimate>(std::move(*signature_level));
+  if (failed.empty()) return std::optional<DurationEstimate>();
+  return PriorAlone(base, failed + ": answered by the prior alone");
+}
 
+Result<std::optional<DurationEstimate>> DurationEstimator::ContextLevel(
+    const SignatureCells& cells, const Context& context,
+    DurationEstimate signature_level) const {
   auto fall_back = [&](const std::string& why) {
-    add_note(*signature_level, why);
-    return std::optional<DurationEstimate>(std::move(*signature_level));
+    AddNote(signature_level, why);
+    return std::optional<DurationEstimate>(std::move(signature_level));
   };
-  // The cell asked for and its siblings: one feature's values, or every exact context.
-  const CellStats* cell = nullptr;
-  std::vector<const CellStats*> siblings;
-  std::string what;
-  if (context.size() == 1) {
-    const Feature& feature = context.features().front();
-    auto it = cells->by_feature.find(feature);
-    if (it != cells->by_feature.end()) cell = &it->second;
-    for (const auto& [other, stats] : cells->by_feature) {
-      if (other.name == feature.name) siblings.push_back(&stats);
-    }
-    what = fmt::format("{} values", feature.name);
-  } else {
-    auto it = cells->by_context.find(context);
-    if (it != cells->by_context.end()) cell = &it->second;
-    for (const auto& [other, stats] : cells->by_context) siblings.push_back(&stats);
-    what = "contexts";
-  }
+  const ContextCells found = FindContextCells(cells, context);
+  const CellStats* cell = found.cell;
+  const std::string& what = found.what;
   if (cell == nullptr || !HasRuns(Uncensored(*cell), Censored(*cell))) {
     return fall_back(
         fmt::format("no runs in {}: answered without context", context.ToString()));
@@ -383,7 +375,7 @@ Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
   // Centred on the signature level's own posterior: the censored fit's moments when it
   // has censored runs, so that the slow, censored runs are not dropped here.
   std::size_t used = 0;
-  auto cell_prior = PooledPrior(signature_level->parameters, siblings, &used);
+  auto cell_prior = PooledPrior(signature_level.parameters, found.siblings, &used);
   if (!cell_prior) {
     return fall_back(
         fmt::format("fewer than two {} with completed runs, so the context cell "
@@ -402,6 +394,30 @@ Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
       "fitted by empirical Bayes over {} {}",
       WrittenNumber(std::exp(p.mean)), WrittenNumber(p.kappa), used, what);
   return std::optional<DurationEstimate>(std::move(*estimate));
+}
+
+Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
+    const Signature& signature, const Context& context) const {
+  auto base = BasePriorOf(signature);
+  if (!base) return std::unexpected(base.error());
+  auto prior = SignaturePriorOf(signature, *base);
+  if (!prior) return std::unexpected(prior.error());
+  const SignatureCells* cells = model_.Find(signature);
+  if (cells == nullptr || !HasRuns(Uncensored(cells->total), Censored(cells->total))) {
+    return ParentLevel(signature, *base, *prior, "");
+  }
+  auto signature_level = FromCell(prior->model, cells->total, EstimateSource::kSignature);
+  if (!signature_level) return std::unexpected(signature_level.error());
+  if (signature_level->fit_failed) {
+    return ParentLevel(signature, *base, *prior,
+                       fmt::format("the censored fit of {} failed ({})", signature.key(),
+                                   signature_level->note));
+  }
+  signature_level->prior = prior->description;
+  AddNote(*signature_level, prior->note);
+  if (context.empty())
+    return std::optional<DurationEstimate>(std::move(*signature_level));
+  return ContextLevel(*cells, context, std::move(*signature_level));
 }
 
 Result<std::optional<DurationEstimate>> DurationEstimator::Compose(

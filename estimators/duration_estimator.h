@@ -146,6 +146,26 @@ class DurationEstimator {
   std::span<const double> Censored(const CellStats& cell) const;
   Result<std::optional<DurationEstimate>> OwnEstimate(const Signature& signature,
                                                       const Context& context) const;
+  // OwnEstimate's levels. The parent of the signature level: the action (`prior` when
+  // it is pooled over the action, else the runs of every signature of the action on
+  // `base`), else `base` alone. `failed` says why the signature level did not answer,
+  // for the note; empty when the signature has no runs, and then nullopt rather than
+  // the prior alone.
+  Result<std::optional<DurationEstimate>> ParentLevel(const Signature& signature,
+                                                      const SignaturePrior& base,
+                                                      const SignaturePrior& prior,
+                                                      const std::string& failed) const;
+  // The context level below `signature_level` (the estimate from the signature's
+  // `cells`): the cell of `context` on a prior pooled over its siblings, else
+  // `signature_level` with a note saying why.
+  Result<std::optional<DurationEstimate>> ContextLevel(
+      const SignatureCells& cells, const Context& context,
+      DurationEstimate signature_level) const;
+  // The estimate of `prior` alone, with `why` added to its note.
+  Result<std::optional<DurationEstimate>> PriorAlone(const SignaturePrior& prior,
+                                                     const std::string& why) const;
+  // The runs of the kind asked in `cell`, uncensored and censored.
+  double RunCount(const CellStats& cell) const;
   // The Fenton–Wilkinson sum of a script's steps; nullopt at a control step.
   Result<std::optional<DurationEstimate>> Compose(const ScriptMatch& match,
                                                   const Context& context, int depth,
