@@ -32,14 +32,12 @@ bool HasNaN(const DurationEstimate& estimate) {
   return estimate.probability_within && std::isnan(*estimate.probability_within);
 }
 
-}  // namespace
-
-Result<DurationEstimate> EstimateDuration(const LogNormalDurationModel& prior,
-                                          const LogDurationStats& uncensored,
-                                          std::span<const double> censored_log_durations,
-                                          std::span<const double> quantile_levels,
-                                          std::optional<double> within_s,
-                                          const CensoredFitOptions& fit_options) {
+// Errors (kInvalidArgument) for EstimateDuration's arguments, each naming the value.
+Result<void> ValidateArguments(const LogDurationStats& uncensored,
+                               std::span<const double> censored_log_durations,
+                               std::span<const double> quantile_levels,
+                               std::optional<double> within_s,
+                               const CensoredFitOptions& fit_options) {
   for (double q : quantile_levels) {
     if (!(q > 0.0 && q < 1.0)) {
       return MakeError(
@@ -69,7 +67,61 @@ Result<DurationEstimate> EstimateDuration(const LogNormalDurationModel& prior,
                        fmt::format("censored log duration {}: must be finite", c));
     }
   }
-  if (auto valid = fit_options.Validate(); !valid) return std::unexpected(valid.error());
+  return fit_options.Validate();
+}
+
+// Fills `estimate` from the censored fit and returns true; false when the fit fails or
+// gives a NaN summary, with the reason in estimate.note (the summaries may then be
+// partly filled: the caller overwrites them). REQUIRES: censored runs.
+bool FromCensoredFit(const LogNormalDurationModel& prior,
+                     const LogDurationStats& uncensored,
+                     std::span<const double> censored_log_durations,
+                     std::span<const double> quantile_levels,
+                     std::optional<double> within_s,
+                     const CensoredFitOptions& fit_options, DurationEstimate& estimate) {
+  auto fit = CensoredDurationPosterior::Fit(prior, uncensored, censored_log_durations,
+                                            fit_options);
+  if (!fit) {
+    estimate.note = fit.error().message;
+    return false;
+  }
+  SummarizePredictive(*fit, quantile_levels, within_s, estimate);
+  estimate.censored_fit = true;
+  const double runs =
+      uncensored.count + static_cast<double>(censored_log_durations.size());
+  const double shape = 2.0 + runs / 2.0;
+  const double sigma_squared = std::max(fit->PosteriorMeanSigmaSquared(), 1e-12);
+  estimate.parameters = NormalInverseGamma{
+      fit->PosteriorMeanMu(), sigma_squared / std::max(fit->PosteriorVarianceMu(), 1e-12),
+      shape, sigma_squared * (shape - 1.0)};
+  const std::size_t count = censored_log_durations.size();
+  estimate.note = fmt::format(
+      "censored likelihood fitted: {} censored run{} (time-outs, cancellations) "
+      "taken as "
+      "lower bounds",
+      count, count == 1 ? "" : "s");
+  if (uncensored.count <= 0.0) {
+    estimate.note +=
+        "; every run was censored, so the estimate leans on the prior's spread";
+  }
+  if (!HasNaN(estimate)) return true;
+  estimate.note = "censored fit gave a NaN summary";
+  return false;
+}
+
+}  // namespace
+
+Result<DurationEstimate> EstimateDuration(const LogNormalDurationModel& prior,
+                                          const LogDurationStats& uncensored,
+                                          std::span<const double> censored_log_durations,
+                                          std::span<const double> quantile_levels,
+                                          std::optional<double> within_s,
+                                          const CensoredFitOptions& fit_options) {
+  if (auto valid = ValidateArguments(uncensored, censored_log_durations, quantile_levels,
+                                     within_s, fit_options);
+      !valid) {
+    return std::unexpected(valid.error());
+  }
 
   DurationEstimate estimate;
   estimate.n = uncensored.count;
@@ -83,34 +135,9 @@ Result<DurationEstimate> EstimateDuration(const LogNormalDurationModel& prior,
   }
 
   if (!censored_log_durations.empty()) {
-    auto fit = CensoredDurationPosterior::Fit(prior, uncensored, censored_log_durations,
-                                              fit_options);
-    if (fit) {
-      SummarizePredictive(*fit, quantile_levels, within_s, estimate);
-      estimate.censored_fit = true;
-      {
-        const double runs = uncensored.count + static_cast<double>(censored_log_durations.size());
-        const double shape = 2.0 + runs / 2.0;
-        const double sigma_squared = std::max(fit->PosteriorMeanSigmaSquared(), 1e-12);
-        estimate.parameters = NormalInverseGamma{
-            fit->PosteriorMeanMu(),
-            sigma_squared / std::max(fit->PosteriorVarianceMu(), 1e-12), shape,
-            sigma_squared * (shape - 1.0)};
-      }
-      const std::size_t count = censored_log_durations.size();
-      estimate.note = fmt::format(
-          "censored likelihood fitted: {} censored run{} (time-outs, cancellations) "
-          "taken as "
-          "lower bounds",
-          count, count == 1 ? "" : "s");
-      if (uncensored.count <= 0.0) {
-        estimate.note +=
-            "; every run was censored, so the estimate leans on the prior's spread";
-      }
-      if (!HasNaN(estimate)) return estimate;
-      estimate.note = "censored fit gave a NaN summary";
-    } else {
-      estimate.note = fit.error().message;
+    if (FromCensoredFit(prior, uncensored, censored_log_durations, quantile_levels,
+                        within_s, fit_options, estimate)) {
+      return estimate;
     }
     // Fallback: the closed form without the censored runs, which is biased towards
     // shorter durations (the censored runs are the slow ones); the note says so.
