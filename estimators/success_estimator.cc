@@ -227,83 +227,108 @@ Result<std::optional<SuccessEstimator::Level>> SuccessEstimator::SignatureLevel(
   return std::optional<Level>();
 }
 
+SuccessEstimator::Level SuccessEstimator::FallBack(Level parent, std::string why) {
+  parent.note = parent.note.empty() ? why : parent.note + "; " + why;
+  return parent;
+}
+
 SuccessEstimator::Level SuccessEstimator::ContextLevel(const Signature& signature,
                                                        const Context& context,
                                                        Level parent) const {
   const SignatureCells* cells = model_.Find(signature);
-  auto fall_back = [&](std::string why) {
-    parent.note = parent.note.empty() ? why : parent.note + "; " + why;
-    return parent;
-  };
   if (cells == nullptr) {
-    return fall_back(fmt::format("no experience of {} in any context", signature.key()));
+    return FallBack(std::move(parent),
+                    fmt::format("no experience of {} in any context", signature.key()));
   }
-  const double parent_mean = parent.beta.Mean();
   if (context.size() == 1 && !context.HasNumeric()) {
-    const Feature& feature = context.features().front();
-    auto cell = cells->by_feature.find(feature);
-    if (cell == cells->by_feature.end() || cell->second.trials() <= 0.0) {
-      return fall_back(fmt::format("no experience with {}: answered without context",
-                                   feature.ToString()));
-    }
-    std::vector<BinomialCounts> siblings;
-    for (const auto& [other, stats] : cells->by_feature) {
-      if (other.name == feature.name && stats.trials() > 0.0) {
-        siblings.push_back({stats.successes, stats.failures});
-      }
-    }
-    if (siblings.size() < 2) {
-      return fall_back(fmt::format("{} is the only {} value seen, so the context cell "
-                                   "equals the signature level",
-                                   feature.value.ToString(), feature.name));
-    }
-    auto fit = CachedConcentration(fmt::format("context:{}:{}", signature.key(), feature.name),
-                                   siblings, parent_mean);
-    if (!fit || !fit->converged) {
-      return fall_back(fmt::format("pooling over {} values did not converge{}: answered by "
-                                   "the signature level",
-                                   feature.name, fit ? " (" + fit->message + ")" : ""));
-    }
-    auto prior = BetaBernoulli::FromMeanStrength(parent_mean, fit->concentration);
-    if (!prior) return fall_back("the pooled prior is degenerate");
-    Level level;
-    level.beta = prior->Updated(cell->second.successes, cell->second.failures);
-    level.source = EstimateSource::kContext;
-    level.n = cell->second.trials();
-    level.prior = fmt::format("centred on the signature level (mean {}), concentration {} "
-                              "fitted by empirical Bayes over {} {} values",
-                              WrittenNumber(parent_mean), WrittenNumber(fit->concentration), siblings.size(),
-                              feature.name);
-    return level;
+    return FeatureCellLevel(signature, context.features().front(), *cells,
+                            std::move(parent));
   }
   // Several features, or a numeric one: the logistic context model.
+  return LogisticLevel(signature, context, *cells, std::move(parent));
+}
+
+SuccessEstimator::Level SuccessEstimator::FeatureCellLevel(const Signature& signature,
+                                                           const Feature& feature,
+                                                           const SignatureCells& cells,
+                                                           Level parent) const {
+  const double parent_mean = parent.beta.Mean();
+  auto cell = cells.by_feature.find(feature);
+  if (cell == cells.by_feature.end() || cell->second.trials() <= 0.0) {
+    return FallBack(std::move(parent),
+                    fmt::format("no experience with {}: answered without context",
+                                feature.ToString()));
+  }
+  std::vector<BinomialCounts> siblings;
+  for (const auto& [other, stats] : cells.by_feature) {
+    if (other.name == feature.name && stats.trials() > 0.0) {
+      siblings.push_back({stats.successes, stats.failures});
+    }
+  }
+  if (siblings.size() < 2) {
+    return FallBack(std::move(parent),
+                    fmt::format("{} is the only {} value seen, so the context cell "
+                                "equals the signature level",
+                                feature.value.ToString(), feature.name));
+  }
+  auto fit = CachedConcentration(
+      fmt::format("context:{}:{}", signature.key(), feature.name), siblings, parent_mean);
+  if (!fit || !fit->converged) {
+    return FallBack(std::move(parent),
+                    fmt::format("pooling over {} values did not converge{}: answered by "
+                                "the signature level",
+                                feature.name, fit ? " (" + fit->message + ")" : ""));
+  }
+  auto prior = BetaBernoulli::FromMeanStrength(parent_mean, fit->concentration);
+  if (!prior) return FallBack(std::move(parent), "the pooled prior is degenerate");
+  Level level;
+  level.beta = prior->Updated(cell->second.successes, cell->second.failures);
+  level.source = EstimateSource::kContext;
+  level.n = cell->second.trials();
+  level.prior = fmt::format(
+      "centred on the signature level (mean {}), concentration {} "
+      "fitted by empirical Bayes over {} {} values",
+      WrittenNumber(parent_mean), WrittenNumber(fit->concentration), siblings.size(),
+      feature.name);
+  return level;
+}
+
+SuccessEstimator::Level SuccessEstimator::LogisticLevel(const Signature& signature,
+                                                        const Context& context,
+                                                        const SignatureCells& cells,
+                                                        Level parent) const {
+  const double parent_mean = parent.beta.Mean();
   std::vector<ContextCounts> data;
   bool has_features = false;
-  for (const auto& [recorded, stats] : cells->by_context) {
+  for (const auto& [recorded, stats] : cells.by_context) {
     if (stats.trials() <= 0.0) continue;
     has_features = has_features || !recorded.empty();
     data.push_back({recorded, stats.successes, stats.failures});
   }
   if (!has_features) {
-    return fall_back(fmt::format("{} was never recorded with context features",
-                                 signature.key()));
+    return FallBack(
+        std::move(parent),
+        fmt::format("{} was never recorded with context features", signature.key()));
   }
   auto fitted = CachedLogistic("logistic:" + signature.key(), data, Logit(parent_mean));
   if (!fitted) {
-    return fall_back(fmt::format("the logistic context model cannot be fitted ({}): "
-                                 "answered by the signature level",
-                                 fitted.error().message));
+    return FallBack(std::move(parent),
+                    fmt::format("the logistic context model cannot be fitted ({}): "
+                                "answered by the signature level",
+                                fitted.error().message));
   }
   const std::shared_ptr<const LogisticContextModel>& model = *fitted;
   if (!model->converged()) {
-    return fall_back(fmt::format("the logistic context fit did not converge ({}): answered "
-                                 "by the signature level",
-                                 model->message()));
+    return FallBack(
+        std::move(parent),
+        fmt::format("the logistic context fit did not converge ({}): answered "
+                    "by the signature level",
+                    model->message()));
   }
   LogisticContextModel::Prediction prediction = model->Predict(context, options_.level);
   auto beta = BetaBernoulli::FromAlphaBeta(prediction.alpha, prediction.beta);
   if (!beta || !std::isfinite(prediction.mean)) {
-    return fall_back("the logistic prediction is degenerate");
+    return FallBack(std::move(parent), "the logistic prediction is degenerate");
   }
   Level level;
   level.beta = *beta;
@@ -311,12 +336,14 @@ SuccessEstimator::Level SuccessEstimator::ContextLevel(const Signature& signatur
   level.n = model->observations();
   level.exact = false;
   level.logistic = prediction;
-  level.prior = fmt::format("logistic model over {} contexts, intercept centred on the "
-                            "signature's log-odds {}",
-                            data.size(), WrittenNumber(Logit(parent_mean)));
+  level.prior = fmt::format(
+      "logistic model over {} contexts, intercept centred on the "
+      "signature's log-odds {}",
+      data.size(), WrittenNumber(Logit(parent_mean)));
   if (prediction.extrapolated) {
-    level.note = "the context holds a feature or value never seen with this action: its "
-                 "effect is the prior's";
+    level.note =
+        "the context holds a feature or value never seen with this action: its "
+        "effect is the prior's";
   }
   return level;
 }

@@ -136,6 +136,16 @@ class SuccessEstimator {
   // Level 1 given the signature's level (`parent`): a context cell or the logistic
   // model, else `parent` with a note saying why.
   Level ContextLevel(const Signature& signature, const Context& context, Level parent) const;
+  // ContextLevel for one categorical feature: its cell, on a prior centred on `parent`
+  // with a concentration fitted by empirical Bayes over the feature's values seen.
+  Level FeatureCellLevel(const Signature& signature, const Feature& feature,
+                         const SignatureCells& cells, Level parent) const;
+  // ContextLevel for several features or a numeric one: the logistic context model
+  // over every context recorded, its intercept centred on `parent`'s log-odds.
+  Level LogisticLevel(const Signature& signature, const Context& context,
+                      const SignatureCells& cells, Level parent) const;
+  // `parent` with `why` appended to its note: the answer when a level cannot answer.
+  static Level FallBack(Level parent, std::string why);
   // The first level of the chain with information for (signature, context), or nullopt.
   Result<std::optional<Level>> OwnLevel(const Signature& signature, const Context& context,
                                         int depth) const;
