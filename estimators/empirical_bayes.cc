@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <boost/math/policies/policy.hpp>
 #include <boost/math/special_functions/digamma.hpp>
 #include <boost/math/special_functions/gamma.hpp>
@@ -327,6 +328,74 @@ void AppendMessage(std::string& message, const std::string& more) {
   message += message.empty() ? more : "; " + more;
 }
 
+// FitMeanAndConcentration with fewer than two cells with data: μ and its logit sd from
+// the hyperprior updated with the pooled counts (pooled_alpha, pooled_beta), κ at the
+// hyperprior's median clamped (theta_start) with its sd; not converged.
+BetaBinomialFit NothingToPoolFit(int cells_used, double pooled_alpha, double pooled_beta,
+                                 double theta_start,
+                                 const EmpiricalBayesOptions& options) {
+  BetaBinomialFit fit;
+  fit.cells_used = cells_used;
+  fit.mean = pooled_alpha / (pooled_alpha + pooled_beta);
+  fit.concentration = std::exp(theta_start);
+  fit.logit_mean_sd = std::sqrt(Trigamma(pooled_alpha) + Trigamma(pooled_beta));
+  fit.log_concentration_sd = options.log_concentration_sd;
+  fit.message = fmt::format(
+      "nothing to pool: {} cell(s) with data, at least 2 needed; mean from the pooled "
+      "counts",
+      cells_used);
+  return fit;
+}
+
+// Makes the joint optimum x = (η, θ) usable: a non-finite one is replaced by `start`,
+// and θ is clamped into [log_min, log_max]; each time converged = false and the
+// message says why.
+void ClampJointOptimum(const double* start, double log_min, double log_max,
+                       const EmpiricalBayesOptions& options, double* x,
+                       BetaBinomialFit& fit) {
+  if (!std::isfinite(x[0]) || !std::isfinite(x[1])) {
+    x[0] = start[0];
+    x[1] = start[1];
+    fit.converged = false;
+    AppendMessage(fit.message,
+                  "non-finite optimum; reporting the pooled mean and the "
+                  "hyperprior median");
+  }
+  if (x[1] < log_min || x[1] > log_max) {
+    const bool below = x[1] < log_min;
+    AppendMessage(fit.message,
+                  fmt::format("optimum κ = {} outside [{}, {}]: clamped to {}",
+                              WrittenNumber(std::exp(x[1])), options.min_concentration,
+                              options.max_concentration,
+                              below ? "min_concentration" : "max_concentration"));
+    x[1] = below ? log_min : log_max;
+    fit.converged = false;
+  }
+}
+
+// The negative Hessian of JointObjective at x = (η, θ): column j by central
+// differences of the analytic gradient along coordinate j (not symmetrized).
+std::array<std::array<double, 2>, 2> JointNegativeHessian(
+    const std::vector<GroupedCell>& groups, double prior_alpha, double prior_beta,
+    const double* x, const EmpiricalBayesOptions& options) {
+  std::array<std::array<double, 2>, 2> hessian;
+  for (int j = 0; j < 2; ++j) {
+    double up[2] = {x[0], x[1]};
+    double down[2] = {x[0], x[1]};
+    up[j] += kCurvatureStep;
+    down[j] -= kCurvatureStep;
+    double gradient_up[2] = {kNaN, kNaN};
+    double gradient_down[2] = {kNaN, kNaN};
+    JointObjective(groups, prior_alpha, prior_beta, up[0], up[1], options, gradient_up);
+    JointObjective(groups, prior_alpha, prior_beta, down[0], down[1], options,
+                   gradient_down);
+    for (int i = 0; i < 2; ++i) {
+      hessian[i][j] = -(gradient_up[i] - gradient_down[i]) / (2.0 * kCurvatureStep);
+    }
+  }
+  return hessian;
+}
+
 }  // namespace
 
 Result<void> EmpiricalBayesOptions::Validate() const {
@@ -486,67 +555,29 @@ Result<BetaBinomialFit> FitMeanAndConcentration(std::span<const BinomialCounts> 
   const double pooled_alpha = prior_alpha + table.total_successes;
   const double pooled_beta = prior_beta + table.total_failures;
   const double eta_start = std::log(pooled_alpha) - std::log(pooled_beta);
+  if (table.cells_used < 2) {
+    return NothingToPoolFit(table.cells_used, pooled_alpha, pooled_beta, theta_start,
+                            options);
+  }
 
   BetaBinomialFit fit;
   fit.cells_used = table.cells_used;
-  if (table.cells_used < 2) {
-    fit.mean = pooled_alpha / (pooled_alpha + pooled_beta);
-    fit.concentration = std::exp(theta_start);
-    fit.logit_mean_sd = std::sqrt(Trigamma(pooled_alpha) + Trigamma(pooled_beta));
-    fit.log_concentration_sd = options.log_concentration_sd;
-    fit.message = fmt::format(
-        "nothing to pool: {} cell(s) with data, at least 2 needed; mean from the pooled "
-        "counts",
-        table.cells_used);
-    return fit;
-  }
-
-  double x[2] = {eta_start, theta_start};
+  const double start[2] = {eta_start, theta_start};
+  double x[2] = {start[0], start[1]};
   const MinimizerRun run =
       Minimize(new JointCost(&table, prior_alpha, prior_beta, &options), x,
                options.max_iterations);
   fit.converged = run.converged;
   fit.iterations = run.iterations;
   fit.message = run.message;
-  if (!std::isfinite(x[0]) || !std::isfinite(x[1])) {
-    x[0] = eta_start;
-    x[1] = theta_start;
-    fit.converged = false;
-    AppendMessage(fit.message,
-                  "non-finite optimum; reporting the pooled mean and the "
-                  "hyperprior median");
-  }
-  if (x[1] < log_min || x[1] > log_max) {
-    const bool below = x[1] < log_min;
-    AppendMessage(
-        fit.message,
-        fmt::format("optimum κ = {} outside [{}, {}]: clamped to {}", WrittenNumber(std::exp(x[1])),
-                    options.min_concentration, options.max_concentration,
-                    below ? "min_concentration" : "max_concentration"));
-    x[1] = below ? log_min : log_max;
-    fit.converged = false;
-  }
+  ClampJointOptimum(start, log_min, log_max, options, x, fit);
   fit.mean = std::exp(-Softplus(-x[0]));
   fit.concentration = std::exp(x[1]);
 
   // Laplace: covariance = inverse of the negative Hessian (central differences of the
   // analytic gradient, symmetrized).
-  double hessian[2][2];
-  for (int j = 0; j < 2; ++j) {
-    double up[2] = {x[0], x[1]};
-    double down[2] = {x[0], x[1]};
-    up[j] += kCurvatureStep;
-    down[j] -= kCurvatureStep;
-    double gradient_up[2] = {kNaN, kNaN};
-    double gradient_down[2] = {kNaN, kNaN};
-    JointObjective(table.groups, prior_alpha, prior_beta, up[0], up[1], options,
-                   gradient_up);
-    JointObjective(table.groups, prior_alpha, prior_beta, down[0], down[1], options,
-                   gradient_down);
-    for (int i = 0; i < 2; ++i) {
-      hessian[i][j] = -(gradient_up[i] - gradient_down[i]) / (2.0 * kCurvatureStep);
-    }
-  }
+  const std::array<std::array<double, 2>, 2> hessian =
+      JointNegativeHessian(table.groups, prior_alpha, prior_beta, x, options);
   const double off_diagonal = 0.5 * (hessian[0][1] + hessian[1][0]);
   const double determinant = hessian[0][0] * hessian[1][1] - off_diagonal * off_diagonal;
   if (std::isfinite(determinant) && determinant > 0.0 && hessian[0][0] > 0.0) {
