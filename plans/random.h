@@ -29,6 +29,19 @@ inline uint64_t SplitMix64(uint64_t& state) {
   return z ^ (z >> 31);
 }
 
+// The state transition of the xoshiro256 generators (Blackman & Vigna), which every
+// scrambler (++ here, ** in the simulated robot's nao/sim_random.h) shares: a linear
+// engine of period 2^256 - 1 over the four words.
+SELFASSESS_HOT_INLINE void XoshiroAdvance(std::array<uint64_t, 4>& state) {
+  const uint64_t t = state[1] << 17;
+  state[2] ^= state[0];
+  state[3] ^= state[1];
+  state[1] ^= state[2];
+  state[0] ^= state[3];
+  state[2] ^= t;
+  state[3] = std::rotl(state[3], 45);
+}
+
 // xoshiro256++ 1.0 (https://prng.di.unimi.it/xoshiro256plusplus.c): 256 bits of state,
 // period 2^256 - 1, passes BigCrush and PractRand; all 64 output bits are usable (the
 // "++" scrambler has no weak low bits, unlike xoshiro256+). Meets the C++
@@ -48,14 +61,8 @@ class Xoshiro256PlusPlus {
 
   // The next 64 random bits.
   SELFASSESS_HOT_INLINE result_type Next() {
-    const uint64_t result = Rotl(state_[0] + state_[3], 23) + state_[0];
-    const uint64_t t = state_[1] << 17;
-    state_[2] ^= state_[0];
-    state_[3] ^= state_[1];
-    state_[1] ^= state_[2];
-    state_[0] ^= state_[3];
-    state_[2] ^= t;
-    state_[3] = Rotl(state_[3], 45);
+    const uint64_t result = std::rotl(state_[0] + state_[3], 23) + state_[0];
+    XoshiroAdvance(state_);
     return result;
   }
   result_type operator()() { return Next(); }
@@ -81,7 +88,6 @@ class Xoshiro256PlusPlus {
   friend bool operator==(const Xoshiro256PlusPlus&, const Xoshiro256PlusPlus&) = default;
 
  private:
-  static uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   void ApplyJump(const std::array<uint64_t, 4>& polynomial);
 
   std::array<uint64_t, 4> state_;
