@@ -4,6 +4,7 @@ selfassess_test(model_test
     beta_bernoulli_test.cc
     context_test.cc
     duration_model_test.cc
+    enum_names_test.cc
     number_format_test.cc
     performance_model_test.cc
     term_test.cc
