@@ -83,13 +83,15 @@ std::string HeadsNamed(const ActionLibrary& library, const std::string& name) {
   return fmt::format("{}", fmt::join(heads, ", or "));
 }
 
-// Monte Carlo samples from a flag: at least 1.
-Result<std::size_t> CheckSamples(int64_t samples) {
+// The Monte Carlo samples (--samples, at least 1) and seed (--seed) into `options`.
+Result<void> SetSampling(int64_t samples, uint64_t seed, AssessorOptions& options) {
   if (samples < 1) {
     return MakeError(ErrorCode::kInvalidArgument,
                      fmt::format("--samples {}: must be at least 1", samples));
   }
-  return static_cast<std::size_t>(samples);
+  options.monte_carlo.samples = static_cast<std::size_t>(samples);
+  options.monte_carlo.seed = seed;
+  return Ok();
 }
 
 // A term the library knows: a parse error or an unknown action is bad input.
@@ -199,18 +201,13 @@ Result<void> RunQuery(const GlobalFlags& global, const QueryFlags& flags) {
   options.success.threshold = flags.threshold;
   options.duration.within_s = flags.within_s;
   options.monte_carlo.deadline_s = flags.within_s;
-  auto samples = CheckSamples(flags.samples);
-  if (!samples) return std::unexpected(samples.error());
-  options.monte_carlo.samples = *samples;
-  options.monte_carlo.seed = flags.seed;
+  if (auto sampling = SetSampling(flags.samples, flags.seed, options); !sampling) {
+    return sampling;
+  }
   PlanAssessor assessor(*library, inputs->model, &inputs->beliefs, options);
   auto assessment = assessor.Assess(*term, *context, hypotheses);
   if (!assessment) return std::unexpected(assessment.error());
-  if (flags.json) {
-    fmt::print("{}\n", AssessmentJson(*assessment));
-  } else {
-    fmt::print("{}", AssessmentText(*assessment));
-  }
+  fmt::print("{}", flags.json ? AssessmentJson(*assessment) + "\n" : AssessmentText(*assessment));
   return Ok();
 }
 
@@ -242,18 +239,13 @@ Result<void> RunCompare(const GlobalFlags& global, const CompareFlags& flags) {
   auto inputs = LoadAssessmentInputs(global, *library);
   if (!inputs) return std::unexpected(inputs.error());
   AssessorOptions options;
-  auto samples = CheckSamples(flags.samples);
-  if (!samples) return std::unexpected(samples.error());
-  options.monte_carlo.samples = *samples;
-  options.monte_carlo.seed = flags.seed;
+  if (auto sampling = SetSampling(flags.samples, flags.seed, options); !sampling) {
+    return sampling;
+  }
   PlanAssessor assessor(*library, inputs->model, &inputs->beliefs, options);
   auto comparison = assessor.Compare(*first, *second, by, deadline_s, *context);
   if (!comparison) return std::unexpected(comparison.error());
-  if (flags.json) {
-    fmt::print("{}\n", ComparisonJson(*comparison));
-  } else {
-    fmt::print("{}", ComparisonText(*comparison));
-  }
+  fmt::print("{}", flags.json ? ComparisonJson(*comparison) + "\n" : ComparisonText(*comparison));
   return Ok();
 }
 

@@ -1,7 +1,8 @@
 #include "dialogue/request.h"
-#include "model/enum_names.h"
 
 #include <fmt/format.h>
+
+#include "model/enum_names.h"
 
 namespace selfassess {
 namespace {
@@ -21,14 +22,8 @@ std::string ToString(const Request& request) {
   switch (request.kind) {
     case Request::Kind::kGreet:
       return request.name.empty() ? "greet" : fmt::format("greet({})", request.name);
-    case Request::Kind::kKnowHow:
-      return fmt::format("knowHow({})", action);
     case Request::Kind::kDescribe:
       return fmt::format("describe(how({}))", action);
-    case Request::Kind::kProbability:
-      return fmt::format("probabilityOf({})", action);
-    case Request::Kind::kDo:
-      return fmt::format("do({})", action);
     case Request::Kind::kSuspend:
     case Request::Kind::kResume:
     case Request::Kind::kCancel:
@@ -37,17 +32,14 @@ std::string ToString(const Request& request) {
     case Request::Kind::kStepOf:
       return fmt::format("stepOf({},{})", ToString(request.location),
                          request.about_current_goal() ? "?goal" : action);
-    case Request::Kind::kDuration:
-      return fmt::format("durationOf({})", action);
-    case Request::Kind::kConfidence:
-      return fmt::format("confidenceIn({})", action);
-    case Request::Kind::kWeakestStep:
-      return fmt::format("weakestStepOf({})", action);
     case Request::Kind::kCompare:
       return fmt::format("compare({},{},{})", request.by_duration ? "duration" : "success",
                          action, request.other_action.ToString());
+    default:
+      // knowHow(dance), probabilityOf(dance), do(dance), durationOf(dance), ...: the
+      // kind's name applied to the action.
+      return fmt::format("{}({})", ToString(request.kind), action);
   }
-  return "unknown";
 }
 
 }  // namespace selfassess

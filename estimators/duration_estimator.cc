@@ -1,5 +1,4 @@
 #include "estimators/duration_estimator.h"
-#include "model/number_format.h"
 
 #include <fmt/format.h>
 
@@ -8,6 +7,8 @@
 #include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <utility>
+
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {

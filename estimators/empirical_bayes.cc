@@ -1,5 +1,4 @@
 #include "estimators/empirical_bayes.h"
-#include "model/number_format.h"
 
 #include <ceres/first_order_function.h>
 #include <ceres/gradient_problem.h>
@@ -16,6 +15,8 @@
 #include <limits>
 #include <utility>
 #include <vector>
+
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {

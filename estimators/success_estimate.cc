@@ -1,16 +1,13 @@
 #include "estimators/success_estimate.h"
-#include "model/enum_names.h"
 
 #include <fmt/format.h>
 
-namespace selfassess {
+#include "model/enum_names.h"
 
-namespace {
+namespace selfassess {
 
 constexpr EnumNames<EstimateSource, 7> kSourceNames{
     "estimate source", "context|signature|action|logistic|composed|prior|default"};
-
-}  // namespace
 
 std::string_view ToString(EstimateSource source) { return kSourceNames.Name(source); }
 

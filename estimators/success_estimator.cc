@@ -1,11 +1,12 @@
 #include "estimators/success_estimator.h"
-#include "model/number_format.h"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
 #include <fmt/format.h>
+
+#include "model/number_format.h"
 
 
 namespace selfassess {
@@ -47,15 +48,18 @@ SuccessEstimator::SuccessEstimator(const ActionLibrary& library, const Performan
       options_(std::move(options)),
       composition_(composition) {}
 
+void SuccessEstimator::ClearCachesIfStale() const {
+  if (cache_version_ == model_.version()) return;
+  concentration_cache_.clear();
+  logistic_cache_.clear();
+  cache_version_ = model_.version();
+}
+
 std::optional<ConcentrationFit> SuccessEstimator::CachedConcentration(
     const std::string& key, const std::vector<BinomialCounts>& cells, double mean) const {
   std::string full_key = fmt::format("{}@{:.17g}", key, mean);
   std::lock_guard lock(cache_mutex_);
-  if (cache_version_ != model_.version()) {
-    concentration_cache_.clear();
-    logistic_cache_.clear();
-    cache_version_ = model_.version();
-  }
+  ClearCachesIfStale();
   auto it = concentration_cache_.find(full_key);
   if (it != concentration_cache_.end()) return it->second;
   auto fit = FitConcentration(cells, mean, options_.pooling);
@@ -70,11 +74,7 @@ Result<std::shared_ptr<const LogisticContextModel>> SuccessEstimator::CachedLogi
     double base_log_odds) const {
   std::string full_key = fmt::format("{}@{:.17g}", key, base_log_odds);
   std::lock_guard lock(cache_mutex_);
-  if (cache_version_ != model_.version()) {
-    concentration_cache_.clear();
-    logistic_cache_.clear();
-    cache_version_ = model_.version();
-  }
+  ClearCachesIfStale();
   auto it = logistic_cache_.find(full_key);
   if (it != logistic_cache_.end()) return it->second;
   LogisticOptions options;

@@ -152,6 +152,9 @@ class SuccessEstimator {
   // Fills the summary fields of `estimate` from a level.
   void Fill(const Level& level, SuccessEstimate& estimate) const;
   Result<ScriptMatch> Resolve(const Term& action) const;
+  // Empties the fit caches when the model has changed since they were filled.
+  // REQUIRES: cache_mutex_.
+  void ClearCachesIfStale() const;
   // Cached fits (keyed by what they pool), recomputed when the model changes.
   std::optional<ConcentrationFit> CachedConcentration(const std::string& key,
                                                       const std::vector<BinomialCounts>& cells,

@@ -3,11 +3,7 @@
 #include "model/enum_names.h"
 
 namespace selfassess {
-namespace {
-
 constexpr EnumNames<ConditionCheck, 4> kCheckNames{"condition check", "pre|operating|post|if"};
-
-}  // namespace
 
 std::string_view ToString(ConditionCheck check) { return kCheckNames.Name(check); }
 

@@ -1,13 +1,12 @@
 #include "goalmgr/execution_tree.h"
-#include "model/enum_names.h"
 
 #include <utility>
 
 #include <fmt/format.h>
 
-namespace selfassess {
-namespace {
+#include "model/enum_names.h"
 
+namespace selfassess {
 constexpr EnumNames<ActionStatus, 7> kStatusNames{
     "action status", "pending|checking-preconditions|running|paused|succeeded|failed|canceled"};
 constexpr EnumNames<Justification::Reason, 12> kReasonNames{
@@ -17,8 +16,6 @@ constexpr EnumNames<Justification::Reason, 12> kReasonNames{
     "condition-error"};
 constexpr EnumNames<ExecutionNode::Kind, 3> kNodeKindNames{"node kind",
                                                            "action|condition|control"};
-
-}  // namespace
 
 std::string_view ToString(ActionStatus status) { return kStatusNames.Name(status); }
 

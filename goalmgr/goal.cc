@@ -1,16 +1,13 @@
 #include "goalmgr/goal.h"
-#include "model/enum_names.h"
 
 #include <fmt/format.h>
 
-namespace selfassess {
+#include "model/enum_names.h"
 
-namespace {
+namespace selfassess {
 
 constexpr EnumNames<GoalStatus, 6> kGoalStatusNames{
     "goal status", "pending|active|suspended|canceled|satisfied|failed"};
-
-}  // namespace
 
 std::string_view ToString(GoalStatus status) { return kGoalStatusNames.Name(status); }
 

@@ -1,5 +1,4 @@
 #include "goalmgr/goal_manager.h"
-#include "model/enum_names.h"
 
 #include <algorithm>
 #include <chrono>
@@ -8,6 +7,8 @@
 #include <utility>
 
 #include <fmt/format.h>
+
+#include "model/enum_names.h"
 
 namespace selfassess {
 
@@ -147,16 +148,24 @@ const GoalManager::Entry* GoalManager::FindEntry(GoalId id) const {
 GoalManager::Entry* GoalManager::RunningEntry() { return RunningEntryIn(*this); }
 const GoalManager::Entry* GoalManager::RunningEntry() const { return RunningEntryIn(*this); }
 
-Result<void> GoalManager::Suspend(GoalId id) {
-  std::lock_guard lock(mutex_);
+Result<GoalManager::Entry*> GoalManager::UnendedEntry(GoalId id) {
   Entry* entry = FindEntry(id);
   if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
-  Goal& goal = *entry->goal;
+  const Goal& goal = *entry->goal;
   if (IsTerminal(goal.status)) {
     return MakeError(ErrorCode::kFailedPrecondition,
                      fmt::format("goal {} ({}) has already ended: {}", id,
                                  goal.target.ToString(), ToString(goal.status)));
   }
+  return entry;
+}
+
+Result<void> GoalManager::Suspend(GoalId id) {
+  std::lock_guard lock(mutex_);
+  auto found = UnendedEntry(id);
+  if (!found) return std::unexpected(found.error());
+  Entry* entry = *found;
+  Goal& goal = *entry->goal;
   goal.status = GoalStatus::kSuspended;
   goal.suspended_by_request = true;
   goal.justification = "suspended by request";
@@ -207,13 +216,9 @@ Result<void> GoalManager::Resume(GoalId id) {
 
 Result<void> GoalManager::Cancel(GoalId id) {
   std::unique_lock lock(mutex_);
-  Entry* entry = FindEntry(id);
-  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
-  if (IsTerminal(entry->goal->status)) {
-    return MakeError(ErrorCode::kFailedPrecondition,
-                     fmt::format("goal {} ({}) has already ended: {}", id,
-                                 entry->goal->target.ToString(), ToString(entry->goal->status)));
-  }
+  auto found = UnendedEntry(id);
+  if (!found) return std::unexpected(found.error());
+  Entry* entry = *found;
   GoalExecutor& executor = *entry->executor;
   executor.RequestCancel();
   if (!executor.in_primitive()) {

@@ -212,6 +212,9 @@ class GoalManager {
   // Suspends the goal of `running` for `by` (its justification names `by`, then
   // `suffix`) and notifies. REQUIRES: the lock.
   void Preempt(Entry& running, const Goal& by, std::string_view suffix);
+  // The entry of goal `id` when it has not ended. Errors: kNotFound;
+  // kFailedPrecondition naming its end. REQUIRES: the lock.
+  Result<Entry*> UnendedEntry(GoalId id);
   // The goal of `action` that has started and not ended, newest first; or nullptr.
   const Entry* RunningEntryFor(const Term& action) const;
   // The snapshot of a started entry. REQUIRES: the lock, entry.baseline.

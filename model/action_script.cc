@@ -1,7 +1,8 @@
 #include "model/action_script.h"
-#include "model/enum_names.h"
 
 #include <fmt/format.h>
+
+#include "model/enum_names.h"
 
 namespace selfassess {
 namespace {
@@ -23,12 +24,8 @@ std::string SourceLocation::ToString() const {
   return fmt::format("{}:{}:{}", file, line, column);
 }
 
-namespace {
-
 constexpr EnumNames<ChooseBy, 2> kChooseByNames{"choose by", "success|duration"};
 constexpr EnumNames<Step::Kind, 5> kStepKindNames{"step kind", "action|if|retry|choose|repeat"};
-
-}  // namespace
 
 std::string_view ToString(ChooseBy by) { return kChooseByNames.Name(by); }
 

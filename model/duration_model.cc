@@ -1,5 +1,4 @@
 #include "model/duration_model.h"
-#include "model/number_format.h"
 
 #include <fmt/format.h>
 
@@ -8,6 +7,8 @@
 #include <boost/math/policies/policy.hpp>
 #include <cmath>
 #include <limits>
+
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {

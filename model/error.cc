@@ -1,19 +1,16 @@
 #include "model/error.h"
-#include "model/enum_names.h"
 
 #include <cstdio>
 #include <cstdlib>
 
-namespace selfassess {
+#include "model/enum_names.h"
 
-namespace {
+namespace selfassess {
 
 constexpr EnumNames<ErrorCode, 9> kErrorCodeNames{
     "error code",
     "invalid_argument|parse|not_found|unsupported|failed_precondition|limit_exceeded|io|"
     "database|internal"};
-
-}  // namespace
 
 std::string_view ToString(ErrorCode code) { return kErrorCodeNames.Name(code); }
 

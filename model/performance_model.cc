@@ -1,5 +1,4 @@
 #include "model/performance_model.h"
-#include "model/enum_names.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,13 +6,11 @@
 
 #include <fmt/format.h>
 
+#include "model/enum_names.h"
+
 namespace selfassess {
 
-namespace {
-
 constexpr EnumNames<Outcome, 4> kOutcomeNames{"outcome", "success|failure|timeout|canceled"};
-
-}  // namespace
 
 std::string_view ToString(Outcome outcome) { return kOutcomeNames.Name(outcome); }
 
@@ -73,13 +70,13 @@ void CellStats::Add(const Observation& observation) {
       if (auto log_s = LogDuration(observation.duration_s)) failure_log_durations.Add(*log_s);
       break;
     case Outcome::kTimeout:
-      failures += 1.0;
-      timeouts += 1.0;
-      // "It would have taken at least t": at t = 0 that says nothing.
-      if (auto log_s = LogDuration(observation.duration_s)) censored_log_durations.push_back(*log_s);
-      break;
     case Outcome::kCanceled:
-      canceled += 1.0;
+      if (observation.outcome == Outcome::kTimeout) {
+        failures += 1.0;
+        timeouts += 1.0;
+      } else {
+        canceled += 1.0;
+      }
       // "It would have taken at least t": at t = 0 that says nothing.
       if (auto log_s = LogDuration(observation.duration_s)) censored_log_durations.push_back(*log_s);
       break;

@@ -1,9 +1,10 @@
 #include "nao/joints.h"
-#include "model/number_format.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
+
+#include "model/number_format.h"
 
 namespace selfassess {
 namespace {

@@ -7,15 +7,11 @@
 #include "model/enum_names.h"
 
 namespace selfassess {
-namespace {
-
 constexpr EnumNames<AssessmentMethod, 8> kMethodNames{
     "assessment method",
     "own model|default|exact composition|Monte Carlo|own model scaled by the plan|"
     "condition not met|in situ: own model spread over its steps|"
     "in situ: conditioned on the steps done"};
-
-}  // namespace
 
 std::string_view ToString(AssessmentMethod method) { return kMethodNames.Name(method); }
 

@@ -1,11 +1,11 @@
 #include "goalmgr/goal_manager.h"
-#include "goalmgr/self_assessment.h"
 
 #include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "goalmgr/self_assessment.h"
 #include "tests/support/fake_robot.h"
 #include "tests/support/recording_observer.h"
 #include "tests/support/test_library.h"
