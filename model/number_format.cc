@@ -1,7 +1,11 @@
 #include "model/number_format.h"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
+#include <string_view>
+#include <system_error>
 
 #include <fmt/format.h>
 
@@ -13,6 +17,10 @@ namespace {
 constexpr double kTiny = 1e-4;    // below: the tiny form of the style
 constexpr int kMostDecimals = 9;  // the spoken form's finest decimal
 constexpr double kHuge = 1e15;    // from here on, doubles are not all whole numbers
+// 10^d for the significant digits d = 0 ... 17.
+constexpr std::array<double, 18> kPowersOfTen = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,
+                                                 1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                                 1e12, 1e13, 1e14, 1e15, 1e16, 1e17};
 
 // Removes trailing zeros (and a trailing '.') of a fixed-point number.
 std::string TrimZeros(std::string text) {
@@ -32,6 +40,20 @@ std::string Digits(double value, const NumberStyle& style) {
     std::string text = fmt::format("{:.{}e}", value, style.significant_digits - 1);
     const std::size_t e = text.find('e');
     return TrimZeros(text.substr(0, e)) + text.substr(e);
+  }
+  if (!style.decimals && !style.keep_trailing_zeros && magnitude >= kTiny &&
+      magnitude < kPowersOfTen[static_cast<std::size_t>(style.significant_digits)]) {
+    // The common case in one call, allocating only the result: from 1e-4 up to
+    // 10^digits, %g of this precision (std::to_chars, general) is exactly this policy
+    // (fixed notation, trailing zeros dropped). A value that rounds up to 10^digits
+    // comes back with an exponent and takes the general path below.
+    char buffer[32];
+    const auto written = std::to_chars(buffer, buffer + sizeof buffer, value,
+                                       std::chars_format::general, style.significant_digits);
+    const std::string_view text(buffer, static_cast<std::size_t>(written.ptr - buffer));
+    if (written.ec == std::errc() && text.find('e') == std::string_view::npos) {
+      return std::string(text);
+    }
   }
   int decimals = 0;
   if (style.decimals) {
