@@ -12,6 +12,7 @@ selfassess_module(estimators
     duration_estimator.h
     empirical_bayes.cc
     empirical_bayes.h
+    gradient_solver.h
     logistic_context.cc
     logistic_context.h
     success_estimate.cc

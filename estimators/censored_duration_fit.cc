@@ -1,4 +1,5 @@
 #include "estimators/censored_duration_fit.h"
+#include "estimators/gradient_solver.h"
 
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
@@ -256,13 +257,10 @@ Result<PosteriorMode> FindPosteriorMode(const LogNormalDurationModel& prior,
   const NormalInverseGamma start = prior.Updated(as_observed).parameters();
   double theta[2] = {start.mean, 0.5 * std::log(start.scale / start.shape)};
 
-  ceres::GradientProblemSolver::Options solver_options;
-  solver_options.max_num_iterations = max_iterations;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.function_tolerance = 1e-12;
-  solver_options.gradient_tolerance = 1e-9;
-  solver_options.parameter_tolerance = 1e-12;
+  const ceres::GradientProblemSolver::Options solver_options =
+      internal::SilentGradientSolver(max_iterations, {.function = 1e-12,
+                                                      .gradient = 1e-9,
+                                                      .parameter = 1e-12});
   ceres::GradientProblem problem(new NegativeLogPosterior(data));
   ceres::GradientProblemSolver::Summary solver_summary;
   ceres::Solve(solver_options, problem, theta, &solver_summary);

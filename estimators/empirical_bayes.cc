@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "model/number_format.h"
+#include "estimators/gradient_solver.h"
 
 namespace selfassess {
 namespace {
@@ -294,18 +295,12 @@ struct MinimizerRun {
 MinimizerRun Minimize(ceres::FirstOrderFunction* function, double* x,
                       int max_iterations) {
   ceres::GradientProblem problem(function);
-  ceres::GradientProblemSolver::Options options;
-  options.line_search_direction_type = ceres::LBFGS;
-  options.max_num_iterations = max_iterations;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
   // Convergence is declared on the gradient: |d cost / d x| <= 1e-8 puts x within
   // 1e-8 * Var(x) of the mode (the cost is at least 1/σ²-convex near it), far inside
   // the Laplace sd. The function and parameter tolerances are set below the rounding
   // floor so that they do not stop the search early on a cost of ~1e4 nats.
-  options.gradient_tolerance = 1e-8;
-  options.function_tolerance = 1e-15;
-  options.parameter_tolerance = 1e-14;
+  const ceres::GradientProblemSolver::Options options = internal::SilentGradientSolver(
+      max_iterations, {.function = 1e-15, .gradient = 1e-8, .parameter = 1e-14});
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(options, problem, x, &summary);
   MinimizerRun run;

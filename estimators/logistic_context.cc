@@ -16,6 +16,7 @@
 
 #include "model/golden_section.h"
 #include "model/number_format.h"
+#include "estimators/gradient_solver.h"
 
 namespace selfassess {
 namespace {
@@ -389,14 +390,9 @@ Result<LogisticContextModel> LogisticContextModel::Fit(
                                  : Eigen::MatrixXd::Identity(parameters, parameters);
   auto* objective = new WhitenedObjective(design, start, cholesky);
   ceres::GradientProblem problem(objective);  // takes ownership
-  ceres::GradientProblemSolver::Options solver_options;
-  solver_options.line_search_direction_type = ceres::LBFGS;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.max_num_iterations = options.max_iterations;
   // Tight: convergence is judged below by the Newton decrement, not by these.
-  solver_options.function_tolerance = 1e-14;
-  solver_options.gradient_tolerance = 1e-10;
-  solver_options.parameter_tolerance = 1e-14;
+  const ceres::GradientProblemSolver::Options solver_options = internal::SilentGradientSolver(
+      options.max_iterations, {.function = 1e-14, .gradient = 1e-10, .parameter = 1e-14});
   std::vector<double> z(static_cast<std::size_t>(parameters), 0.0);
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(solver_options, problem, z.data(), &summary);

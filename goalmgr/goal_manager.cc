@@ -162,14 +162,13 @@ Result<GoalManager::Entry*> GoalManager::UnendedEntry(GoalId id) {
 
 Result<void> GoalManager::Suspend(GoalId id) {
   std::lock_guard lock(mutex_);
-  auto found = UnendedEntry(id);
-  if (!found) return std::unexpected(found.error());
-  Entry* entry = *found;
-  Goal& goal = *entry->goal;
+  auto entry = UnendedEntry(id);
+  if (!entry) return std::unexpected(entry.error());
+  Goal& goal = *(*entry)->goal;
   goal.status = GoalStatus::kSuspended;
   goal.suspended_by_request = true;
   goal.justification = "suspended by request";
-  if (!entry->executor->in_primitive()) entry->executor->MarkPaused();
+  if (!(*entry)->executor->in_primitive()) (*entry)->executor->MarkPaused();
   NotifyGoal(goal);
   changed_.notify_all();
   return Ok();
@@ -216,15 +215,14 @@ Result<void> GoalManager::Resume(GoalId id) {
 
 Result<void> GoalManager::Cancel(GoalId id) {
   std::unique_lock lock(mutex_);
-  auto found = UnendedEntry(id);
-  if (!found) return std::unexpected(found.error());
-  Entry* entry = *found;
-  GoalExecutor& executor = *entry->executor;
+  auto entry = UnendedEntry(id);
+  if (!entry) return std::unexpected(entry.error());
+  GoalExecutor& executor = *(*entry)->executor;
   executor.RequestCancel();
   if (!executor.in_primitive()) {
     // Canceling takes no robot time, so it completes here under the lock.
     while (!executor.finished()) executor.Advance(lock);
-    MoveToPast(*entry);
+    MoveToPast(**entry);
   }
   changed_.notify_all();
   return Ok();
