@@ -21,9 +21,12 @@ class LoopRunner : public ControlRunner {
   // The group `runs()` ended, succeeded or failed (`reason`: its justification).
   virtual void Ended(ControlHost& host, NodeId node, bool succeeded,
                      const std::string& reason) = 0;
+  // The label of group number `run` (1-based): "attempt 2", "run 1".
   virtual std::string GroupLabel(int run) const = 0;
+  // The steps every group of the control step `step` runs.
   virtual const std::vector<Step>& GroupSteps(const Step& step) const = 0;
 
+  // How many groups have been started.
   int runs() const { return runs_; }
 
  private:
