@@ -40,7 +40,8 @@ class ComposedPrior {
   // step's own model may need that step's composition in turn, one script deeper, and
   // the implementation refuses to go deeper than its limit (kLimitExceeded). Other
   // errors: kNotFound for a step naming no action of the library. Thread-safe.
-  [[nodiscard]] virtual Result<Composition> Compose(const Term& script, int depth) const = 0;
+  [[nodiscard]] virtual Result<Composition> Compose(const Term& script,
+                                                    int depth) const = 0;
 };
 
 }  // namespace selfassess

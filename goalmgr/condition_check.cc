@@ -3,7 +3,8 @@
 #include "model/enum_names.h"
 
 namespace selfassess {
-constexpr EnumNames<ConditionCheck, 4> kCheckNames{"condition check", "pre|operating|post|if"};
+constexpr EnumNames<ConditionCheck, 4> kCheckNames{"condition check",
+                                                   "pre|operating|post|if"};
 
 std::string_view ToString(ConditionCheck check) { return kCheckNames.Name(check); }
 
@@ -13,10 +14,14 @@ Result<ConditionCheck> ParseConditionCheck(std::string_view text) {
 
 Justification::Reason FailureReason(ConditionCheck check) {
   switch (check) {
-    case ConditionCheck::kPre: return Justification::Reason::kPreconditionFailed;
-    case ConditionCheck::kOperating: return Justification::Reason::kOperatingConditionFailed;
-    case ConditionCheck::kPost: return Justification::Reason::kPostconditionFailed;
-    case ConditionCheck::kIf: return Justification::Reason::kConditionFalse;
+    case ConditionCheck::kPre:
+      return Justification::Reason::kPreconditionFailed;
+    case ConditionCheck::kOperating:
+      return Justification::Reason::kOperatingConditionFailed;
+    case ConditionCheck::kPost:
+      return Justification::Reason::kPostconditionFailed;
+    case ConditionCheck::kIf:
+      return Justification::Reason::kConditionFalse;
   }
   return Justification::Reason::kPostconditionFailed;
 }

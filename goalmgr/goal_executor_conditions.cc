@@ -20,7 +20,8 @@ bool GoalExecutor::WatchOperatingConditions() {
     auto holds = env_.beliefs->HoldsAll(script->operating, tree_.node(id).arguments);
     if (holds && *holds) continue;
     const std::string violated_action = tree_.node(id).action.ToString();
-    std::optional<Term> failing = CheckConditions(id, ConditionCheck::kOperating, script->operating);
+    std::optional<Term> failing =
+        CheckConditions(id, ConditionCheck::kOperating, script->operating);
     const std::string what = failing ? failing->ToString() : JoinTerms(script->operating);
     StopByOperatingCondition(i, failing, what, violated_action);
     return false;
@@ -57,9 +58,10 @@ void GoalExecutor::StopByOperatingCondition(std::size_t outer,
   Frame violated = std::move(frames_.back());
   frames_.pop_back();
   SkipRemaining(violated, not_run);
-  Finish(violated.node, ActionStatus::kFailed,
-         Because(Justification::Reason::kOperatingConditionFailed,
-                 fmt::format("the operating condition {} stopped holding", what), failing));
+  Finish(
+      violated.node, ActionStatus::kFailed,
+      Because(Justification::Reason::kOperatingConditionFailed,
+              fmt::format("the operating condition {} stopped holding", what), failing));
 }
 
 NodeId GoalExecutor::AddCheck(NodeId parent, ConditionCheck kind,
@@ -93,12 +95,13 @@ std::optional<Term> GoalExecutor::SettleCheck(
   } else if (failing->has_value()) {
     result = **failing;
     node.status = ActionStatus::kFailed;
-    node.justification = Because(FailureReason(kind),
-                                 fmt::format("{} does not hold", result->ToString()), result);
+    node.justification = Because(
+        FailureReason(kind), fmt::format("{} does not hold", result->ToString()), result);
   } else {
     node.status = ActionStatus::kSucceeded;
-    node.justification = Because(Justification::Reason::kSucceeded,
-                                 fmt::format("{} held", JoinTerms(node.conditions, " and ")));
+    node.justification =
+        Because(Justification::Reason::kSucceeded,
+                fmt::format("{} held", JoinTerms(node.conditions, " and ")));
   }
   NotifyNode(check_id);
   return result;

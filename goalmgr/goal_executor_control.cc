@@ -28,14 +28,17 @@ void GoalExecutor::StartControl(NodeId id) {
   runner->Start(*this, id);
 }
 
-void GoalExecutor::RunBranch(NodeId node, const std::vector<Step>& steps, std::string why) {
-  tree_.node(node).justification = Because(Justification::Reason::kNone, why);  // while it runs
+void GoalExecutor::RunBranch(NodeId node, const std::vector<Step>& steps,
+                             std::string why) {
+  tree_.node(node).justification =
+      Because(Justification::Reason::kNone, why);  // while it runs
   NotifyNode(node);
   AddStepNodes(node, steps);
   PushStepsFrame(Frame::Kind::kGroup, node, std::move(why));
 }
 
-NodeId GoalExecutor::StartGroup(NodeId node, std::string label, const std::vector<Step>& steps) {
+NodeId GoalExecutor::StartGroup(NodeId node, std::string label,
+                                const std::vector<Step>& steps) {
   ExecutionNode group;
   group.kind = ExecutionNode::Kind::kControl;
   group.label = std::move(label);
@@ -68,12 +71,14 @@ Result<AlternativeChoice> GoalExecutor::ChooseAlternative(const Step& choose,
                              "chosen by the choose_alternative callback"};
   }
   if (env_.assessor == nullptr) {
-    return MakeError(ErrorCode::kFailedPrecondition, "no assessment to choose by was given");
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     "no assessment to choose by was given");
   }
   return ChooseByAssessment(choose, bindings, context, *env_.assessor);
 }
 
-void GoalExecutor::RecordCondition(NodeId check_node, const Term& signature_term, bool held) {
+void GoalExecutor::RecordCondition(NodeId check_node, const Term& signature_term,
+                                   bool held) {
   auto signature = Signature::FromTerm(signature_term);
   if (!signature) return;
   const ExecutionNode& node = tree_.node(check_node);

@@ -1,10 +1,10 @@
 // GoalManager's introspection (goalmgr/goal_manager.h): copies of goals and trees, the
 // current / previous / next step of a goal (paper section 3.4.2), and the snapshots a
 // question of self-assessment reads, each taken under the manager's lock.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "goalmgr/goal_manager.h"
 
@@ -75,22 +75,25 @@ std::optional<GoalId> GoalManager::FindGoal(const Term& target) const {
 Result<ExecutionTree> GoalManager::TreeOf(GoalId id) const {
   std::lock_guard lock(mutex_);
   const Entry* entry = FindEntry(id);
-  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
+  if (entry == nullptr)
+    return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
   return entry->executor->tree();
 }
 
-Result<std::optional<StepInfo>> GoalManager::StepOf(StepLocation location, GoalId id) const {
+Result<std::optional<StepInfo>> GoalManager::StepOf(StepLocation location,
+                                                    GoalId id) const {
   std::lock_guard lock(mutex_);
   const Entry* entry = FindEntry(id);
-  if (entry == nullptr) return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
+  if (entry == nullptr)
+    return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", id));
   const ExecutionTree& tree = entry->executor->tree();
   const ExecutionNode& root = tree.node(tree.root());
   std::vector<NodeId> steps = tree.StepChildren(root.id);
   if (root.script != nullptr && root.script->primitive) steps = {root.id};
   auto info = [&](NodeId node_id) {
     const ExecutionNode& node = tree.node(node_id);
-    return StepInfo{node.id, node.action, node.script, node.arguments, node.status,
-                    node.justification};
+    return StepInfo{node.id,        node.action, node.script,
+                    node.arguments, node.status, node.justification};
   };
   std::optional<std::size_t> current;
   if (!IsTerminal(entry->goal->status)) {
@@ -129,7 +132,8 @@ const GoalManager::Entry* GoalManager::RunningEntryFor(const Term& action) const
     if (!goal.started_s || IsTerminal(goal.status) || !it->baseline) continue;
     Bindings target;
     Bindings chosen;
-    if (Unify(goal.target, action, target) || Unify(goal.action, action, chosen)) return &*it;
+    if (Unify(goal.target, action, target) || Unify(goal.action, action, chosen))
+      return &*it;
   }
   return nullptr;
 }
@@ -168,10 +172,10 @@ Result<ManagerSnapshot> GoalManager::Snapshot(const SnapshotRequest& request) co
       return MakeError(ErrorCode::kNotFound, fmt::format("no goal {}", *request.goal));
     }
     if (!entry->goal->started_s || IsTerminal(entry->goal->status) || !entry->baseline) {
-      return MakeError(ErrorCode::kFailedPrecondition,
-                       fmt::format("goal {} ({}) is not running: {}", *request.goal,
-                                   entry->goal->target.ToString(),
-                                   ToString(entry->goal->status)));
+      return MakeError(
+          ErrorCode::kFailedPrecondition,
+          fmt::format("goal {} ({}) is not running: {}", *request.goal,
+                      entry->goal->target.ToString(), ToString(entry->goal->status)));
     }
     snapshot.running = SnapshotOf(*entry);
   } else if (request.running_for) {

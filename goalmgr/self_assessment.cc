@@ -32,7 +32,8 @@ Result<ManagerSnapshot> SelfAssessment::Refresh(SnapshotRequest request) {
   return snapshot;
 }
 
-const PlanAssessor& SelfAssessment::AssessorFor(bool durations, std::optional<double> level,
+const PlanAssessor& SelfAssessment::AssessorFor(bool durations,
+                                                std::optional<double> level,
                                                 std::optional<double> deadline_s) {
   const double asked_level = level.value_or(options_.success.level);
   AssessorKey key{durations, asked_level, deadline_s};
@@ -43,8 +44,8 @@ const PlanAssessor& SelfAssessment::AssessorFor(bool durations, std::optional<do
     options.success.level = asked_level;
     if (deadline_s) options.monte_carlo.deadline_s = deadline_s;
     it = assessors_
-             .emplace(key, std::make_unique<PlanAssessor>(manager_.library(), model_, &beliefs_,
-                                                          std::move(options)))
+             .emplace(key, std::make_unique<PlanAssessor>(manager_.library(), model_,
+                                                          &beliefs_, std::move(options)))
              .first;
   }
   return *it->second;
@@ -56,7 +57,8 @@ Result<PlanAssessment> SelfAssessment::InSitu(const RunningGoalSnapshot& running
       .AssessInSitu(running.action, running.context, running.baseline, running.progress);
 }
 
-Result<SuccessEstimate> SelfAssessment::Assess(const Term& action, std::optional<Context> context,
+Result<SuccessEstimate> SelfAssessment::Assess(const Term& action,
+                                               std::optional<Context> context,
                                                std::optional<double> level) {
   std::lock_guard lock(mutex_);
   auto snapshot = Refresh(AboutAction(action, context));
@@ -95,12 +97,14 @@ Result<PlanExplanation> SelfAssessment::Explain(const Term& action) {
   return AssessorFor(/*durations=*/true).Explain(action, snapshot->context);
 }
 
-Result<Comparison> SelfAssessment::Compare(const Term& first, const Term& second, CompareBy by,
+Result<Comparison> SelfAssessment::Compare(const Term& first, const Term& second,
+                                           CompareBy by,
                                            std::optional<double> deadline_s) {
   std::lock_guard lock(mutex_);
   auto snapshot = Refresh({});
   if (!snapshot) return std::unexpected(snapshot.error());
-  const std::optional<double> deadline = by == CompareBy::kDeadline ? deadline_s : std::nullopt;
+  const std::optional<double> deadline =
+      by == CompareBy::kDeadline ? deadline_s : std::nullopt;
   return AssessorFor(/*durations=*/true, std::nullopt, deadline)
       .Compare(first, second, by, deadline_s, snapshot->context);
 }

@@ -46,9 +46,9 @@ class SelfAssessment {
   // context: the answer is a priori even while a goal for `action` runs (its frozen
   // baseline belongs to the context it started in), so Assess(action, Context()) is
   // the a priori estimate in the empty context whatever runs. Errors: the assessor's.
-  [[nodiscard]] Result<SuccessEstimate> Assess(const Term& action,
-                                               std::optional<Context> context = std::nullopt,
-                                               std::optional<double> level = std::nullopt);
+  [[nodiscard]] Result<SuccessEstimate> Assess(
+      const Term& action, std::optional<Context> context = std::nullopt,
+      std::optional<double> level = std::nullopt);
   // The duration of `action`: while a goal for it runs, the remaining time; else, or
   // with an explicit `context` (as for Assess), a priori (successful runs).
   [[nodiscard]] Result<DurationEstimate> AssessDuration(
@@ -58,8 +58,9 @@ class SelfAssessment {
   [[nodiscard]] Result<PlanExplanation> Explain(const Term& action);
   // Which of two actions is better, by success, by median duration, or by P(success
   // within `deadline_s`), in the robot's current context.
-  [[nodiscard]] Result<Comparison> Compare(const Term& first, const Term& second, CompareBy by,
-                                           std::optional<double> deadline_s = std::nullopt);
+  [[nodiscard]] Result<Comparison> Compare(
+      const Term& first, const Term& second, CompareBy by,
+      std::optional<double> deadline_s = std::nullopt);
   // The in situ assessment of a goal that has started and not ended. Errors:
   // kNotFound, kFailedPrecondition when it has not started or has ended.
   [[nodiscard]] Result<PlanAssessment> AssessInSitu(GoalId id);
@@ -72,10 +73,12 @@ class SelfAssessment {
   // into beliefs_. Errors: Snapshot's. REQUIRES: mutex_.
   Result<ManagerSnapshot> Refresh(SnapshotRequest request);
   // The long-lived assessor of one kind of question. REQUIRES: mutex_.
-  const PlanAssessor& AssessorFor(bool durations, std::optional<double> level = std::nullopt,
+  const PlanAssessor& AssessorFor(bool durations,
+                                  std::optional<double> level = std::nullopt,
                                   std::optional<double> deadline_s = std::nullopt);
   // The in situ assessment of a running goal's snapshot. REQUIRES: mutex_.
-  Result<PlanAssessment> InSitu(const RunningGoalSnapshot& running, std::optional<double> level);
+  Result<PlanAssessment> InSitu(const RunningGoalSnapshot& running,
+                                std::optional<double> level);
 
   const GoalManager& manager_;
   const AssessorOptions options_;

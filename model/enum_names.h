@@ -4,8 +4,9 @@
 // declared (an enum class whose values are 0, 1, ..., N - 1, as every enum here is):
 //
 //   enum class CompareBy { kSuccess, kDuration, kDeadline };
-//   constexpr EnumNames<CompareBy, 3> kCompareByNames{"comparison", "success|duration|deadline"};
-//   std::string_view ToString(CompareBy by) { return kCompareByNames.Name(by); }
+//   constexpr EnumNames<CompareBy, 3> kCompareByNames{"comparison",
+//   "success|duration|deadline"}; std::string_view ToString(CompareBy by) { return
+//   kCompareByNames.Name(by); }
 //
 // A table whose count of names differs from N does not compile.
 #ifndef SELFASSESS_MODEL_ENUM_NAMES_H_

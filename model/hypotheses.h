@@ -22,13 +22,13 @@ struct Hypotheses {
   double current_elapsed_s = 0.0;
 
   bool empty() const {
-    return assume_true.empty() && assume_false.empty() && completed == 0 && removed.empty() &&
-           current_elapsed_s == 0.0;
+    return assume_true.empty() && assume_false.empty() && completed == 0 &&
+           removed.empty() && current_elapsed_s == 0.0;
   }
   // True when the only hypothesis is that the first `completed` (> 0) steps are done.
   bool only_completed() const {
-    return completed > 0 && assume_true.empty() && assume_false.empty() && removed.empty() &&
-           current_elapsed_s == 0.0;
+    return completed > 0 && assume_true.empty() && assume_false.empty() &&
+           removed.empty() && current_elapsed_s == 0.0;
   }
 };
 

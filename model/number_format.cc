@@ -1,13 +1,13 @@
 #include "model/number_format.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <string_view>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "model/error.h"
 
@@ -48,8 +48,9 @@ std::string Digits(double value, const NumberStyle& style) {
     // (fixed notation, trailing zeros dropped). A value that rounds up to 10^digits
     // comes back with an exponent and takes the general path below.
     char buffer[32];
-    const auto written = std::to_chars(buffer, buffer + sizeof buffer, value,
-                                       std::chars_format::general, style.significant_digits);
+    const auto written =
+        std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general,
+                      style.significant_digits);
     const std::string_view text(buffer, static_cast<std::size_t>(written.ptr - buffer));
     if (written.ec == std::errc() && text.find('e') == std::string_view::npos) {
       return std::string(text);
@@ -86,7 +87,8 @@ std::string FormatNumber(double value, NumberStyle style) {
                : std::string("0");
   }
   std::string digits = Digits(value, style);
-  if (style.plus_sign && value > 0.0 && digits.find_first_not_of("0.") != std::string::npos) {
+  if (style.plus_sign && value > 0.0 &&
+      digits.find_first_not_of("0.") != std::string::npos) {
     digits.insert(0, "+");
   }
   return digits;

@@ -40,7 +40,9 @@ inline constexpr NumberStyle kWrittenNumber{.exponent_for_tiny = true};
 std::string FormatNumber(double value, NumberStyle style = {});
 
 // FormatNumber(value, kWrittenNumber): a number on a written line.
-inline std::string WrittenNumber(double value) { return FormatNumber(value, kWrittenNumber); }
+inline std::string WrittenNumber(double value) {
+  return FormatNumber(value, kWrittenNumber);
+}
 
 }  // namespace selfassess
 

@@ -27,7 +27,8 @@ SuccessAnswer SuccessAnswer::Estimated(SuccessEstimate estimate) {
 
 SuccessAnswer SuccessAnswer::OfMeanAndStrength(double mean, double strength) {
   SuccessAnswer answer;
-  answer.beta = *BetaBernoulli::FromMeanStrength(std::clamp(mean, 1e-9, 1.0 - 1e-9), strength);
+  answer.beta =
+      *BetaBernoulli::FromMeanStrength(std::clamp(mean, 1e-9, 1.0 - 1e-9), strength);
   answer.mean = mean;
   return answer;
 }
@@ -35,7 +36,8 @@ SuccessAnswer SuccessAnswer::OfMeanAndStrength(double mean, double strength) {
 SuccessAnswer SuccessAnswer::OfMoments(double mean, double variance) {
   SuccessAnswer answer;
   variance = std::max(variance, 0.0);
-  answer.beta = BetaBernoulli::MomentMatched(std::clamp(mean, 1e-12, 1.0 - 1e-12), variance);
+  answer.beta =
+      BetaBernoulli::MomentMatched(std::clamp(mean, 1e-12, 1.0 - 1e-12), variance);
   answer.mean = mean;
   answer.sd = std::sqrt(variance);
   return answer;
@@ -58,7 +60,8 @@ SuccessEstimate ToEstimate(const SuccessAnswer& answer, const Term& action,
     estimate.hdi = {0.0, 0.0};
     if (estimate.threshold) estimate.probability_above = 0.0;
   } else {
-    Summarize(answer.beta, options.level, options.threshold, options.highest_density, estimate);
+    Summarize(answer.beta, options.level, options.threshold, options.highest_density,
+              estimate);
     estimate.mean = answer.mean;
     if (answer.sd) estimate.sd = *answer.sd;
   }

@@ -28,11 +28,13 @@ double ScaleByPlan(double own_mean, double composed_rest, double composed_all,
 double InSituSuccess(const InSituBaseline& baseline, int done, double running_factor) {
   const int steps = baseline.steps();
   const double composed_all = baseline.prefix_success.back();
-  const double rest = std::clamp(
-      RemainingComposedSuccess(composed_all, baseline.prefix_success[done]) * running_factor,
-      0.0, 1.0);
+  const double rest =
+      std::clamp(RemainingComposedSuccess(composed_all, baseline.prefix_success[done]) *
+                     running_factor,
+                 0.0, 1.0);
   if (!baseline.own_model) return rest;
-  return ScaleByPlan(baseline.a_priori_mean, rest, composed_all, RemainingShare(steps, done));
+  return ScaleByPlan(baseline.a_priori_mean, rest, composed_all,
+                     RemainingShare(steps, done));
 }
 
 }  // namespace selfassess

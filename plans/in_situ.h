@@ -31,9 +31,9 @@ struct Progress {
 // top-level steps.
 struct InSituBaseline {
   double a_priori_mean = 1.0;
-  double a_priori_strength = 2.0;       // alpha + beta of the a priori estimate
-  bool own_model = false;               // the goal's action has a model of its own
-  std::vector<double> prefix_success;   // C_0 = 1, C_1, ..., C_n (never increasing)
+  double a_priori_strength = 2.0;      // alpha + beta of the a priori estimate
+  bool own_model = false;              // the goal's action has a model of its own
+  std::vector<double> prefix_success;  // C_0 = 1, C_1, ..., C_n (never increasing)
 
   // n: the number of top-level steps. REQUIRES: !prefix_success.empty().
   int steps() const { return static_cast<int>(prefix_success.size()) - 1; }

@@ -1,10 +1,10 @@
 #include "plans/plan_assessor.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "model/number_format.h"
 #include "plans/plan_duration.h"
@@ -27,7 +27,8 @@ double Observations(const Plan& plan) {
 // not a sequence).
 int TopLevelSteps(const Plan& plan) {
   const PlanNode& root = plan.nodes[plan.root];
-  return root.kind == PlanNode::Kind::kSequence ? static_cast<int>(root.children.size()) : 1;
+  return root.kind == PlanNode::Kind::kSequence ? static_cast<int>(root.children.size())
+                                                : 1;
 }
 
 }  // namespace
@@ -73,14 +74,16 @@ Result<PlanAssessment> PlanAssessor::Assess(const Term& action, const Context& c
   PlanAssessment assessment = Finish(std::move(*answer), action, context);
   if (!conditions.undecided.empty()) {
     std::string& note = assessment.success.note;
-    note += fmt::format("{}not checked (no beliefs): the condition{} {}", note.empty() ? "" : "; ",
-                        conditions.undecided.size() == 1 ? "" : "s",
-                        JoinTerms(conditions.undecided, " and "));
+    note +=
+        fmt::format("{}not checked (no beliefs): the condition{} {}",
+                    note.empty() ? "" : "; ", conditions.undecided.size() == 1 ? "" : "s",
+                    JoinTerms(conditions.undecided, " and "));
   }
   return assessment;
 }
 
-Result<PlanAssessor::Answer> PlanAssessor::AnswerFor(const Term& action, const Context& context,
+Result<PlanAssessor::Answer> PlanAssessor::AnswerFor(const Term& action,
+                                                     const Context& context,
                                                      const Hypotheses& hypotheses) const {
   auto own = success_estimator().EstimateOwn(action, context);
   if (!own) return std::unexpected(own.error());
@@ -88,10 +91,11 @@ Result<PlanAssessor::Answer> PlanAssessor::AnswerFor(const Term& action, const C
   if (*own) {
     if (hypotheses.empty()) return OwnModel(**own, action, context);
     if (primitive) {
-      return MakeError(ErrorCode::kInvalidArgument,
-                       fmt::format("{} is a primitive: it has no steps to assume done, leave "
-                                   "out or decide",
-                                   action.ToString()));
+      return MakeError(
+          ErrorCode::kInvalidArgument,
+          fmt::format("{} is a primitive: it has no steps to assume done, leave "
+                      "out or decide",
+                      action.ToString()));
     }
     return ScaledOwnModel(**own, action, context, hypotheses);
   }
@@ -122,7 +126,8 @@ PlanAssessment PlanAssessor::Finish(Answer answer, const Term& action,
   return assessment;
 }
 
-PlanAssessor::Answer PlanAssessor::ConditionNotMet(const Term& action, const Context& context,
+PlanAssessor::Answer PlanAssessor::ConditionNotMet(const Term& action,
+                                                   const Context& context,
                                                    const Term& condition) const {
   // The executor would not start it (a pre-condition) or would stop it at once (an
   // operating condition): success is certainly 0, a point mass.
@@ -179,16 +184,15 @@ Result<PlanAssessor::Answer> PlanAssessor::OwnModel(const SuccessEstimate& own,
   answer.duration = std::move(simulated->duration);
   answer.simulation = std::move(simulated->simulation);
   if (simulated->success_within_deadline) {
-    answer.success_within_deadline =
-        MonteCarloFigure{own.mean * answer.duration.probability_within.value_or(0.0), 0.0};
+    answer.success_within_deadline = MonteCarloFigure{
+        own.mean * answer.duration.probability_within.value_or(0.0), 0.0};
   }
   return answer;
 }
 
-Result<PlanAssessor::Answer> PlanAssessor::ScaledOwnModel(const SuccessEstimate& own,
-                                                          const Term& action,
-                                                          const Context& context,
-                                                          const Hypotheses& hypotheses) const {
+Result<PlanAssessor::Answer> PlanAssessor::ScaledOwnModel(
+    const SuccessEstimate& own, const Term& action, const Context& context,
+    const Hypotheses& hypotheses) const {
   // Its log-risk scaled by the plan's composed effect of the hypotheses.
   auto full = BuildPlan(action, context, {}, Root::kExpanded);
   if (!full) return std::unexpected(full.error());
@@ -220,9 +224,10 @@ Result<PlanAssessor::Answer> PlanAssessor::ScaledOwnModel(const SuccessEstimate&
   answer.success.source = own.source;
   answer.success.n = own.n;
   answer.success.prior = own.prior;
-  answer.success.note =
-      fmt::format("what-if: its own model {} scaled by its plan's composed success {} -> {}",
-                  WrittenNumber(own.mean), WrittenNumber(*composed_full), WrittenNumber(composed_changed));
+  answer.success.note = fmt::format(
+      "what-if: its own model {} scaled by its plan's composed success {} -> {}",
+      WrittenNumber(own.mean), WrittenNumber(*composed_full),
+      WrittenNumber(composed_changed));
   answer.duration = std::move(simulated->duration);
   answer.simulation = std::move(simulated->simulation);
   return answer;
@@ -242,7 +247,8 @@ Result<PlanAssessor::Answer> PlanAssessor::Default(const Term& action,
   return answer;
 }
 
-Result<PlanAssessor::Answer> PlanAssessor::ComposedPlan(const Plan& plan, const Term& action,
+Result<PlanAssessor::Answer> PlanAssessor::ComposedPlan(const Plan& plan,
+                                                        const Term& action,
                                                         const Context& context) const {
   auto exact = ComputeExactSuccess(plan, options_.exact);
   if (!exact) return std::unexpected(exact.error());
@@ -261,12 +267,14 @@ Result<PlanAssessor::Answer> PlanAssessor::ComposedPlan(const Plan& plan, const 
         Plural(plan.LeafCount(), "step"), Plural(plan.variables.size(), "unknown"));
   } else {
     answer.method = AssessmentMethod::kMonteCarlo;
-    answer.success =
-        SuccessAnswer::OfMoments(simulated->success.value, simulated->success_variance.value);
+    answer.success = SuccessAnswer::OfMoments(simulated->success.value,
+                                              simulated->success_variance.value);
     answer.success.note = fmt::format(
-        "Monte Carlo ({}: {} samples, standard error {}); interval from the moment-matched "
+        "Monte Carlo ({}: {} samples, standard error {}); interval from the "
+        "moment-matched "
         "Beta",
-        exact->reason, simulated->samples, WrittenNumber(simulated->success.standard_error));
+        exact->reason, simulated->samples,
+        WrittenNumber(simulated->success.standard_error));
   }
   answer.success.source = EstimateSource::kComposed;
   answer.success.n = Observations(plan);
@@ -281,7 +289,8 @@ Result<PlanAssessor::Answer> PlanAssessor::ComposedPlan(const Plan& plan, const 
   return answer;
 }
 
-Result<PlanAssessor::Answer> PlanAssessor::CompletedSteps(const Plan& plan, const Term& action,
+Result<PlanAssessor::Answer> PlanAssessor::CompletedSteps(const Plan& plan,
+                                                          const Term& action,
                                                           const Context& context,
                                                           int completed) const {
   // As in situ: P(rest | the first k done) = C_n / C_k of the whole plan, which
@@ -312,7 +321,8 @@ Result<Plan> PlanAssessor::BuildPlan(const Term& action, const Context& context,
                                      const Hypotheses& hypotheses, Root root) const {
   PlanBuildOptions build = options_.build;
   build.expand_root = root == Root::kExpanded;
-  PlanBuilder builder(library_, model_, beliefs_, success_estimator(), &durations_, build);
+  PlanBuilder builder(library_, model_, beliefs_, success_estimator(), &durations_,
+                      build);
   return builder.Build(action, context, hypotheses);
 }
 
@@ -331,15 +341,16 @@ Result<double> PlanAssessor::PrefixSuccess(const Plan& plan, int steps) const {
   if (root.kind != PlanNode::Kind::kSequence) return ComposedSuccess(plan);
   Plan prefix = plan;
   PlanNode head = root;
-  head.children.assign(root.children.begin(),
-                       root.children.begin() +
-                           std::min<std::size_t>(static_cast<std::size_t>(steps),
-                                                 root.children.size()));
+  head.children.assign(
+      root.children.begin(),
+      root.children.begin() +
+          std::min<std::size_t>(static_cast<std::size_t>(steps), root.children.size()));
   prefix.root = prefix.Add(std::move(head));
   return ComposedSuccess(prefix);
 }
 
-Result<InSituBaseline> PlanAssessor::Baseline(const Term& action, const Context& context) const {
+Result<InSituBaseline> PlanAssessor::Baseline(const Term& action,
+                                              const Context& context) const {
   InSituBaseline baseline;
   auto apriori = Assess(action, context);
   if (!apriori) return std::unexpected(apriori.error());
@@ -362,12 +373,14 @@ Result<InSituBaseline> PlanAssessor::Baseline(const Term& action, const Context&
     auto composed = PrefixSuccess(*plan, static_cast<int>(k));
     if (!composed) return std::unexpected(composed.error());
     // Prefixes can only lose success; sampling noise must not make the answer fall.
-    baseline.prefix_success.push_back(std::min(*composed, baseline.prefix_success.back()));
+    baseline.prefix_success.push_back(
+        std::min(*composed, baseline.prefix_success.back()));
   }
   return baseline;
 }
 
-Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action, const Context& context,
+Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action,
+                                                  const Context& context,
                                                   const InSituBaseline& baseline,
                                                   const Progress& progress) const {
   if (baseline.prefix_success.empty()) {
@@ -397,10 +410,13 @@ Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action, const Cont
   Answer answer;
   answer.method = baseline.own_model ? AssessmentMethod::kInSituOwnModel
                                      : AssessmentMethod::kInSituConditioned;
-  answer.success = SuccessAnswer::OfMeanAndStrength(InSituSuccess(baseline, done, running.factor),
-                                                    std::max(baseline.a_priori_strength, 1e-3));
-  answer.success.source = baseline.own_model ? EstimateSource::kPrior : EstimateSource::kComposed;
-  answer.success.prior = fmt::format("a priori {} when the goal started", WrittenNumber(baseline.a_priori_mean));
+  answer.success =
+      SuccessAnswer::OfMeanAndStrength(InSituSuccess(baseline, done, running.factor),
+                                       std::max(baseline.a_priori_strength, 1e-3));
+  answer.success.source =
+      baseline.own_model ? EstimateSource::kPrior : EstimateSource::kComposed;
+  answer.success.prior = fmt::format("a priori {} when the goal started",
+                                     WrittenNumber(baseline.a_priori_mean));
   answer.success.note =
       fmt::format("in situ after {} of {} steps succeeded{}", done, steps, running.note);
   if (rest) {
@@ -416,8 +432,8 @@ Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action, const Cont
 }
 
 Result<PlanAssessor::RunningFactor> PlanAssessor::RunningStepFactor(
-    const Plan& rest, const Term& action, const Context& context, const Hypotheses& remaining,
-    Answer& answer) const {
+    const Plan& rest, const Term& action, const Context& context,
+    const Hypotheses& remaining, Answer& answer) const {
   // P(the current step succeeds | it has run elapsed_s) / P(it succeeds): the factor by
   // which the time already spent changes the remaining composed success (Monte Carlo:
   // the sampler conditions the in-progress step's outcome on its survival).

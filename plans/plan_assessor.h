@@ -33,8 +33,8 @@
 #include "plans/in_situ.h"
 #include "plans/plan.h"
 #include "plans/plan_builder.h"
-#include "plans/plan_composition.h"
 #include "plans/plan_comparison.h"
+#include "plans/plan_composition.h"
 #include "plans/plan_exact.h"
 #include "plans/plan_explanation.h"
 #include "plans/plan_monte_carlo.h"
@@ -43,7 +43,7 @@ namespace selfassess {
 
 struct AssessorOptions {
   EstimatorOptions success;
-  DurationOptions duration;     // quantiles and P(done within) of single actions
+  DurationOptions duration;  // quantiles and P(done within) of single actions
   PlanBuildOptions build;
   ExactOptions exact;
   MonteCarloOptions monte_carlo;  // samples, seed, threads, quantiles, deadline
@@ -86,7 +86,8 @@ class PlanAssessor {
                                               const Hypotheses& hypotheses = {}) const;
 
   // The baseline to freeze when a goal for `action` starts. Errors as Assess.
-  [[nodiscard]] Result<InSituBaseline> Baseline(const Term& action, const Context& context) const;
+  [[nodiscard]] Result<InSituBaseline> Baseline(const Term& action,
+                                                const Context& context) const;
 
   // In situ: the probability that the running goal succeeds given `progress` (from the
   // frozen baseline, InSituSuccess of plans/in_situ.h) and the distribution of its
@@ -101,19 +102,21 @@ class PlanAssessor {
   // executor's progress does not say which leaf runs now. Pre- and operating
   // conditions are not re-checked here (the steps' effects change the beliefs while
   // the goal runs). Errors: kInvalidArgument for an empty baseline; Assess's.
-  [[nodiscard]] Result<PlanAssessment> AssessInSitu(const Term& action, const Context& context,
+  [[nodiscard]] Result<PlanAssessment> AssessInSitu(const Term& action,
+                                                    const Context& context,
                                                     const InSituBaseline& baseline,
                                                     const Progress& progress) const;
 
   // The step most likely to fail and the step whose improvement would raise the
   // plan's success most (plans/plan_explanation.h). Errors as Assess.
-  [[nodiscard]] Result<PlanExplanation> Explain(const Term& action, const Context& context) const;
+  [[nodiscard]] Result<PlanExplanation> Explain(const Term& action,
+                                                const Context& context) const;
 
   // Which of two actions or plans is better by success, by duration, or by P(success
   // within a deadline) (plans/plan_comparison.h). Errors as Assess, and
   // kInvalidArgument for a comparison by deadline without a finite, non-negative one.
-  [[nodiscard]] Result<Comparison> Compare(const Term& first, const Term& second, CompareBy by,
-                                           std::optional<double> deadline_s,
+  [[nodiscard]] Result<Comparison> Compare(const Term& first, const Term& second,
+                                           CompareBy by, std::optional<double> deadline_s,
                                            const Context& context) const;
 
   // The alternatives of a `choose` step as the assessment ranks them now, under the
@@ -148,17 +151,18 @@ class PlanAssessor {
   Result<Answer> OwnModel(const SuccessEstimate& own, const Term& action,
                           const Context& context) const;
   Result<Answer> ScaledOwnModel(const SuccessEstimate& own, const Term& action,
-                                const Context& context, const Hypotheses& hypotheses) const;
+                                const Context& context,
+                                const Hypotheses& hypotheses) const;
   Result<Answer> Default(const Term& action, const Context& context) const;
   Result<Answer> ComposedPlan(const Plan& plan, const Term& action,
                               const Context& context) const;
-  Result<Answer> CompletedSteps(const Plan& plan, const Term& action, const Context& context,
-                                int completed) const;
+  Result<Answer> CompletedSteps(const Plan& plan, const Term& action,
+                                const Context& context, int completed) const;
   // The summarized assessment of an answer.
   PlanAssessment Finish(Answer answer, const Term& action, const Context& context) const;
 
-  Result<Plan> BuildPlan(const Term& action, const Context& context, const Hypotheses& hypotheses,
-                         Root root) const;
+  Result<Plan> BuildPlan(const Term& action, const Context& context,
+                         const Hypotheses& hypotheses, Root root) const;
   // The plan's success, exact where possible, else sampled.
   Result<double> ComposedSuccess(const Plan& plan) const;
   // C_k: the composed success of the first `steps` top-level steps of `plan`.
@@ -171,7 +175,8 @@ class PlanAssessor {
     std::string note;
   };
   Result<RunningFactor> RunningStepFactor(const Plan& rest, const Term& action,
-                                          const Context& context, const Hypotheses& remaining,
+                                          const Context& context,
+                                          const Hypotheses& remaining,
                                           Answer& answer) const;
 
   const ActionLibrary& library_;

@@ -2,12 +2,12 @@
 // plans/plan_comparison.h).
 #include "plans/plan_comparison.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "model/enum_names.h"
 #include "model/number_format.h"
@@ -16,20 +16,23 @@
 namespace selfassess {
 namespace {
 
-constexpr EnumNames<CompareBy, 3> kCompareByNames{"comparison", "success|duration|deadline"};
+constexpr EnumNames<CompareBy, 3> kCompareByNames{"comparison",
+                                                  "success|duration|deadline"};
 
 // The compared figure of one assessment.
 double FigureOf(const PlanAssessment& assessment, CompareBy by) {
   switch (by) {
-    case CompareBy::kSuccess: return assessment.success.mean;
+    case CompareBy::kSuccess:
+      return assessment.success.mean;
     case CompareBy::kDuration:
       // The median given success; a plan that cannot succeed has none and loses.
       return assessment.duration.quantiles.empty() && assessment.duration.median_s <= 0.0
                  ? std::numeric_limits<double>::infinity()
                  : assessment.duration.median_s;
     case CompareBy::kDeadline:
-      return assessment.success_within_deadline ? assessment.success_within_deadline->value
-                                                : 0.0;
+      return assessment.success_within_deadline
+                 ? assessment.success_within_deadline->value
+                 : 0.0;
   }
   return 0.0;
 }
@@ -38,12 +41,13 @@ std::string ReasonOf(const Comparison& comparison) {
   const std::string first = WrittenNumber(comparison.first_value);
   const std::string second = WrittenNumber(comparison.second_value);
   switch (comparison.by) {
-    case CompareBy::kSuccess: return fmt::format("P(success) {} vs {}", first, second);
+    case CompareBy::kSuccess:
+      return fmt::format("P(success) {} vs {}", first, second);
     case CompareBy::kDuration:
       return fmt::format("median duration given success {} s vs {} s", first, second);
     case CompareBy::kDeadline:
-      return fmt::format("P(success within {} s) {} vs {}", WrittenNumber(*comparison.deadline_s), first,
-                         second);
+      return fmt::format("P(success within {} s) {} vs {}",
+                         WrittenNumber(*comparison.deadline_s), first, second);
   }
   return "";
 }
@@ -52,15 +56,18 @@ std::string ReasonOf(const Comparison& comparison) {
 
 std::string_view ToString(CompareBy by) { return kCompareByNames.Name(by); }
 
-Result<CompareBy> ParseCompareBy(std::string_view text) { return kCompareByNames.Parse(text); }
+Result<CompareBy> ParseCompareBy(std::string_view text) {
+  return kCompareByNames.Parse(text);
+}
 
-Result<Comparison> PlanAssessor::Compare(const Term& first, const Term& second, CompareBy by,
-                                         std::optional<double> deadline_s,
+Result<Comparison> PlanAssessor::Compare(const Term& first, const Term& second,
+                                         CompareBy by, std::optional<double> deadline_s,
                                          const Context& context) const {
   if (by == CompareBy::kDeadline &&
       (!deadline_s || !std::isfinite(*deadline_s) || *deadline_s < 0)) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "a comparison by deadline needs a finite, non-negative deadline in seconds");
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        "a comparison by deadline needs a finite, non-negative deadline in seconds");
   }
   // By deadline, both are simulated with it (an assessor of its own unless this one
   // already has that deadline).

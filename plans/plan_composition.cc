@@ -4,7 +4,8 @@
 
 namespace selfassess {
 
-PlanComposition::PlanComposition(const ActionLibrary& library, const PerformanceModel& model,
+PlanComposition::PlanComposition(const ActionLibrary& library,
+                                 const PerformanceModel& model,
                                  const SuccessEstimator& success, PlanBuildOptions build,
                                  ExactOptions exact)
     : library_(library), model_(model), success_(success), build_(build), exact_(exact) {
@@ -24,15 +25,17 @@ Result<Composition> PlanComposition::Compose(const Term& script, int depth) cons
   // Computed without the lock: the steps' priors ask this composition in turn.
   Result<Composition> composed = ComposeUncached(script, depth);
   std::lock_guard lock(cache_mutex_);
-  if (cache_version_ == model_.version()) cache_.insert_or_assign(std::move(key), composed);
+  if (cache_version_ == model_.version())
+    cache_.insert_or_assign(std::move(key), composed);
   return composed;
 }
 
-Result<Composition> PlanComposition::ComposeUncached(const Term& script, int depth) const {
+Result<Composition> PlanComposition::ComposeUncached(const Term& script,
+                                                     int depth) const {
   PlanBuildOptions build = build_;
   build.outer_depth = depth;
-  PlanBuilder builder(library_, model_, /*beliefs=*/nullptr, success_, /*durations=*/nullptr,
-                      build);
+  PlanBuilder builder(library_, model_, /*beliefs=*/nullptr, success_,
+                      /*durations=*/nullptr, build);
   auto plan = builder.Build(script, Context());
   Composition composition;
   if (!plan) {
@@ -51,7 +54,8 @@ Result<Composition> PlanComposition::ComposeUncached(const Term& script, int dep
   ComposedMoments moments;
   moments.mean = exact->mean;
   moments.second_moment = exact->second_moment;
-  for (const PlanVariable& variable : plan->variables) moments.observations += variable.observations;
+  for (const PlanVariable& variable : plan->variables)
+    moments.observations += variable.observations;
   composition.moments = moments;
   return composition;
 }
@@ -59,7 +63,8 @@ Result<Composition> PlanComposition::ComposeUncached(const Term& script, int dep
 ComposingSuccessEstimator::ComposingSuccessEstimator(const ActionLibrary& library,
                                                      const PerformanceModel& model,
                                                      EstimatorOptions options,
-                                                     PlanBuildOptions build, ExactOptions exact)
+                                                     PlanBuildOptions build,
+                                                     ExactOptions exact)
     : composition_(library, model, estimator_, build, exact),
       estimator_(library, model, std::move(options), &composition_) {}
 

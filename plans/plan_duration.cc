@@ -1,9 +1,9 @@
 #include "plans/plan_duration.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "model/number_format.h"
 
@@ -29,13 +29,15 @@ DurationEstimate DurationGivenSuccess(const MonteCarloResult& simulated,
     if (q == 0.5) duration.median_s = figure.value;
     if (requested(q)) duration.quantiles.emplace_back(q, figure.value);
   }
-  const double successes = simulated.success.value * static_cast<double>(simulated.samples);
+  const double successes =
+      simulated.success.value * static_cast<double>(simulated.samples);
   if (simulated.within_deadline) {
     duration.within_s = asked.deadline_s;
     // P(done within T | success), as for an action's own model.
     duration.probability_within =
         successes > 0.0 && simulated.success_within_deadline
-            ? std::min(simulated.success_within_deadline->value / simulated.success.value, 1.0)
+            ? std::min(simulated.success_within_deadline->value / simulated.success.value,
+                       1.0)
             : 0.0;
   }
   duration.n = 0.0;
@@ -47,10 +49,12 @@ DurationEstimate DurationGivenSuccess(const MonteCarloResult& simulated,
   }
   if (simulated.within_deadline) {
     all_runs += fmt::format("{}P(done within {} s) {}", all_runs.empty() ? "" : ", ",
-                            WrittenNumber(*asked.deadline_s), WrittenNumber(simulated.within_deadline->value));
+                            WrittenNumber(*asked.deadline_s),
+                            WrittenNumber(simulated.within_deadline->value));
   }
   if (simulated.success_within_deadline) {
-    all_runs += fmt::format(", P(succeeded and done within {} s) {}", WrittenNumber(*asked.deadline_s),
+    all_runs += fmt::format(", P(succeeded and done within {} s) {}",
+                            WrittenNumber(*asked.deadline_s),
                             WrittenNumber(simulated.success_within_deadline->value));
   }
   if (successes > 0.0) {

@@ -2,11 +2,11 @@
 // plans/plan_explanation.h).
 #include "plans/plan_explanation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "model/number_format.h"
 #include "plans/in_situ.h"
@@ -44,7 +44,8 @@ std::vector<std::pair<int, StepRisk>> RisksOf(const Plan& plan,
 
 }  // namespace
 
-Result<PlanExplanation> PlanAssessor::Explain(const Term& action, const Context& context) const {
+Result<PlanExplanation> PlanAssessor::Explain(const Term& action,
+                                              const Context& context) const {
   auto plan = BuildPlan(action, context, {}, Root::kExpanded);
   if (!plan) return std::unexpected(plan.error());
   auto exact = ComputeExactSuccess(*plan, options_.exact);
@@ -70,20 +71,24 @@ Result<PlanExplanation> PlanAssessor::Explain(const Term& action, const Context&
     const double own_mean = (*own)->mean;
     const double composed_failure = 1.0 - simulated->success.value;  // the shares' sum
     for (StepRisk& risk : explanation.steps) {
-      if (composed_failure > 0.0) risk.failure_share *= (1.0 - own_mean) / composed_failure;
+      if (composed_failure > 0.0)
+        risk.failure_share *= (1.0 - own_mean) / composed_failure;
       if (exact->exact) {
         risk.success_if_perfect =
             ScaleByPlan(own_mean, risk.success_if_perfect, explanation.success, 1.0);
       }
     }
-    scaled = fmt::format("; scaled to its own model's P(success) {} (its steps alone: {})",
-                         WrittenNumber(own_mean),
-                         WrittenNumber(explanation.success));
+    scaled =
+        fmt::format("; scaled to its own model's P(success) {} (its steps alone: {})",
+                    WrittenNumber(own_mean), WrittenNumber(explanation.success));
     explanation.success = own_mean;
   }
   std::sort(explanation.steps.begin(), explanation.steps.end(),
-            [](const StepRisk& a, const StepRisk& b) { return a.failure_share > b.failure_share; });
-  if (!explanation.steps.empty()) explanation.most_likely_to_fail = explanation.steps.front();
+            [](const StepRisk& a, const StepRisk& b) {
+              return a.failure_share > b.failure_share;
+            });
+  if (!explanation.steps.empty())
+    explanation.most_likely_to_fail = explanation.steps.front();
   // Improvements are exact figures; without the exact engine there are none (every
   // success_if_perfect would be 0 and the first step would win by default).
   if (exact->exact) {
@@ -95,11 +100,12 @@ Result<PlanExplanation> PlanAssessor::Explain(const Term& action, const Context&
     }
   }
   explanation.note = exact->exact
-                         ? fmt::format("failure shares by Monte Carlo ({} samples); "
-                                       "improvements exact{}",
-                                       simulated->samples, scaled)
-                         : fmt::format("by Monte Carlo ({} samples); {}{}", simulated->samples,
-                                       exact->reason, scaled);
+                         ? fmt::format(
+                               "failure shares by Monte Carlo ({} samples); "
+                               "improvements exact{}",
+                               simulated->samples, scaled)
+                         : fmt::format("by Monte Carlo ({} samples); {}{}",
+                                       simulated->samples, exact->reason, scaled);
   return explanation;
 }
 

@@ -13,9 +13,9 @@ namespace selfassess {
 
 // One step's part in a plan's risk.
 struct StepRisk {
-  std::string step;               // the step's label, "look(right)"
+  std::string step;  // the step's label, "look(right)"
   int top_level_step = -1;
-  double failure_share = 0.0;     // P(the plan fails at this step)
+  double failure_share = 0.0;       // P(the plan fails at this step)
   double success_if_perfect = 0.0;  // the plan's success if this step always succeeded
 };
 

@@ -1,8 +1,6 @@
 #include "goalmgr/control/choose_runner.h"
 
-#include "goalmgr/control/loop_runner.h"
-#include "goalmgr/control/runners.h"
-#include "model/number_format.h"
+#include <fmt/format.h>
 
 #include <cmath>
 #include <cstddef>
@@ -10,11 +8,14 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
+#include "goalmgr/control/loop_runner.h"
+#include "goalmgr/control/runners.h"
+#include "model/number_format.h"
 
 namespace selfassess {
 
-Result<AlternativeChoice> ChooseByAssessment(const Step& choose_step, const Bindings& bindings,
+Result<AlternativeChoice> ChooseByAssessment(const Step& choose_step,
+                                             const Bindings& bindings,
                                              const Context& context,
                                              const PlanAssessor& assessor) {
   SELFASSESS_CHECK(choose_step.kind == Step::Kind::kChoose);
@@ -27,10 +28,11 @@ Result<AlternativeChoice> ChooseByAssessment(const Step& choose_step, const Bind
     const double figure = ranking->figures[i];
     // An alternative that never succeeded in the simulation has no time given success.
     // Side by side: the same decimals for each ("0.80 vs 0.83", "2.0 s vs 3.5 s").
-    figures += by_success ? FormatNumber(figure, {.decimals = 2, .keep_trailing_zeros = true})
-               : std::isfinite(figure)
-                   ? FormatNumber(figure, {.decimals = 1, .keep_trailing_zeros = true}) + " s"
-                   : std::string("unknown");
+    figures +=
+        by_success ? FormatNumber(figure, {.decimals = 2, .keep_trailing_zeros = true})
+        : std::isfinite(figure)
+            ? FormatNumber(figure, {.decimals = 1, .keep_trailing_zeros = true}) + " s"
+            : std::string("unknown");
   }
   return AlternativeChoice{ranking->chosen,
                            fmt::format("by {}: {}", ToString(ranking->by), figures)};
@@ -43,7 +45,8 @@ class ChooseRunner : public LoopRunner {
   void Start(ControlHost& host, NodeId node) override;
 
  private:
-  void Ended(ControlHost& host, NodeId node, bool succeeded, const std::string& reason) override;
+  void Ended(ControlHost& host, NodeId node, bool succeeded,
+             const std::string& reason) override;
   // One group: the chosen alternative.
   std::string GroupLabel(int) const override {
     return fmt::format("alternative {}", alternative_ + 1);
@@ -76,8 +79,10 @@ void ChooseRunner::Start(ControlHost& host, NodeId node) {
     return;
   }
   alternative_ = choice->index;
-  choice_ = fmt::format("alternative {} of {} ({})", alternative_ + 1, count, choice->reason);
-  host.execution_tree().node(node).justification = Because(Justification::Reason::kNone, choice_);
+  choice_ =
+      fmt::format("alternative {} of {} ({})", alternative_ + 1, count, choice->reason);
+  host.execution_tree().node(node).justification =
+      Because(Justification::Reason::kNone, choice_);
   host.NotifyNode(node);
   StartNextGroup(host, node);
 }
@@ -96,6 +101,8 @@ void ChooseRunner::Ended(ControlHost& host, NodeId node, bool succeeded,
 
 }  // namespace
 
-std::unique_ptr<ControlRunner> MakeChooseRunner() { return std::make_unique<ChooseRunner>(); }
+std::unique_ptr<ControlRunner> MakeChooseRunner() {
+  return std::make_unique<ChooseRunner>();
+}
 
 }  // namespace selfassess

@@ -13,11 +13,16 @@ void ControlRunner::GroupEnded(ControlHost& host, NodeId node, NodeId group) {
 
 std::unique_ptr<ControlRunner> MakeControlRunner(const Step& step) {
   switch (step.kind) {
-    case Step::Kind::kIf: return MakeIfRunner();
-    case Step::Kind::kRetry: return MakeRetryRunner();
-    case Step::Kind::kRepeat: return MakeRepeatRunner();
-    case Step::Kind::kChoose: return MakeChooseRunner();
-    case Step::Kind::kAction: break;
+    case Step::Kind::kIf:
+      return MakeIfRunner();
+    case Step::Kind::kRetry:
+      return MakeRetryRunner();
+    case Step::Kind::kRepeat:
+      return MakeRepeatRunner();
+    case Step::Kind::kChoose:
+      return MakeChooseRunner();
+    case Step::Kind::kAction:
+      break;
   }
   SELFASSESS_CHECK(false && "MakeControlRunner of an action step");
   return nullptr;

@@ -69,17 +69,20 @@ class ControlHost {
   // children). The node then ends with its last step: succeeded when every step did,
   // its justification "WHY and every step succeeded"; failed or canceled with the
   // first step that did not succeed.
-  virtual void RunBranch(NodeId node, const std::vector<Step>& steps, std::string why) = 0;
+  virtual void RunBranch(NodeId node, const std::vector<Step>& steps,
+                         std::string why) = 0;
   // Adds a running group node labelled `label` under `node` and runs `steps` in it;
   // GroupEnded(node, group) follows when it ends. Returns the group's id.
-  virtual NodeId StartGroup(NodeId node, std::string label, const std::vector<Step>& steps) = 0;
+  virtual NodeId StartGroup(NodeId node, std::string label,
+                            const std::vector<Step>& steps) = 0;
   // Ends `node` with `status`: failure post-conditions, observers, and the enclosing
   // script or group goes on. The runner must not touch the node afterwards.
   virtual void End(NodeId node, ActionStatus status, Justification justification) = 0;
   // The alternative of a `choose` step to run, by the goal manager's choice (its
   // callback, else the plan assessment), in `context`. Errors: why the alternatives
   // cannot be assessed.
-  virtual Result<AlternativeChoice> ChooseAlternative(const Step& choose, const Bindings& bindings,
+  virtual Result<AlternativeChoice> ChooseAlternative(const Step& choose,
+                                                      const Bindings& bindings,
                                                       const Context& context) = 0;
 };
 

@@ -12,14 +12,14 @@
 // node succeeds when the conjunction held, fails with kConditionFalse when not (the
 // else branch runs), and fails with kConditionError when the beliefs cannot evaluate
 // it (the if fails too). With no branch to run the node succeeds at once.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "goalmgr/control/control_runner.h"
 #include "goalmgr/control/runners.h"
@@ -71,14 +71,16 @@ void IfRunner::Start(ControlHost& host, NodeId node) {
   std::string why;
   std::optional<bool> held = Decide(host, node, why);
   if (!held) {
-    host.End(node, ActionStatus::kFailed, Because(Justification::Reason::kConditionError, why));
+    host.End(node, ActionStatus::kFailed,
+             Because(Justification::Reason::kConditionError, why));
     return;
   }
   const Step& step = *host.execution_tree().node(node).step;
   const std::vector<Step>& branch = *held ? step.then_steps : step.else_steps;
   if (branch.empty()) {
     host.End(node, ActionStatus::kSucceeded,
-             Because(Justification::Reason::kSucceeded, why + ", and there is no else branch"));
+             Because(Justification::Reason::kSucceeded,
+                     why + ", and there is no else branch"));
     return;
   }
   why += *held ? ", so the then branch ran" : ", so the else branch ran";
@@ -89,7 +91,8 @@ std::optional<bool> IfRunner::Decide(ControlHost& host, NodeId node, std::string
   const Step& step = *host.execution_tree().node(node).step;
   const Bindings bindings = host.execution_tree().node(node).arguments;
   const NodeId check_id = host.AddCheck(node, ConditionCheck::kIf, step.conditions);
-  const std::vector<Term> conditions = host.execution_tree().node(check_id).conditions;  // substituted
+  const std::vector<Term> conditions =
+      host.execution_tree().node(check_id).conditions;  // substituted
   const std::string conjunction = JoinTerms(conditions, " and ");
 
   // A `p:` condition is observed when the robot can observe every conjunct.
@@ -100,10 +103,12 @@ std::optional<bool> IfRunner::Decide(ControlHost& host, NodeId node, std::string
   std::string how;
   std::string notes;
   if (!observed.empty()) {
-    held = std::all_of(observed.begin(), observed.end(), [](bool value) { return value; });
+    held =
+        std::all_of(observed.begin(), observed.end(), [](bool value) { return value; });
     for (std::size_t i = 0; i < conditions.size(); ++i) {
       if (!observed[i] && !deciding) deciding = conditions[i];
-      if (auto applied = ApplyObserved(host.beliefs(), conditions[i], observed[i]); !applied) {
+      if (auto applied = ApplyObserved(host.beliefs(), conditions[i], observed[i]);
+          !applied) {
         notes += fmt::format("; {} could not be applied to the beliefs: {}",
                              conditions[i].ToString(), applied.error().message);
       }
@@ -131,7 +136,8 @@ std::optional<bool> IfRunner::Decide(ControlHost& host, NodeId node, std::string
       held ? Justification::Reason::kSucceeded : FailureReason(ConditionCheck::kIf),
       why + notes, deciding);
   host.NotifyNode(check_id);
-  if (!observed.empty()) host.RecordCondition(check_id, ConditionSignature(conditions), held);
+  if (!observed.empty())
+    host.RecordCondition(check_id, ConditionSignature(conditions), held);
   return held;
 }
 

@@ -15,8 +15,8 @@ void LoopRunner::GroupEnded(ControlHost& host, NodeId node, NodeId group) {
   const std::string reason = ended.justification.text;
   if (status == ActionStatus::kCanceled) {
     host.End(node, ActionStatus::kCanceled,
-             Because(Justification::Reason::kCanceled, label + " was canceled", std::nullopt,
-                     runs_ - 1));
+             Because(Justification::Reason::kCanceled, label + " was canceled",
+                     std::nullopt, runs_ - 1));
     return;
   }
   Ended(host, node, status == ActionStatus::kSucceeded, reason);

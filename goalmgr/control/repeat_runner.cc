@@ -6,9 +6,9 @@
 //
 // The node succeeds when every run does ("all 2 runs succeeded"; with times: 0 at once,
 // "nothing to do") and fails with the first run that fails ("run 2 of 2 failed: ...").
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "goalmgr/control/loop_runner.h"
 #include "goalmgr/control/runners.h"
@@ -22,14 +22,18 @@ class RepeatRunner : public LoopRunner {
     times_ = host.execution_tree().node(node).step->times;
     if (times_ > 0) return StartNextGroup(host, node);
     host.End(node, ActionStatus::kSucceeded,
-             Because(Justification::Reason::kSucceeded, "it was to run 0 times: nothing to do"));
+             Because(Justification::Reason::kSucceeded,
+                     "it was to run 0 times: nothing to do"));
   }
 
  private:
   std::string GroupLabel(int run) const override { return fmt::format("run {}", run); }
-  const std::vector<Step>& GroupSteps(const Step& step) const override { return step.body; }
+  const std::vector<Step>& GroupSteps(const Step& step) const override {
+    return step.body;
+  }
 
-  void Ended(ControlHost& host, NodeId node, bool succeeded, const std::string& reason) override {
+  void Ended(ControlHost& host, NodeId node, bool succeeded,
+             const std::string& reason) override {
     if (!succeeded) {
       // The first failed run ends the step.
       host.End(node, ActionStatus::kFailed,
@@ -51,6 +55,8 @@ class RepeatRunner : public LoopRunner {
 
 }  // namespace
 
-std::unique_ptr<ControlRunner> MakeRepeatRunner() { return std::make_unique<RepeatRunner>(); }
+std::unique_ptr<ControlRunner> MakeRepeatRunner() {
+  return std::make_unique<RepeatRunner>();
+}
 
 }  // namespace selfassess

@@ -6,10 +6,10 @@
 // The node succeeds with the first attempt that does ("attempt 2 of 3 succeeded") and
 // fails when the last fails ("all 3 attempts failed; the last: ..."). A failed
 // attempt's failure post-conditions stay applied when the next one starts.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <memory>
-
-#include <fmt/format.h>
 
 #include "goalmgr/control/loop_runner.h"
 #include "goalmgr/control/runners.h"
@@ -25,10 +25,15 @@ class RetryRunner : public LoopRunner {
   }
 
  private:
-  std::string GroupLabel(int run) const override { return fmt::format("attempt {}", run); }
-  const std::vector<Step>& GroupSteps(const Step& step) const override { return step.body; }
+  std::string GroupLabel(int run) const override {
+    return fmt::format("attempt {}", run);
+  }
+  const std::vector<Step>& GroupSteps(const Step& step) const override {
+    return step.body;
+  }
 
-  void Ended(ControlHost& host, NodeId node, bool succeeded, const std::string& reason) override {
+  void Ended(ControlHost& host, NodeId node, bool succeeded,
+             const std::string& reason) override {
     if (succeeded) {
       host.End(node, ActionStatus::kSucceeded,
                Because(Justification::Reason::kSucceeded,
@@ -37,10 +42,10 @@ class RetryRunner : public LoopRunner {
     }
     if (runs() < attempts_) return StartNextGroup(host, node);
     // The last attempt failed: its reason is the step's.
-    const std::string text = attempts_ == 1
-                                 ? fmt::format("its only attempt failed: {}", reason)
-                                 : fmt::format("all {} attempts failed; the last: {}",
-                                               attempts_, reason);
+    const std::string text =
+        attempts_ == 1
+            ? fmt::format("its only attempt failed: {}", reason)
+            : fmt::format("all {} attempts failed; the last: {}", attempts_, reason);
     host.End(node, ActionStatus::kFailed,
              Because(Justification::Reason::kStepFailed, text, std::nullopt, runs() - 1));
   }
@@ -50,6 +55,8 @@ class RetryRunner : public LoopRunner {
 
 }  // namespace
 
-std::unique_ptr<ControlRunner> MakeRetryRunner() { return std::make_unique<RetryRunner>(); }
+std::unique_ptr<ControlRunner> MakeRetryRunner() {
+  return std::make_unique<RetryRunner>();
+}
 
 }  // namespace selfassess

@@ -77,7 +77,8 @@ TEST_F(SelfAssessmentTest, ComparesAndExplainsInTheCurrentContext) {
   auto comparison = assessment_.Compare(T("dance"), T("wave"), CompareBy::kSuccess);
   ASSERT_TRUE(comparison) << comparison.error().message;
   EXPECT_EQ(comparison->better, 0) << "0.9 against wave's 0.25";
-  auto by_deadline = assessment_.Compare(T("dance"), T("wave"), CompareBy::kDeadline, 30.0);
+  auto by_deadline =
+      assessment_.Compare(T("dance"), T("wave"), CompareBy::kDeadline, 30.0);
   ASSERT_TRUE(by_deadline) << by_deadline.error().message;
   EXPECT_EQ(by_deadline->deadline_s, 30.0);
   auto explanation = assessment_.Explain(T("wave"));
@@ -94,12 +95,14 @@ TEST(GoalManagerOptionsDeathTest, AnInvalidOptionAbortsTheConstruction) {
   PerformanceModel model;
   GoalManagerOptions options;
   options.assessment.monte_carlo.samples = 0;
-  EXPECT_DEATH(GoalManager(library, *library.MakeInitialBeliefs(), model, robot, clock, options),
-               "samples 0");
+  EXPECT_DEATH(
+      GoalManager(library, *library.MakeInitialBeliefs(), model, robot, clock, options),
+      "samples 0");
   GoalManagerOptions level;
   level.estimator.level = 1.5;
-  EXPECT_DEATH(GoalManager(library, *library.MakeInitialBeliefs(), model, robot, clock, level),
-               "1.5");
+  EXPECT_DEATH(
+      GoalManager(library, *library.MakeInitialBeliefs(), model, robot, clock, level),
+      "1.5");
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 // The number policy of every user-facing line (model/number_format.h).
 #include "model/number_format.h"
 
-#include <limits>
-
 #include <gtest/gtest.h>
+
+#include <limits>
 
 namespace selfassess {
 namespace {
@@ -39,7 +39,8 @@ TEST(NumberFormat, DecimalsForFiguresSideBySide) {
   const NumberStyle two{.decimals = 2, .keep_trailing_zeros = true};
   EXPECT_EQ(FormatNumber(0.8, two), "0.80");
   EXPECT_EQ(FormatNumber(0.0, two), "0.00");
-  EXPECT_EQ(FormatNumber(0.125, {.decimals = 2}), "0.12") << "round half to even of 0.125";
+  EXPECT_EQ(FormatNumber(0.125, {.decimals = 2}), "0.12")
+      << "round half to even of 0.125";
   const NumberStyle change{.decimals = 5, .exponent_for_tiny = true, .plus_sign = true};
   EXPECT_EQ(FormatNumber(5.5 / 6.0 - 0.9, change), "+0.01667");
   EXPECT_EQ(FormatNumber(-0.1, change), "-0.1");

@@ -2,10 +2,10 @@
 // a script without a model of its own (PlanAssessor): its plan's exact moments.
 #include "plans/plan_composition.h"
 
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "plans/plan_assessor.h"
 #include "tests/support/test_library.h"
@@ -21,8 +21,10 @@ class PlanCompositionTest : public testing::Test {
  protected:
   void RecordN(std::string_view signature, int successes, int failures) {
     for (int i = 0; i < successes + failures; ++i) {
-      Observation observation{*Signature::Parse(signature), {},
-                              i < successes ? Outcome::kSuccess : Outcome::kFailure, 1.0};
+      Observation observation{*Signature::Parse(signature),
+                              {},
+                              i < successes ? Outcome::kSuccess : Outcome::kFailure,
+                              1.0};
       ASSERT_TRUE(model_.Record(observation));
     }
   }
@@ -124,9 +126,10 @@ TEST(PlanCompositionControlSteps, AControlStepScriptsPriorIsItsComposedPlan) {
   ASSERT_TRUE(model.Record({*Signature::Parse("settle"), {}, Outcome::kSuccess, 1.0}));
   ComposingSuccessEstimator composing(*library, model);
   const SuccessEstimator& estimator = composing.estimator();
-  // score = 1 - (1 - p)^2 with p ~ Beta(1, 1): E = 1 - 1/3 = 2/3; E[S^2] = E[(2p - p^2)^2]
-  // = 4/3 - 4/4 + 1/5 = 8/15, so Var = 8/15 - 4/9 = 4/45 and the moment-matched strength
-  // is m(1 - m)/Var - 1 = (2/9)/(4/45) - 1 = 1.5: Beta(1, 0.5), updated to Beta(2, 0.5).
+  // score = 1 - (1 - p)^2 with p ~ Beta(1, 1): E = 1 - 1/3 = 2/3; E[S^2] = E[(2p -
+  // p^2)^2] = 4/3 - 4/4 + 1/5 = 8/15, so Var = 8/15 - 4/9 = 4/45 and the moment-matched
+  // strength is m(1 - m)/Var - 1 = (2/9)/(4/45) - 1 = 1.5: Beta(1, 0.5), updated to
+  // Beta(2, 0.5).
   auto prior = estimator.PriorOf(*Signature::Parse("score"));
   ASSERT_TRUE(prior) << prior.error().message;
   EXPECT_EQ(prior->source, EstimateSource::kComposed);

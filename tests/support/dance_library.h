@@ -12,7 +12,8 @@ namespace selfassess::testing_support {
 
 // The path of the dance library file.
 inline std::string DanceLibraryPath() {
-  return std::string(SELFASSESS_SOURCE_DIR) + "/tests/support/testdata/dance_library.yaml";
+  return std::string(SELFASSESS_SOURCE_DIR) +
+         "/tests/support/testdata/dance_library.yaml";
 }
 
 // The file's text; empty when it cannot be read (the library then fails to load,
