@@ -6,13 +6,13 @@
 
 namespace selfassess {
 
-constexpr EnumNames<EstimateSource, 7> kSourceNames{
+constexpr EnumNames<EstimateSource, 7> kNames{
     "estimate source", "context|signature|action|logistic|composed|prior|default"};
 
-std::string_view ToString(EstimateSource source) { return kSourceNames.Name(source); }
+std::string_view ToString(EstimateSource source) { return kNames.Name(source); }
 
 Result<EstimateSource> ParseEstimateSource(std::string_view text) {
-  return kSourceNames.Parse(text);
+  return kNames.Parse(text);
 }
 
 BetaBernoulli SuccessEstimate::distribution() const {

@@ -6,14 +6,12 @@
 
 namespace selfassess {
 
-constexpr EnumNames<GoalStatus, 6> kGoalStatusNames{
+constexpr EnumNames<GoalStatus, 6> kNames{
     "goal status", "pending|active|suspended|canceled|satisfied|failed"};
 
-std::string_view ToString(GoalStatus status) { return kGoalStatusNames.Name(status); }
+std::string_view ToString(GoalStatus status) { return kNames.Name(status); }
 
-Result<GoalStatus> ParseGoalStatus(std::string_view text) {
-  return kGoalStatusNames.Parse(text);
-}
+Result<GoalStatus> ParseGoalStatus(std::string_view text) { return kNames.Parse(text); }
 
 bool IsTerminal(GoalStatus status) {
   return status == GoalStatus::kCanceled || status == GoalStatus::kSatisfied ||
