@@ -21,7 +21,6 @@ namespace selfassess {
 struct ComposedMoments {
   double mean = 1.0;           // E[S]
   double second_moment = 1.0;  // E[S^2]
-  double observations = 0.0;   // the trials behind the steps' distributions, summed
 };
 
 // A script's composition, or why it has none: an `if` that only beliefs can decide,

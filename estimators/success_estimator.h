@@ -103,9 +103,10 @@ class SuccessEstimator {
   [[nodiscard]] Result<std::optional<SuccessEstimate>> EstimateOwn(
       const Term& action, const Context& context = {}, int depth = 0) const;
 
-  // The prior of a signature: the library's explicit prior; else, when sibling
-  // signatures of its action have data, the pooled prior of level 3; else (a script)
-  // its composed Beta capped at composed_prior_max_strength; else Beta(1, 1).
+  // The prior of a signature: the library's explicit prior; else its base prior (a
+  // script's composed Beta capped at composed_prior_max_strength, a primitive's
+  // Beta(1, 1)), pooled (level 3) towards its action when sibling signatures of the
+  // action have data; a script without a composition keeps Beta(1, 1), unpooled.
   [[nodiscard]] Result<SignaturePrior> PriorOf(const Signature& signature) const;
 
   const EstimatorOptions& options() const { return options_; }

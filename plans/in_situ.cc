@@ -25,16 +25,19 @@ double ScaleByPlan(double own_mean, double composed_rest, double composed_all,
   return std::pow(std::clamp(own_mean, 0.0, 1.0), exponent);
 }
 
+double SuccessAfterSteps(std::optional<double> own_mean, double composed_all,
+                         double composed_done, int steps, int done, double running_factor) {
+  const double rest = std::clamp(
+      RemainingComposedSuccess(composed_all, composed_done) * running_factor, 0.0, 1.0);
+  if (!own_mean) return rest;
+  return ScaleByPlan(*own_mean, rest, composed_all, RemainingShare(steps, done));
+}
+
 double InSituSuccess(const InSituBaseline& baseline, int done, double running_factor) {
-  const int steps = baseline.steps();
-  const double composed_all = baseline.prefix_success.back();
-  const double rest =
-      std::clamp(RemainingComposedSuccess(composed_all, baseline.prefix_success[done]) *
-                     running_factor,
-                 0.0, 1.0);
-  if (!baseline.own_model) return rest;
-  return ScaleByPlan(baseline.a_priori_mean, rest, composed_all,
-                     RemainingShare(steps, done));
+  return SuccessAfterSteps(
+      baseline.own_model ? std::optional<double>(baseline.a_priori_mean) : std::nullopt,
+      baseline.prefix_success.back(), baseline.prefix_success[done], baseline.steps(), done,
+      running_factor);
 }
 
 }  // namespace selfassess

@@ -16,6 +16,7 @@
 #ifndef SELFASSESS_PLANS_IN_SITU_H_
 #define SELFASSESS_PLANS_IN_SITU_H_
 
+#include <optional>
 #include <vector>
 
 namespace selfassess {
@@ -52,10 +53,17 @@ double RemainingShare(int steps, int done);
 double ScaleByPlan(double own_mean, double composed_rest, double composed_all,
                    double share_if_riskless);
 
-// The in situ success of a goal after `done` of baseline.steps() steps succeeded, the
-// rest's composed success multiplied by `running_factor` (the factor by which the
-// time already spent in the current step changes it; 1 when none has been spent):
-// the own model's rule or the plan's, as the baseline says.
+// The success once `done` of `steps` top-level steps have succeeded, C_all and C_done
+// the composed success of the whole plan and of the steps done, the rest's composed
+// success multiplied by `running_factor` (the factor by which the time already spent
+// in the current step changes it; 1 when none has been spent): the own model's rule
+// when `own_mean` is given, else the plan's. What in situ answers and the what-if "as
+// if the first k steps were done" both compute.
+double SuccessAfterSteps(std::optional<double> own_mean, double composed_all,
+                         double composed_done, int steps, int done,
+                         double running_factor = 1.0);
+
+// SuccessAfterSteps of a running goal from its frozen baseline.
 double InSituSuccess(const InSituBaseline& baseline, int done, double running_factor);
 
 }  // namespace selfassess

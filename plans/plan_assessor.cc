@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <utility>
 
 #include "model/number_format.h"
@@ -48,7 +47,16 @@ PlanAssessor::PlanAssessor(const ActionLibrary& library, const PerformanceModel&
       beliefs_(beliefs),
       options_(std::move(options)),
       success_(library, model, options_.success, options_.build, options_.exact),
-      success_durations_(library, model, options_.duration),
+      // With a deadline, P(done within it) of an action's own model comes with its
+      // duration estimate.
+      success_durations_(library, model,
+                         [&] {
+                           DurationOptions successes = options_.duration;
+                           if (options_.monte_carlo.deadline_s) {
+                             successes.within_s = options_.monte_carlo.deadline_s;
+                           }
+                           return successes;
+                         }()),
       failure_durations_(library, model,
                          [&] {
                            DurationOptions failures = options_.duration;
@@ -102,12 +110,12 @@ Result<PlanAssessor::Answer> PlanAssessor::AnswerFor(const Term& action,
   if (primitive) {
     // Its one-leaf plan is built only to check the hypotheses against it.
     if (!hypotheses.empty()) {
-      auto plan = BuildPlan(action, context, hypotheses, Root::kAsAnyStep);
+      auto plan = BuildPlan(action, context, hypotheses);
       if (!plan) return std::unexpected(plan.error());
     }
     return Default(action, context);
   }
-  auto plan = BuildPlan(action, context, hypotheses, Root::kAsAnyStep);
+  auto plan = BuildPlan(action, context, hypotheses);
   if (!plan) return std::unexpected(plan.error());
   if (hypotheses.only_completed()) {
     return CompletedSteps(*plan, action, context, hypotheses.completed);
@@ -162,24 +170,18 @@ Result<PlanAssessor::Answer> PlanAssessor::OwnModel(const SuccessEstimate& own,
   if (!duration) return std::unexpected(duration.error());
   if (*duration) {
     answer.duration = std::move(**duration);
-    if (deadline_s) {
-      // Success and time taken as independent for an action's own model.
-      DurationOptions within = options_.duration;
-      within.within_s = deadline_s;
-      auto timed = DurationEstimator(library_, model_, within).Estimate(action, context);
-      if (timed && timed->probability_within) {
-        answer.duration.within_s = deadline_s;
-        answer.duration.probability_within = timed->probability_within;
-        answer.success_within_deadline =
-            MonteCarloFigure{own.mean * *timed->probability_within, 0.0};
-      }
+    // Success and time taken as independent for an action's own model: the deadline's
+    // P(done within) is the duration estimator's (its within_s, see the constructor).
+    if (deadline_s && answer.duration.probability_within) {
+      answer.success_within_deadline =
+          MonteCarloFigure{own.mean * *answer.duration.probability_within, 0.0};
     }
     return answer;
   }
   // Its steps' time depends on control steps: the duration comes from its plan.
-  auto plan = BuildPlan(action, context, {}, Root::kExpanded);
+  auto plan = BuildPlan(action, context, {});
   if (!plan) return std::unexpected(plan.error());
-  auto simulated = ComposedPlan(*plan, action, context);
+  auto simulated = SimulatedDurations(*plan, action, context);
   if (!simulated) return std::unexpected(simulated.error());
   answer.duration = std::move(simulated->duration);
   answer.simulation = std::move(simulated->simulation);
@@ -194,33 +196,30 @@ Result<PlanAssessor::Answer> PlanAssessor::ScaledOwnModel(
     const SuccessEstimate& own, const Term& action, const Context& context,
     const Hypotheses& hypotheses) const {
   // Its log-risk scaled by the plan's composed effect of the hypotheses.
-  auto full = BuildPlan(action, context, {}, Root::kExpanded);
+  auto full = BuildPlan(action, context, {});
   if (!full) return std::unexpected(full.error());
-  auto changed = BuildPlan(action, context, hypotheses, Root::kExpanded);
+  auto changed = BuildPlan(action, context, hypotheses);
   if (!changed) return std::unexpected(changed.error());
   auto composed_full = ComposedSuccess(*full);
   if (!composed_full) return std::unexpected(composed_full.error());
-  double composed_changed = 0.0;
-  double share_if_riskless = 1.0;
+  auto simulated = ComposedPlan(*changed, action, context);
+  if (!simulated) return std::unexpected(simulated.error());
+  double composed_changed = simulated->success.mean;  // exact, or sampled
+  double mean = 0.0;
   if (hypotheses.only_completed()) {
     // As in situ after that many steps: the rest is C_n / C_k of the whole plan (the
     // steps done share unknowns with the rest, so their success says something of it).
     auto prefix = PrefixSuccess(*full, hypotheses.completed);
     if (!prefix) return std::unexpected(prefix.error());
     composed_changed = RemainingComposedSuccess(*composed_full, *prefix);
-    share_if_riskless = RemainingShare(TopLevelSteps(*full), hypotheses.completed);
+    mean = SuccessAfterSteps(own.mean, *composed_full, *prefix, TopLevelSteps(*full),
+                             hypotheses.completed);
   } else {
-    auto composed = ComposedSuccess(*changed);
-    if (!composed) return std::unexpected(composed.error());
-    composed_changed = *composed;
+    mean = ScaleByPlan(own.mean, composed_changed, *composed_full, 1.0);
   }
-  auto simulated = ComposedPlan(*changed, action, context);
-  if (!simulated) return std::unexpected(simulated.error());
   Answer answer;
   answer.method = AssessmentMethod::kOwnModelScaledByPlan;
-  answer.success = SuccessAnswer::OfMeanAndStrength(
-      ScaleByPlan(own.mean, composed_changed, *composed_full, share_if_riskless),
-      own.alpha + own.beta);
+  answer.success = SuccessAnswer::OfMeanAndStrength(mean, own.alpha + own.beta);
   answer.success.source = own.source;
   answer.success.n = own.n;
   answer.success.prior = own.prior;
@@ -271,21 +270,33 @@ Result<PlanAssessor::Answer> PlanAssessor::ComposedPlan(const Plan& plan,
                                               simulated->success_variance.value);
     answer.success.note = fmt::format(
         "Monte Carlo ({}: {} samples, standard error {}); interval from the "
-        "moment-matched "
-        "Beta",
-        exact->reason, simulated->samples,
-        WrittenNumber(simulated->success.standard_error));
+        "moment-matched Beta",
+        exact->reason, simulated->samples, WrittenNumber(simulated->success.standard_error));
   }
   answer.success.source = EstimateSource::kComposed;
   answer.success.n = Observations(plan);
   answer.success.prior = "none of its own: the composition of its plan";
-  if (simulated && options_.durations) {
-    answer.duration = DurationGivenSuccess(*simulated, options_.monte_carlo);
-    answer.duration.action = action.ToString();
-    answer.duration.context = context;
-    answer.success_within_deadline = simulated->success_within_deadline;
-  }
+  if (simulated && options_.durations) AddDurations(*simulated, action, context, answer);
   answer.simulation = std::move(simulated);
+  return answer;
+}
+
+void PlanAssessor::AddDurations(const MonteCarloResult& simulated, const Term& action,
+                                const Context& context, Answer& answer) const {
+  answer.duration = DurationGivenSuccess(simulated, options_.monte_carlo);
+  answer.duration.action = action.ToString();
+  answer.duration.context = context;
+  answer.success_within_deadline = simulated.success_within_deadline;
+}
+
+Result<PlanAssessor::Answer> PlanAssessor::SimulatedDurations(const Plan& plan,
+                                                              const Term& action,
+                                                              const Context& context) const {
+  auto simulated = SimulatePlan(plan, WithMedian(options_.monte_carlo));
+  if (!simulated) return std::unexpected(simulated.error());
+  Answer answer;
+  AddDurations(*simulated, action, context, answer);
+  answer.simulation = std::move(*simulated);
   return answer;
 }
 
@@ -298,14 +309,16 @@ Result<PlanAssessor::Answer> PlanAssessor::CompletedSteps(const Plan& plan,
   // the steps done) gives the durations and the spread.
   auto answer = ComposedPlan(plan, action, context);
   if (!answer) return answer;
-  auto full = BuildPlan(action, context, {}, Root::kAsAnyStep);
+  auto full = BuildPlan(action, context, {});
   if (!full) return std::unexpected(full.error());
   auto composed_full = ComposedSuccess(*full);
   if (!composed_full) return std::unexpected(composed_full.error());
   auto prefix = PrefixSuccess(*full, completed);
   if (!prefix) return std::unexpected(prefix.error());
   SuccessAnswer rest = SuccessAnswer::OfMeanAndStrength(
-      RemainingComposedSuccess(*composed_full, *prefix), answer->success.beta.strength());
+      SuccessAfterSteps(std::nullopt, *composed_full, *prefix, TopLevelSteps(*full),
+                        completed),
+      answer->success.beta.strength());
   rest.source = answer->success.source;
   rest.n = answer->success.n;
   rest.prior = std::move(answer->success.prior);
@@ -318,10 +331,10 @@ Result<PlanAssessor::Answer> PlanAssessor::CompletedSteps(const Plan& plan,
 }
 
 Result<Plan> PlanAssessor::BuildPlan(const Term& action, const Context& context,
-                                     const Hypotheses& hypotheses, Root root) const {
+                                     const Hypotheses& hypotheses) const {
   PlanBuildOptions build = options_.build;
-  build.expand_root = root == Root::kExpanded;
-  PlanBuilder builder(library_, model_, beliefs_, success_estimator(), &durations_,
+  build.expand_root = true;
+  PlanBuilder builder(library_, model_, beliefs_, success_estimator(), durations_,
                       build);
   return builder.Build(action, context, hypotheses);
 }
@@ -359,18 +372,11 @@ Result<InSituBaseline> PlanAssessor::Baseline(const Term& action,
   auto own = success_estimator().EstimateOwn(action, context);
   if (!own) return std::unexpected(own.error());
   baseline.own_model = own->has_value();
-  auto plan = BuildPlan(action, context, {}, Root::kExpanded);
+  auto plan = BuildPlan(action, context, {});
   if (!plan) return std::unexpected(plan.error());
   baseline.prefix_success.push_back(1.0);
-  const PlanNode& root = plan->nodes[plan->root];
-  if (root.kind != PlanNode::Kind::kSequence) {
-    auto composed = ComposedSuccess(*plan);
-    if (!composed) return std::unexpected(composed.error());
-    baseline.prefix_success.push_back(*composed);
-    return baseline;
-  }
-  for (std::size_t k = 1; k <= root.children.size(); ++k) {
-    auto composed = PrefixSuccess(*plan, static_cast<int>(k));
+  for (int k = 1; k <= TopLevelSteps(*plan); ++k) {
+    auto composed = PrefixSuccess(*plan, k);
     if (!composed) return std::unexpected(composed.error());
     // Prefixes can only lose success; sampling noise must not make the answer fall.
     baseline.prefix_success.push_back(
@@ -395,15 +401,12 @@ Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action,
   std::optional<Answer> rest;
   RunningFactor running;
   if (done < steps) {
-    auto plan = BuildPlan(action, context, remaining, Root::kExpanded);
+    auto plan = BuildPlan(action, context, remaining);
     if (!plan) return std::unexpected(plan.error());
-    if (plan->nodes[plan->root].kind == PlanNode::Kind::kLeaf) {
-      plan->nodes[plan->root].elapsed_s = progress.elapsed_s;
-    }
     auto assessed = ComposedPlan(*plan, action, context);
     if (!assessed) return std::unexpected(assessed.error());
     rest = std::move(*assessed);
-    auto factor = RunningStepFactor(*plan, action, context, remaining, *rest);
+    auto factor = RunningStepFactor(*plan, progress.elapsed_s, *rest);
     if (!factor) return std::unexpected(factor.error());
     running = std::move(*factor);
   }
@@ -431,31 +434,30 @@ Result<PlanAssessment> PlanAssessor::AssessInSitu(const Term& action,
   return Finish(std::move(answer), action, context);
 }
 
-Result<PlanAssessor::RunningFactor> PlanAssessor::RunningStepFactor(
-    const Plan& rest, const Term& action, const Context& context,
-    const Hypotheses& remaining, Answer& answer) const {
+Result<PlanAssessor::RunningFactor> PlanAssessor::RunningStepFactor(const Plan& rest,
+                                                                   double elapsed_s,
+                                                                   Answer& answer) const {
   // P(the current step succeeds | it has run elapsed_s) / P(it succeeds): the factor by
   // which the time already spent changes the remaining composed success (Monte Carlo:
   // the sampler conditions the in-progress step's outcome on its survival).
   RunningFactor running;
-  if (remaining.current_elapsed_s <= 0.0) return running;
+  if (elapsed_s <= 0.0) return running;
   if (!answer.simulation) {  // success only: the conditioning still needs it
     auto sampled = SimulatePlan(rest, options_.monte_carlo);
     if (!sampled) return std::unexpected(sampled.error());
     answer.simulation = std::move(*sampled);
   }
-  Hypotheses fresh = remaining;
-  fresh.current_elapsed_s = 0.0;
-  auto unconditioned = BuildPlan(action, context, fresh, Root::kExpanded);
-  if (!unconditioned) return std::unexpected(unconditioned.error());
-  auto before = ComposedSuccess(*unconditioned);
+  // The same plan with no time spent in the current step.
+  Plan unconditioned = rest;
+  for (PlanNode& node : unconditioned.nodes) node.elapsed_s = 0.0;
+  auto before = ComposedSuccess(unconditioned);
   if (!before) return std::unexpected(before.error());
   if (*before > 0.0) {
     running.factor = answer.simulation->success.value / *before;
     running.note = fmt::format(
         "; the current step has run {} s: the rest succeeds {} times as often (Monte "
         "Carlo, standard error {})",
-        WrittenNumber(remaining.current_elapsed_s), WrittenNumber(running.factor),
+        WrittenNumber(elapsed_s), WrittenNumber(running.factor),
         WrittenNumber(answer.simulation->success.standard_error / *before));
   }
   return running;
@@ -464,7 +466,7 @@ Result<PlanAssessor::RunningFactor> PlanAssessor::RunningStepFactor(
 Result<AlternativeRanking> PlanAssessor::RankAlternatives(const Step& choose,
                                                           const Bindings& bindings,
                                                           const Context& context) const {
-  PlanBuilder builder(library_, model_, beliefs_, success_estimator(), &durations_,
+  PlanBuilder builder(library_, model_, beliefs_, success_estimator(), durations_,
                       options_.build);
   return builder.RankAlternatives(choose, bindings, context);
 }

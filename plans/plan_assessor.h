@@ -137,10 +137,6 @@ class PlanAssessor {
     std::optional<MonteCarloFigure> success_within_deadline;
     std::optional<MonteCarloResult> simulation;
   };
-  // How a plan's root is built: as any step (a leaf when it has its own model), or
-  // expanded through its steps whatever its model (in situ, explanations, what-ifs of
-  // an own model).
-  enum class Root { kAsAnyStep, kExpanded };
 
   // Assess without the root's conditions: picks the answer mode.
   Result<Answer> AnswerFor(const Term& action, const Context& context,
@@ -156,27 +152,35 @@ class PlanAssessor {
   Result<Answer> Default(const Term& action, const Context& context) const;
   Result<Answer> ComposedPlan(const Plan& plan, const Term& action,
                               const Context& context) const;
+  // The plan's durations (given success) and P(succeeded within the deadline) by Monte
+  // Carlo, for an answer whose success comes from elsewhere.
+  Result<Answer> SimulatedDurations(const Plan& plan, const Term& action,
+                                    const Context& context) const;
+  // The duration and P(succeeded within the deadline) of a simulated plan into `answer`.
+  void AddDurations(const MonteCarloResult& simulated, const Term& action,
+                    const Context& context, Answer& answer) const;
   Result<Answer> CompletedSteps(const Plan& plan, const Term& action,
                                 const Context& context, int completed) const;
   // The summarized assessment of an answer.
   PlanAssessment Finish(Answer answer, const Term& action, const Context& context) const;
 
+  // The plan of `action` under `hypotheses`, expanded at its root whatever its model
+  // (a root without one is expanded anyway; one with its own model is what in situ
+  // answers, explanations and what-ifs take apart).
   Result<Plan> BuildPlan(const Term& action, const Context& context,
-                         const Hypotheses& hypotheses, Root root) const;
+                         const Hypotheses& hypotheses) const;
   // The plan's success, exact where possible, else sampled.
   Result<double> ComposedSuccess(const Plan& plan) const;
   // C_k: the composed success of the first `steps` top-level steps of `plan`.
   Result<double> PrefixSuccess(const Plan& plan, int steps) const;
-  // The factor by which the time the current step has run changes the rest's success,
-  // and the note that says so. `answer` is the rest's assessment (`rest` its plan,
-  // built under `remaining`), simulated here when it was not.
+  // The factor by which the `elapsed_s` the current step has run changes the rest's
+  // success, and the note that says so. `answer` is the rest's assessment (`rest` its
+  // plan, the current step marked in progress), simulated here when it was not.
   struct RunningFactor {
     double factor = 1.0;
     std::string note;
   };
-  Result<RunningFactor> RunningStepFactor(const Plan& rest, const Term& action,
-                                          const Context& context,
-                                          const Hypotheses& remaining,
+  Result<RunningFactor> RunningStepFactor(const Plan& rest, double elapsed_s,
                                           Answer& answer) const;
 
   const ActionLibrary& library_;

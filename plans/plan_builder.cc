@@ -65,7 +65,7 @@ BetaBernoulli PlanBuilder::ConditionBeta(const std::vector<Term>& conditions, do
 
 PlanBuilder::PlanBuilder(const ActionLibrary& library, const PerformanceModel& model,
                          const BeliefStore* beliefs, const SuccessEstimator& success,
-                         const StepDurations* durations, PlanBuildOptions options)
+                         const StepDurations& durations, PlanBuildOptions options)
     : library_(library),
       model_(model),
       beliefs_(beliefs),
@@ -92,6 +92,11 @@ class PlanBuilder::Expansion {
     auto root = ExpandAction(action, 0, -1, /*is_root=*/true);
     if (!root) return std::unexpected(root.error());
     plan_.root = *root;
+    // A primitive's plan is its one leaf, which is then the step in progress.
+    if (plan_.nodes[*root].kind == PlanNode::Kind::kLeaf &&
+        hypotheses_.current_elapsed_s > 0.0) {
+      MarkInProgress(*root, hypotheses_.current_elapsed_s);
+    }
     if (hypotheses_.completed > 0 && completed_seen_ < hypotheses_.completed) {
       return MakeError(ErrorCode::kInvalidArgument,
                        fmt::format("{} completed steps assumed, but {} has {} top-level steps",
@@ -133,12 +138,10 @@ class PlanBuilder::Expansion {
     } else {
       variable.source = std::string(ToString(EstimateSource::kDefault));
     }
-    if (builder_.durations_ != nullptr) {
-      auto durations = DurationsOf(action, depth);
-      if (!durations) return std::unexpected(durations.error());
-      variable.success_duration = durations->first;
-      variable.failure_duration = durations->second;
-    }
+    auto durations = DurationsOf(action, depth);
+    if (!durations) return std::unexpected(durations.error());
+    variable.success_duration = durations->first;
+    variable.failure_duration = durations->second;
     int index = plan_.AddVariable(std::move(variable));
     variables_[key] = index;
     return index;
@@ -167,10 +170,10 @@ class PlanBuilder::Expansion {
   // control steps (no runs, no duration_prior), SimulatedDurations.
   Result<std::pair<NormalInverseGamma, NormalInverseGamma>> DurationsOf(const Term& action,
                                                                         int depth) {
-    auto success = builder_.durations_->success.EstimateOwn(action, context_);
+    auto success = builder_.durations_.success.EstimateOwn(action, context_);
     if (!success) return std::unexpected(success.error());
     if (!*success) return SimulatedDurations(action, depth);
-    auto failure = builder_.durations_->failure.Estimate(action, context_);
+    auto failure = builder_.durations_.failure.Estimate(action, context_);
     return std::pair{(*success)->parameters,
                      failure ? failure->parameters : (*success)->parameters};
   }
@@ -213,8 +216,8 @@ class PlanBuilder::Expansion {
       return MakeError(ErrorCode::kNotFound,
                        fmt::format("unknown action '{}' in the plan", action.ToString()));
     }
-    // A root expanded whatever its model is not asked for one (the success estimator
-    // builds such plans for the prior of a script with control steps).
+    // A root expanded whatever its model is not asked for one (a composed prior, in
+    // situ answers, explanations and what-ifs build such plans).
     const bool force_expand =
         is_root && builder_.options_.expand_root && !match->script->primitive;
     std::optional<SuccessEstimate> own;

@@ -43,8 +43,9 @@ struct PlanBuildOptions {
   std::size_t max_nodes = 200000;
   // Default 2. Prior strength (pseudo-observations) of an `if`'s p: for its condition.
   double condition_prior_strength = 2.0;
-  // Default false. Expand the root through its steps even when it has its own model
-  // (for in situ assessment and explanations of a script with an explicit prior).
+  // Default false. Expand the root through its steps even when it has its own model:
+  // what the plan assessor, in situ answers, explanations and what-ifs take apart, and
+  // a script's composed prior (plans/plan_composition.h).
   bool expand_root = false;
   // Default 0. Scripts already being expanded around this plan (a plan built for the
   // composed prior or the durations of a step of another plan); they count against
@@ -64,12 +65,11 @@ class PlanBuilder {
  public:
   // Everything must outlive the builder. `beliefs` may be null: then every `if`
   // without p: and without a hypothesis is an error (it cannot be decided).
-  // `durations` may be null for a plan whose success alone is wanted (a composed
-  // prior): its variables then carry no duration parameters (default-constructed
-  // Normal–Inverse-Gamma), and only its success may be computed or sampled.
+  // `durations` give every variable its duration parameters (a `choose ... by:
+  // duration` is ranked by them even in a plan whose success alone is wanted).
   PlanBuilder(const ActionLibrary& library, const PerformanceModel& model,
               const BeliefStore* beliefs, const SuccessEstimator& success,
-              const StepDurations* durations, PlanBuildOptions options = {});
+              const StepDurations& durations, PlanBuildOptions options = {});
 
   // Builds the plan of a ground action in `context` under `hypotheses`. Errors:
   // kNotFound (unknown action, or a step naming one), kInvalidArgument (a term with
@@ -98,7 +98,7 @@ class PlanBuilder {
   const PerformanceModel& model_;
   const BeliefStore* beliefs_;
   const SuccessEstimator& success_;
-  const StepDurations* durations_;
+  const StepDurations& durations_;
   PlanBuildOptions options_;
 };
 

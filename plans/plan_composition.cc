@@ -6,9 +6,15 @@ namespace selfassess {
 
 PlanComposition::PlanComposition(const ActionLibrary& library,
                                  const PerformanceModel& model,
-                                 const SuccessEstimator& success, PlanBuildOptions build,
+                                 const SuccessEstimator& success,
+                                 const StepDurations& durations, PlanBuildOptions build,
                                  ExactOptions exact)
-    : library_(library), model_(model), success_(success), build_(build), exact_(exact) {
+    : library_(library),
+      model_(model),
+      success_(success),
+      durations_(durations),
+      build_(build),
+      exact_(exact) {
   build_.expand_root = true;  // the script's own model is what its prior is for
 }
 
@@ -34,8 +40,7 @@ Result<Composition> PlanComposition::ComposeUncached(const Term& script,
                                                      int depth) const {
   PlanBuildOptions build = build_;
   build.outer_depth = depth;
-  PlanBuilder builder(library_, model_, /*beliefs=*/nullptr, success_,
-                      /*durations=*/nullptr, build);
+  PlanBuilder builder(library_, model_, /*beliefs=*/nullptr, success_, durations_, build);
   auto plan = builder.Build(script, Context());
   Composition composition;
   if (!plan) {
@@ -51,12 +56,7 @@ Result<Composition> PlanComposition::ComposeUncached(const Term& script,
     composition.why_not = exact->reason;
     return composition;
   }
-  ComposedMoments moments;
-  moments.mean = exact->mean;
-  moments.second_moment = exact->second_moment;
-  for (const PlanVariable& variable : plan->variables)
-    moments.observations += variable.observations;
-  composition.moments = moments;
+  composition.moments = ComposedMoments{exact->mean, exact->second_moment};
   return composition;
 }
 
@@ -65,7 +65,8 @@ ComposingSuccessEstimator::ComposingSuccessEstimator(const ActionLibrary& librar
                                                      EstimatorOptions options,
                                                      PlanBuildOptions build,
                                                      ExactOptions exact)
-    : composition_(library, model, estimator_, build, exact),
+    : durations_(library, model),
+      composition_(library, model, estimator_, step_durations_, build, exact),
       estimator_(library, model, std::move(options), &composition_) {}
 
 }  // namespace selfassess

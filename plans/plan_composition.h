@@ -9,7 +9,8 @@
 //
 // The recursion this closes (a step's own prior may be a composition in turn) runs
 // through the interface, one script deeper each time, and stops at the plan builder's
-// max_depth. Each script's composition is computed once per model version.
+// max_depth. Each script's composition is computed once per model version and depth
+// it is asked at.
 #ifndef SELFASSESS_PLANS_PLAN_COMPOSITION_H_
 #define SELFASSESS_PLANS_PLAN_COMPOSITION_H_
 
@@ -30,13 +31,14 @@ namespace selfassess {
 
 class PlanComposition : public ComposedPrior {
  public:
-  // `library`, `model` and `success` must outlive it. `success` answers the steps' own
-  // models: usually the estimator this composition is handed to (see
-  // ComposingSuccessEstimator below). `build.expand_root` is ignored (the script is
-  // always expanded: its prior is what is asked).
+  // `library`, `model`, `success` and `durations` must outlive it. `success` answers
+  // the steps' own models: usually the estimator this composition is handed to (see
+  // ComposingSuccessEstimator below); `durations` rank a `choose ... by: duration`.
+  // `build.expand_root` is ignored (the script is always expanded: its prior is what
+  // is asked).
   PlanComposition(const ActionLibrary& library, const PerformanceModel& model,
-                  const SuccessEstimator& success, PlanBuildOptions build = {},
-                  ExactOptions exact = {});
+                  const SuccessEstimator& success, const StepDurations& durations,
+                  PlanBuildOptions build = {}, ExactOptions exact = {});
 
   // See ComposedPrior::Compose. Errors: the plan builder's (kNotFound, kLimitExceeded,
   // kInvalidArgument) but for an `if` that needs beliefs, which is a composition that
@@ -49,6 +51,7 @@ class PlanComposition : public ComposedPrior {
   const ActionLibrary& library_;
   const PerformanceModel& model_;
   const SuccessEstimator& success_;
+  const StepDurations& durations_;
   PlanBuildOptions build_;
   ExactOptions exact_;
 
@@ -73,6 +76,10 @@ class ComposingSuccessEstimator {
   const SuccessEstimator& estimator() const { return estimator_; }
 
  private:
+  // The durations a composition's `choose ... by: duration` is ranked by: the default
+  // duration estimator, for successful and failed attempts alike.
+  DurationEstimator durations_;
+  StepDurations step_durations_{durations_, durations_};
   PlanComposition composition_;  // refers to estimator_, constructed after it is named
   SuccessEstimator estimator_;
 };

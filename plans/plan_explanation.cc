@@ -46,7 +46,7 @@ std::vector<std::pair<int, StepRisk>> RisksOf(const Plan& plan,
 
 Result<PlanExplanation> PlanAssessor::Explain(const Term& action,
                                               const Context& context) const {
-  auto plan = BuildPlan(action, context, {}, Root::kExpanded);
+  auto plan = BuildPlan(action, context, {});
   if (!plan) return std::unexpected(plan.error());
   auto exact = ComputeExactSuccess(*plan, options_.exact);
   if (!exact) return std::unexpected(exact.error());

@@ -251,7 +251,7 @@ TEST_F(SuccessEstimatorTest, AScriptsPriorIsTheCompositionHandedIn) {
       last_script = script.ToString();
       last_depth = depth;
       // Mean 0.6, variance 0.0024: the moment-matched strength is 0.24/0.0024 - 1 = 99.
-      return Composition{ComposedMoments{0.6, 0.36 + 0.0024, 7.0}, ""};
+      return Composition{ComposedMoments{0.6, 0.36 + 0.0024}, ""};
     }
     mutable int calls = 0;
     mutable std::string last_script;

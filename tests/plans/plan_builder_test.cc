@@ -342,7 +342,7 @@ TEST_F(PlanTest, AnActionWithItsOwnModelIsALeafUnlessExpanded) {
   failure_options.failures = true;
   DurationEstimator failures(library_, model_, failure_options);
   const StepDurations step_durations{durations, failures};
-  PlanBuilder builder(library_, model_, &beliefs_, success.estimator(), &step_durations, expand);
+  PlanBuilder builder(library_, model_, &beliefs_, success.estimator(), step_durations, expand);
   auto plan = builder.Build(T("glance"), Context());
   ASSERT_TRUE(plan) << plan.error().message;
   EXPECT_EQ(plan->nodes[plan->root].kind, PlanNode::Kind::kSequence);

@@ -146,6 +146,30 @@ TEST(PlanCompositionControlSteps, AControlStepScriptsPriorIsItsComposedPlan) {
   EXPECT_THAT(settle->description, testing::HasSubstr("tired(self)"));
 }
 
+// A `choose ... by: duration` inside a composed prior is ranked by the steps' real
+// durations: the fast alternative (median 1 s) over the slow one (median 10 s). Ranked
+// on default durations, the two would tie and the first (slow) would be taken.
+TEST(PlanCompositionChoose, AChoiceByDurationUsesTheStepsDurations) {
+  auto library = ActionLibrary::LoadString(
+      "robot: {name: R}\nactions:\n"
+      "  - name: slow\n    primitive: true\n    prior: {mean: 0.9, strength: 10}\n"
+      "    duration_prior: {median_s: 10, spread: 0.1}\n"
+      "  - name: fast\n    primitive: true\n    prior: {mean: 0.1, strength: 10}\n"
+      "    duration_prior: {median_s: 1, spread: 0.1}\n"
+      "  - name: pick\n    steps:\n      - choose:\n          - [slow]\n          - [fast]\n"
+      "        by: duration\n",
+      "choose.yaml");
+  ASSERT_TRUE(library) << library.error().message;
+  PerformanceModel model;
+  ASSERT_TRUE(model.Record({*Signature::Parse("pick"), {}, Outcome::kSuccess, 1.0}));
+  ComposingSuccessEstimator composing(*library, model);
+  auto prior = composing.estimator().PriorOf(*Signature::Parse("pick"));
+  ASSERT_TRUE(prior) << prior.error().message;
+  EXPECT_EQ(prior->source, EstimateSource::kComposed);
+  // One leaf, fast's Beta(1, 9): the composed mean is fast's 0.1 exactly.
+  EXPECT_NEAR(prior->beta.Mean(), 0.1, 1e-12);
+}
+
 // The composition is computed once per script and model version, however often the
 // estimator asks: the second answer is the first, and a new run changes it.
 TEST_F(PlanCompositionTest, ACompositionIsKeptUntilTheModelChanges) {
