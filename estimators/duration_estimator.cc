@@ -399,14 +399,18 @@ Result<std::optional<DurationEstimate>> DurationEstimator::ContextLevel(
 
 Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
     const Signature& signature, const Context& context) const {
+  const SignatureCells* cells = model_.Find(signature);
+  const bool has_runs =
+      cells != nullptr && HasRuns(Uncensored(cells->total), Censored(cells->total));
+  // Without runs and without arguments to pool over, there is no level of its own,
+  // whatever its prior: that prior (for a script, the sum of its steps) is not built,
+  // as the caller builds it next.
+  if (!has_runs && signature.arity() == 0) return std::optional<DurationEstimate>();
   auto base = BasePriorOf(signature);
   if (!base) return std::unexpected(base.error());
   auto prior = SignaturePriorOf(signature, *base);
   if (!prior) return std::unexpected(prior.error());
-  const SignatureCells* cells = model_.Find(signature);
-  if (cells == nullptr || !HasRuns(Uncensored(cells->total), Censored(cells->total))) {
-    return ParentLevel(signature, *base, *prior, "");
-  }
+  if (!has_runs) return ParentLevel(signature, *base, *prior, "");
   auto signature_level = FromCell(prior->model, cells->total, EstimateSource::kSignature);
   if (!signature_level) return std::unexpected(signature_level.error());
   if (signature_level->fit_failed) {
