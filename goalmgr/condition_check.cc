@@ -8,10 +8,6 @@ constexpr EnumNames<ConditionCheck, 4> kCheckNames{"condition check",
 
 std::string_view ToString(ConditionCheck check) { return kCheckNames.Name(check); }
 
-Result<ConditionCheck> ParseConditionCheck(std::string_view text) {
-  return kCheckNames.Parse(text);
-}
-
 Justification::Reason FailureReason(ConditionCheck check) {
   switch (check) {
     case ConditionCheck::kPre:

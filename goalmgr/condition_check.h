@@ -15,8 +15,6 @@ namespace selfassess {
 enum class ConditionCheck { kPre, kOperating, kPost, kIf };
 // "pre", "operating", "post", "if": the check node's label.
 std::string_view ToString(ConditionCheck check);
-// The inverse of ToString. Errors (kParse) name the text.
-[[nodiscard]] Result<ConditionCheck> ParseConditionCheck(std::string_view text);
 
 // Why a node fails when a check of this kind finds a condition that does not hold:
 // kPreconditionFailed, kOperatingConditionFailed, kPostconditionFailed, or (an `if`

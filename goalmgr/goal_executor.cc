@@ -252,7 +252,8 @@ void GoalExecutor::CompleteScript() {
     failing = env_.beliefs->FirstFailing({post}, arguments);
   }
   if (!script.post.empty()) {
-    if (auto failed = SettleCheck(AddCheck(id, ConditionCheck::kPost, script.post), failing)) {
+    if (auto failed = SettleCheck(AddCheck(id, ConditionCheck::kPost, script.post),
+                                  ConditionCheck::kPost, failing)) {
       Finish(
           id, ActionStatus::kFailed,
           Because(Justification::Reason::kPostconditionFailed,

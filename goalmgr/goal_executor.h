@@ -30,7 +30,6 @@
 #include "model/action_library.h"
 #include "model/belief_store.h"
 #include "model/performance_model.h"
-#include "plans/plan_assessor.h"
 
 namespace selfassess {
 
@@ -40,6 +39,13 @@ namespace selfassess {
 // manager's lock held: it must be quick and must not call back into the GoalManager.
 // An index out of range fails the choose step (naming the index).
 using ChooseAlternativeFunction = std::function<int(
+    const Step& choose_step, const Bindings& bindings, const Context& context)>;
+
+// How the executor has a `choose` step's alternative picked: the index and why, or why
+// the alternatives cannot be ranked (the step then fails). The GoalManager builds it
+// from its options: their ChooseAlternativeFunction, else ChooseByAssessment
+// (goalmgr/control/choose_runner.h) with its own plan assessment.
+using AlternativeChooser = std::function<Result<AlternativeChoice>(
     const Step& choose_step, const Bindings& bindings, const Context& context)>;
 
 // What the executor works with; nothing here is owned.
@@ -52,11 +58,8 @@ struct ExecutorEnvironment {
   std::vector<ExecutionObserver*> observers;
   // The prediction made before a node runs; unset, none is made.
   SuccessFunction predict;
-  // How a `choose` step picks its alternative: this callback when set, else
-  // ChooseByAssessment (goalmgr/control/choose_runner.h) with `assessor`; with neither
-  // the step fails.
-  ChooseAlternativeFunction choose_alternative;
-  const PlanAssessor* assessor = nullptr;
+  // How a `choose` step picks its alternative; unset, every choose step fails.
+  AlternativeChooser choose;
 };
 
 // The tree a script grows. A script node's step children are one node per step of the
@@ -140,7 +143,7 @@ class GoalExecutor : private ControlHost {
   void NotifyNode(NodeId id) override;
   NodeId AddCheck(NodeId parent, ConditionCheck kind,
                   const std::vector<Term>& conditions) override;
-  std::optional<Term> SettleCheck(NodeId check_id,
+  std::optional<Term> SettleCheck(NodeId check_id, ConditionCheck kind,
                                   const Result<std::optional<Term>>& failing) override;
   void RecordCondition(NodeId check_node, const Term& signature, bool held) override;
   void RunBranch(NodeId node, const std::vector<Step>& steps, std::string why) override;

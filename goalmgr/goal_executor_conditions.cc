@@ -81,10 +81,9 @@ NodeId GoalExecutor::AddCheck(NodeId parent, ConditionCheck kind,
   return tree_.Add(std::move(check), parent);
 }
 
-std::optional<Term> GoalExecutor::SettleCheck(
-    NodeId check_id, const Result<std::optional<Term>>& failing) {
+std::optional<Term> GoalExecutor::SettleCheck(NodeId check_id, ConditionCheck kind,
+                                              const Result<std::optional<Term>>& failing) {
   ExecutionNode& node = tree_.node(check_id);
-  const ConditionCheck kind = *ParseConditionCheck(node.label);
   std::optional<Term> result;
   if (!failing) {
     result = node.conditions.front();
@@ -111,7 +110,7 @@ std::optional<Term> GoalExecutor::CheckConditions(NodeId parent, ConditionCheck 
                                                   const std::vector<Term>& conditions) {
   if (conditions.empty()) return std::nullopt;
   const NodeId id = AddCheck(parent, kind, conditions);
-  return SettleCheck(id,
+  return SettleCheck(id, kind,
                      env_.beliefs->FirstFailing(conditions, tree_.node(id).arguments));
 }
 

@@ -5,7 +5,6 @@
 #include <memory>
 #include <utility>
 
-#include "goalmgr/control/choose_runner.h"
 #include "goalmgr/goal_executor.h"
 
 namespace selfassess {
@@ -66,15 +65,10 @@ void GoalExecutor::End(NodeId node, ActionStatus status, Justification justifica
 Result<AlternativeChoice> GoalExecutor::ChooseAlternative(const Step& choose,
                                                           const Bindings& bindings,
                                                           const Context& context) {
-  if (env_.choose_alternative) {
-    return AlternativeChoice{env_.choose_alternative(choose, bindings, context),
-                             "chosen by the choose_alternative callback"};
+  if (!env_.choose) {
+    return MakeError(ErrorCode::kFailedPrecondition, "no way to choose was given");
   }
-  if (env_.assessor == nullptr) {
-    return MakeError(ErrorCode::kFailedPrecondition,
-                     "no assessment to choose by was given");
-  }
-  return ChooseByAssessment(choose, bindings, context, *env_.assessor);
+  return env_.choose(choose, bindings, context);
 }
 
 void GoalExecutor::RecordCondition(NodeId check_node, const Term& signature_term,

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "goalmgr/control/choose_runner.h"
 #include "model/enum_names.h"
 
 namespace selfassess {
@@ -65,9 +66,21 @@ GoalManager::GoalManager(const ActionLibrary& library, BeliefStore beliefs,
     if (!assessment) return std::unexpected(assessment.error());
     return assessment->success;
   };
-  // Unset, choose steps are decided by the plan assessment (ChooseByAssessment).
-  environment_.choose_alternative = options_.choose_alternative;
-  environment_.assessor = &decisions_;
+  // Choose steps by the options' callback, else by the plan assessment.
+  if (options_.choose_alternative) {
+    environment_.choose = [callback = options_.choose_alternative](
+                              const selfassess::Step& step, const Bindings& bindings,
+                              const Context& context) -> Result<AlternativeChoice> {
+      return AlternativeChoice{callback(step, bindings, context),
+                               "chosen by the choose_alternative callback"};
+    };
+  } else {
+    // (selfassess::Step: inside GoalManager, Step names its member function.)
+    environment_.choose = [this](const selfassess::Step& step, const Bindings& bindings,
+                                 const Context& context) {
+      return ChooseByAssessment(step, bindings, context, decisions_);
+    };
+  }
 }
 
 GoalManager::~GoalManager() {

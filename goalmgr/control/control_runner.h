@@ -57,10 +57,10 @@ class ControlHost {
   // references into the tree taken before may dangle after.
   virtual NodeId AddCheck(NodeId parent, ConditionCheck kind,
                           const std::vector<Term>& conditions) = 0;
-  // Settles check node `check` from `failing` (the first condition that did not hold,
-  // nullopt when all held, or the belief store's error, a kConditionError) and returns
-  // the failing condition.
-  virtual std::optional<Term> SettleCheck(NodeId check,
+  // Settles check node `check` of `kind` (the kind it was added as) from `failing` (the
+  // first condition that did not hold, nullopt when all held, or the belief store's
+  // error, a kConditionError) and returns the failing condition.
+  virtual std::optional<Term> SettleCheck(NodeId check, ConditionCheck kind,
                                           const Result<std::optional<Term>>& failing) = 0;
   // Records an observed condition like an action's execution, under its check node.
   virtual void RecordCondition(NodeId check, const Term& signature, bool held) = 0;

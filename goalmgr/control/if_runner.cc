@@ -117,7 +117,7 @@ std::optional<bool> IfRunner::Decide(ControlHost& host, NodeId node, std::string
   } else {
     auto holds = host.beliefs().HoldsAll(step.conditions, bindings);
     if (!holds) {
-      host.SettleCheck(check_id, std::unexpected(holds.error()));  // a kConditionError
+      host.SettleCheck(check_id, ConditionCheck::kIf, std::unexpected(holds.error()));  // a kConditionError
       why = fmt::format("the condition {} could not be evaluated: {}", conjunction,
                         holds.error().message);
       return std::nullopt;
