@@ -16,6 +16,7 @@
 #include "plans/plan_assessor.h"
 #include "estimators/success_estimator.h"
 #include "model/action_library.h"
+#include "model/value_ranges.h"
 #include "notebooks-free-reports/mission_report.h"
 
 namespace selfassess::cli {
@@ -256,6 +257,11 @@ Result<void> RunRecord(const GlobalFlags& global, const RecordFlags& flags) {
   if (flags.duration) {
     auto parsed = ParseSeconds(*flags.duration, "--duration", /*positive=*/true);
     if (!parsed) return std::unexpected(parsed.error());
+    if (auto ok = CheckInRange(*parsed, kRecordedDurationRange,
+                               fmt::format("--duration {}", *flags.duration));
+        !ok) {
+      return std::unexpected(ok.error());
+    }
     duration_s = *parsed;
   }
   auto context = Context::Parse(flags.context);

@@ -38,6 +38,8 @@ selfassess_module(model
     term.h
     text.cc
     text.h
+    value_ranges.cc
+    value_ranges.h
     yaml_field_reader.cc
     yaml_field_reader.h
     yaml_flow_escape.cc

@@ -18,6 +18,7 @@
 #include "model/action_library_validation.h"
 #include "model/action_step_reader.h"
 #include "model/belief_store.h"
+#include "model/value_ranges.h"
 #include "model/yaml_field_reader.h"
 #include "model/yaml_flow_escape.h"
 
@@ -403,15 +404,16 @@ Result<SuccessPrior> Loader::ReadPrior(const Field& field) const {
   }
   auto mean_value = reader_.ReadNumber(*mean);
   if (!mean_value) return std::unexpected(mean_value.error());
-  if (!(*mean_value > 0.0 && *mean_value < 1.0)) {
-    return reader_.Fail(*mean,
-                        fmt::format("expected a number strictly between 0 and 1, got {}",
-                                    reader_.Restore(mean->node.Scalar())));
+  if (!kPriorMeanRange.Contains(*mean_value)) {
+    return reader_.Fail(*mean, fmt::format("expected a number {}, got {}",
+                                           kPriorMeanRange.Describe(),
+                                           reader_.Restore(mean->node.Scalar())));
   }
   auto strength_value = reader_.ReadNumber(*strength);
   if (!strength_value) return std::unexpected(strength_value.error());
-  if (!(*strength_value > 0.0)) {
-    return reader_.Fail(*strength, fmt::format("expected a finite number > 0, got {}",
+  if (!kPriorStrengthRange.Contains(*strength_value)) {
+    return reader_.Fail(*strength, fmt::format("expected a number {}, got {}",
+                                               kPriorStrengthRange.Describe(),
                                                reader_.Restore(strength->node.Scalar())));
   }
   prior.mean = *mean_value;
@@ -426,17 +428,19 @@ Result<DurationPrior> Loader::ReadDurationPrior(const Field& field) const {
   struct Part {
     std::string_view key;
     double* target;
+    const ValueRange* range;
   };
-  for (Part part : {Part{"median_s", &prior.median_s}, Part{"spread", &prior.spread}}) {
+  for (Part part : {Part{"median_s", &prior.median_s, &kDurationMedianRange},
+                    Part{"spread", &prior.spread, &kDurationSpreadRange}}) {
     const Field* value_field = mapping->Find(part.key);
     if (value_field == nullptr) {
       return reader_.Fail(field, fmt::format("missing required field '{}'", part.key));
     }
     auto value = reader_.ReadNumber(*value_field);
     if (!value) return std::unexpected(value.error());
-    if (!(*value > 0.0)) {
+    if (!part.range->Contains(*value)) {
       return reader_.Fail(*value_field,
-                          fmt::format("expected a finite number > 0, got {}",
+                          fmt::format("expected a number {}, got {}", part.range->Describe(),
                                       reader_.Restore(value_field->node.Scalar())));
     }
     *part.target = *value;

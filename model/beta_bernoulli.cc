@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
 
 #include "model/golden_section.h"
@@ -20,6 +22,29 @@ using Beta = boost::math::beta_distribution<double, DoublePolicy>;
 Beta Distribution(double alpha, double beta) { return Beta(alpha, beta); }
 
 bool PositiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
+
+// Above this many pseudo-observations on both sides Boost's incomplete beta and its
+// inverse lose accuracy (P(p > 0.5) of Beta(5e14, 5e14) comes out 0.4875, of Beta(5e17,
+// 5e17) -124.4) or give up (Beta(1e11, 1e12) throws); the normal limit is exact to
+// well below printed precision there: the skewness is below 2 / sqrt(1e9) = 6e-5 and the
+// sd below 1.6e-5, so a quantile moves by less than 1e-9.
+constexpr double kNormalLimitAbove = 1e9;
+
+// Runs a Boost evaluation; its result when it is finite and within [low, high], else
+// `fallback()` (the normal limit). Boost throws on parameters it cannot handle (a
+// numeric overflow of beta(a, b) for a ~ 1e-320, a series that does not converge); no
+// exception leaves this file and no NaN is returned.
+template <typename Evaluate, typename Fallback>
+double Guarded(Evaluate evaluate, Fallback fallback, double low, double high) {
+  try {
+    const double value = evaluate();
+    if (std::isfinite(value) && value >= low && value <= high) return value;
+  } catch (const std::exception&) {
+  }
+  return fallback();
+}
+
+const boost::math::normal_distribution<double, DoublePolicy> kStandardNormal;
 
 }  // namespace
 
@@ -70,8 +95,10 @@ BetaBernoulli BetaBernoulli::Updated(double successes, double failures) const {
 double BetaBernoulli::Mean() const { return alpha_ / (alpha_ + beta_); }
 
 double BetaBernoulli::Variance() const {
-  double s = alpha_ + beta_;
-  return alpha_ * beta_ / (s * s * (s + 1.0));
+  // As mean (1 - mean) / (s + 1), which neither overflows nor underflows for any
+  // finite positive alpha and beta (alpha beta / (s^2 (s + 1)) does from s ~ 1e102).
+  const double s = alpha_ + beta_;
+  return (alpha_ / s) * (beta_ / s) / (s + 1.0);
 }
 
 double BetaBernoulli::Sd() const { return std::sqrt(Variance()); }
@@ -83,24 +110,60 @@ double BetaBernoulli::RawMoment(int k) const {
   return moment;
 }
 
+bool BetaBernoulli::InNormalLimit() const {
+  return std::min(alpha_, beta_) > kNormalLimitAbove;
+}
+
+double BetaBernoulli::NormalQuantile(double q) const {
+  if (q <= 0.0) return 0.0;
+  if (q >= 1.0) return 1.0;
+  return std::clamp(Mean() + Sd() * boost::math::quantile(kStandardNormal, q), 0.0, 1.0);
+}
+
+double BetaBernoulli::NormalCdf(double x) const {
+  const double sd = Sd();
+  if (!(sd > 0.0)) return x >= Mean() ? 1.0 : 0.0;
+  return boost::math::cdf(kStandardNormal, std::clamp((x - Mean()) / sd, -40.0, 40.0));
+}
+
 double BetaBernoulli::Quantile(double q) const {
   SELFASSESS_CHECK(q >= 0.0 && q <= 1.0);
-  return boost::math::quantile(Distribution(alpha_, beta_), q);
+  auto fallback = [&] { return NormalQuantile(q); };
+  if (InNormalLimit()) return fallback();
+  return Guarded([&] { return boost::math::quantile(Distribution(alpha_, beta_), q); },
+                 fallback, 0.0, 1.0);
 }
 
 double BetaBernoulli::Cdf(double x) const {
-  return boost::math::cdf(Distribution(alpha_, beta_), std::clamp(x, 0.0, 1.0));
+  x = std::clamp(x, 0.0, 1.0);
+  auto fallback = [&] { return NormalCdf(x); };
+  if (InNormalLimit()) return fallback();
+  return Guarded([&] { return boost::math::cdf(Distribution(alpha_, beta_), x); }, fallback,
+                 0.0, 1.0);
 }
 
 double BetaBernoulli::Pdf(double x) const {
   if (x < 0.0 || x > 1.0) return 0.0;
   if ((x == 0.0 && alpha_ < 1.0) || (x == 1.0 && beta_ < 1.0)) return INFINITY;
-  return boost::math::pdf(Distribution(alpha_, beta_), x);
+  auto fallback = [&] {
+    const double sd = Sd();
+    if (!(sd > 0.0)) return x == Mean() ? INFINITY : 0.0;
+    return boost::math::pdf(kStandardNormal, (x - Mean()) / sd) / sd;
+  };
+  if (InNormalLimit()) return fallback();
+  return Guarded([&] { return boost::math::pdf(Distribution(alpha_, beta_), x); }, fallback,
+                 0.0, INFINITY);
 }
 
 double BetaBernoulli::ProbabilityAbove(double threshold) const {
   SELFASSESS_CHECK(threshold >= 0.0 && threshold <= 1.0);
-  return boost::math::cdf(boost::math::complement(Distribution(alpha_, beta_), threshold));
+  auto fallback = [&] { return 1.0 - NormalCdf(threshold); };
+  if (InNormalLimit()) return fallback();
+  return Guarded(
+      [&] {
+        return boost::math::cdf(boost::math::complement(Distribution(alpha_, beta_), threshold));
+      },
+      fallback, 0.0, 1.0);
 }
 
 Interval BetaBernoulli::CredibleInterval(double level) const {

@@ -1,7 +1,9 @@
 // The Beta-Bernoulli success model: p ~ Beta(alpha, beta), each attempt succeeds with
 // probability p. Conjugate update: s successes and f failures give
 // Beta(alpha + s, beta + f). Summaries (mean, variance, quantiles, intervals) are exact,
-// through Boost.Math's beta distribution (kept out of this header).
+// through Boost.Math's beta distribution (kept out of this header), for any finite
+// positive alpha and beta: with both above 1e9 through the normal limit (exact to well
+// below printed precision there), and never an exception or a NaN from Boost.
 #ifndef SELFASSESS_MODEL_BETA_BERNOULLI_H_
 #define SELFASSESS_MODEL_BETA_BERNOULLI_H_
 
@@ -72,6 +74,11 @@ class BetaBernoulli {
 
  private:
   BetaBernoulli(double alpha, double beta) : alpha_(alpha), beta_(beta) {}
+  // True when both alpha and beta exceed 1e9: the summaries then use the normal limit
+  // with the exact mean and sd (Boost's incomplete beta loses accuracy there).
+  bool InNormalLimit() const;
+  double NormalQuantile(double q) const;
+  double NormalCdf(double x) const;
   double alpha_ = 1.0;
   double beta_ = 1.0;
 };

@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include "model/enum_names.h"
+#include "model/number_format.h"
+#include "model/value_ranges.h"
 
 namespace selfassess {
 
@@ -27,11 +29,10 @@ Result<Outcome> ParseOutcome(std::string_view text) {
 }
 
 Result<void> Observation::Validate() const {
-  if (duration_s && (!std::isfinite(*duration_s) || *duration_s < 0.0)) {
+  if (duration_s && !IsRecordableDuration(*duration_s)) {
     return MakeError(ErrorCode::kInvalidArgument,
-                     fmt::format("duration {} s of {}: a duration must be finite and not "
-                                 "negative",
-                                 *duration_s, signature.key()));
+                     fmt::format("duration {} s of {}: {}", WrittenNumber(*duration_s),
+                                 signature.key(), RecordableDurationRule()));
   }
   return Ok();
 }

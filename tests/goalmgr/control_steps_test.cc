@@ -674,7 +674,7 @@ TEST(ControlStepsChoose, AnAlternativeThatNeverSucceedsHasAnUnknownTime) {
 actions:
   - name: jam
     primitive: true
-    prior: {mean: 0.000000001, strength: 1000000000}
+    prior: {mean: 0.000001, strength: 1000000}  # the ranges' ends: p ~ 1e-6
     say: jam
   - name: walk
     primitive: true

@@ -510,8 +510,42 @@ TEST(ActionLibrary, RejectsPriorMeanOutOfRange) {
   EXPECT_EQ(error.code, ErrorCode::kParse);
   EXPECT_THAT(
       error.message,
-      HasSubstr("lib.yaml:6:19: actions[0].prior.mean: expected a number strictly "
-                "between 0 and 1, got 1.5"));
+      HasSubstr("lib.yaml:6:19: actions[0].prior.mean: expected a number from 1e-06 to "
+                "0.999999, got 1.5"));
+}
+
+// The ranges of model/value_ranges.h, where the Beta and log-normal summaries are sound:
+// a prior mean of 1e-320 used to abort `query` with Boost's "numeric overflow", a
+// strength of 1e20 to print P(p > 0.5) = -124.4, and a duration median of 1e308 to load
+// and fail only at query time.
+TEST(ActionLibrary, RejectsPriorsOutsideTheirSoundRanges) {
+  struct Case {
+    std::string prior;
+    std::string expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"prior: {mean: 1e-320, strength: 5}",
+            "actions[0].prior.mean: expected a number from 1e-06 to 0.999999, got 1e-320"},
+           {"prior: {mean: 0.9999999, strength: 5}", "got 0.9999999"},
+           {"prior: {mean: 0.5, strength: 1e20}",
+            "actions[0].prior.strength: expected a number from 0.001 to 1000000, got 1e20"},
+           {"prior: {mean: 0.5, strength: 1e-320}", "got 1e-320"},
+           {"duration_prior: {median_s: 1e308, spread: 0.3}",
+            "actions[0].duration_prior.median_s: expected a number from 0.001 s to "
+            "1000000 s, got 1e308"},
+           {"duration_prior: {median_s: 1e-320, spread: 0.3}", "got 1e-320"},
+           {"duration_prior: {median_s: 1, spread: 50}",
+            "actions[0].duration_prior.spread: expected a number from 0.01 to 3, got 50"},
+       }) {
+    Error error = LoadError(Library("  - name: a\n    steps: [look(x)]\n    " + c.prior + "\n"));
+    EXPECT_EQ(error.code, ErrorCode::kParse) << c.prior;
+    EXPECT_THAT(error.message, HasSubstr(c.expected)) << c.prior;
+  }
+  // The bounds themselves are accepted.
+  EXPECT_TRUE(ActionLibrary::LoadString(
+      Library("  - name: a\n    steps: [look(x)]\n    prior: {mean: 1e-6, strength: 1e6}\n"
+              "    duration_prior: {median_s: 1e6, spread: 3}\n"),
+      "lib.yaml"));
 }
 
 TEST(ActionLibrary, RejectsNegativePriorStrength) {
@@ -798,8 +832,8 @@ TEST(ActionLibrary, FileErrorsNameThePath) {
   ASSERT_FALSE(library);
   EXPECT_EQ(library.error().code, ErrorCode::kParse);
   EXPECT_THAT(library.error().message,
-              HasSubstr(path + ":6:19: actions[0].prior.mean: expected a number strictly "
-                               "between 0 and 1, got 1.5"));
+              HasSubstr(path + ":6:19: actions[0].prior.mean: expected a number from "
+                               "1e-06 to 0.999999, got 1.5"));
 }
 
 }  // namespace

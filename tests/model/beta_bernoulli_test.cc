@@ -44,6 +44,49 @@ TEST(BetaBernoulli, RejectsImpossibleParameters) {
   EXPECT_NE(error.error().message.find("1.5"), std::string::npos);
 }
 
+// Boost's incomplete beta gives P(p > 0.5) = -124.4 for Beta(5e17, 5e17) and throws for
+// Beta(1e11, 1e12); past 1e9 pseudo-observations on both sides the summaries use the
+// normal limit. Its error there: the quantile moves by about skewness / 6 (z^2 - 1) sd,
+// for Beta(1e11, 1e12) 5.4e-6 / 6 * 1.7 * 2.7e-7 = 4e-13, so 1e-11 is a safe bound.
+TEST(BetaBernoulli, HugeParametersUseTheNormalLimit) {
+  auto symmetric = *BetaBernoulli::FromAlphaBeta(5e17, 5e17);
+  EXPECT_NEAR(symmetric.ProbabilityAbove(0.5), 0.5, 1e-12);
+  const double sd = 0.5 / std::sqrt(1e18 + 1.0);
+  EXPECT_NEAR(symmetric.Sd(), sd, 1e-20);
+  Interval interval = symmetric.CredibleInterval(0.9);
+  EXPECT_NEAR(interval.lower, 0.5 - 1.6448536269514722 * sd, 1e-15);
+  EXPECT_NEAR(interval.upper, 0.5 + 1.6448536269514722 * sd, 1e-15);
+
+  auto skewed = *BetaBernoulli::FromAlphaBeta(1e11, 1e12);
+  const double mean = 1.0 / 11.0;
+  const double skewed_sd = std::sqrt(mean * (1.0 - mean) / (1.1e12 + 1.0));
+  EXPECT_NEAR(skewed.Quantile(0.05), mean - 1.6448536269514722 * skewed_sd, 1e-11);
+  EXPECT_NEAR(skewed.Cdf(mean), 0.5, 1e-5);
+}
+
+// No exception and no NaN from any finite positive alpha and beta (README.md: never
+// NaN): 1e-310 made Boost throw "numeric overflow", 1e200 made the variance NaN.
+TEST(BetaBernoulli, EverySummaryIsFiniteForExtremeParameters) {
+  for (double alpha : {1e-310, 1e-300, 1e-9, 0.5, 3.0, 1e10, 1e20, 1e200, 1e300}) {
+    for (double beta : {1e-310, 1e-9, 0.5, 7.0, 1e12, 1e150, 1e300}) {
+      auto distribution = *BetaBernoulli::FromAlphaBeta(alpha, beta);
+      SCOPED_TRACE(distribution.ToString());
+      EXPECT_TRUE(std::isfinite(distribution.Variance()));
+      EXPECT_GE(distribution.Variance(), 0.0);
+      for (double q : {0.0, 0.05, 0.5, 0.95, 1.0}) {
+        const double quantile = distribution.Quantile(q);
+        EXPECT_TRUE(quantile >= 0.0 && quantile <= 1.0) << "q " << q << ": " << quantile;
+      }
+      const double above = distribution.ProbabilityAbove(0.5);
+      EXPECT_TRUE(above >= 0.0 && above <= 1.0) << above;
+      Interval interval = distribution.CredibleInterval(0.9);
+      EXPECT_LE(interval.lower, interval.upper);
+      Interval hdi = distribution.HighestDensityInterval(0.9);
+      EXPECT_TRUE(hdi.lower >= 0.0 && hdi.upper <= 1.0 && hdi.lower <= hdi.upper);
+    }
+  }
+}
+
 TEST(BetaBernoulli, CredibleIntervalHasTheRequestedTails) {
   auto beta = *BetaBernoulli::FromAlphaBeta(3.0, 7.0);
   Interval interval = beta.CredibleInterval(0.9);

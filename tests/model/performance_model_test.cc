@@ -2,10 +2,13 @@
 
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace selfassess {
 namespace {
+
+using ::testing::HasSubstr;
 
 Observation Obs(const char* signature, std::vector<std::string> context, Outcome outcome,
                 std::optional<double> duration_s) {
@@ -58,10 +61,14 @@ TEST(PerformanceModel, TimeoutsFailAndAreCensoredCancellationsOnlyCensored) {
 
 TEST(PerformanceModel, RejectsBadDurationsAndChangesNothing) {
   PerformanceModel model;
-  for (double bad : {-1.0, double{NAN}, double{INFINITY}}) {
+  // 1e308 s used to be accepted and made every later median NaN; 1e-320 s dragged the
+  // log-duration mean by 737 nats (model/value_ranges.h).
+  for (double bad : {-1.0, double{NAN}, double{INFINITY}, 1e308, 1.0001e7, 1e-320, 1e-7}) {
     auto result = model.Record(Obs("look(left)", {}, Outcome::kSuccess, bad));
-    ASSERT_FALSE(result);
+    ASSERT_FALSE(result) << bad;
     EXPECT_EQ(result.error().code, ErrorCode::kInvalidArgument);
+    EXPECT_THAT(result.error().message,
+                HasSubstr("a duration must be 0 or from 1e-06 s to 10000000 s"));
   }
   EXPECT_EQ(model.size(), 0u);
   EXPECT_EQ(model.Find(*Signature::Parse("look(left)")), nullptr);
