@@ -6,6 +6,9 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <map>
+#include <set>
+#include <string>
 
 namespace selfassess::internal {
 namespace {
@@ -130,9 +133,55 @@ int CountUserTables(SQLite::Database& db) {
       .getInt();
 }
 
+// The user tables of `db` by name, each with its column names.
+std::map<std::string, std::set<std::string>> TablesAndColumns(SQLite::Database& db) {
+  std::map<std::string, std::set<std::string>> tables;
+  SQLite::Statement names(db,
+                          "SELECT name FROM sqlite_schema WHERE type = 'table' AND name "
+                          "NOT LIKE 'sqlite_%'");
+  while (names.executeStep()) tables[names.getColumn(0).getString()];
+  for (auto& [table, columns] : tables) {
+    SQLite::Statement info(db, "SELECT name FROM pragma_table_info(?)");
+    info.bind(1, table);
+    while (info.executeStep()) columns.insert(info.getColumn(0).getString());
+  }
+  return tables;
+}
+
 }  // namespace
 
 std::span<const Migration> Migrations() { return kMigrations; }
+
+Result<void> CheckTables(SQLite::Database& db, std::string_view path, int version,
+                         std::span<const Migration> migrations) {
+  // The expected tables are those the migrations build, made in a private in-memory
+  // database: one definition of the schema, no list to keep in step with it.
+  std::size_t steps = 0;
+  while (steps < migrations.size() && migrations[steps].version <= version) ++steps;
+  SQLite::Database reference(":memory:", SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+  auto built = Migrate(reference, ":memory:", migrations.first(steps));
+  if (!built) return std::unexpected(built.error());
+  const auto expected = TablesAndColumns(reference);
+  const auto present = TablesAndColumns(db);
+  for (const auto& [table, columns] : expected) {
+    auto found = present.find(table);
+    if (found == present.end()) {
+      return MakeError(ErrorCode::kDatabase,
+                       fmt::format("database '{}': table {} is missing; not a selfassess "
+                                   "database or damaged",
+                                   path, table));
+    }
+    for (const std::string& column : columns) {
+      if (!found->second.contains(column)) {
+        return MakeError(ErrorCode::kDatabase,
+                         fmt::format("database '{}': table {} has no column {}; not a "
+                                     "selfassess database or damaged",
+                                     path, table, column));
+      }
+    }
+  }
+  return Ok();
+}
 
 int OutcomeCode(Outcome outcome) {
   switch (outcome) {

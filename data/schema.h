@@ -42,8 +42,9 @@
 //     kind           TEXT NOT NULL     action | condition | control
 //     signature      TEXT NOT NULL     "raise(arms)" or a condition's text
 //     arguments      TEXT NOT NULL     JSON object of the bound arguments,
-//     {"part":"arms"} context        TEXT NOT NULL     Context::ToString() status TEXT
-//     NOT NULL     pending | checking-preconditions | running |
+//                                      {"part":"arms"}
+//     context        TEXT NOT NULL     Context::ToString()
+//     status         TEXT NOT NULL     pending | checking-preconditions | running |
 //                                      paused | succeeded | failed | canceled
 //     outcome        INTEGER           outcome code (below), NULL until ended
 //     start_s, end_s, duration_s  REAL NULL until known
@@ -141,6 +142,18 @@ std::optional<Outcome> OutcomeFromCode(int64_t code);
 // nothing. SQLite exceptions propagate.
 [[nodiscard]] Result<int> CheckSchema(SQLite::Database& db, std::string_view path,
                                       int latest_version);
+
+// Checks that the database holds every table, and every column of those tables, that
+// the schema of `version` has (as `migrations` 1..version build it), so that a file
+// whose version says selfassess but whose tables were dropped or never made is refused
+// at open instead of failing on first use. Extra tables and columns are allowed.
+// Errors (kDatabase), naming the database and the first thing missing:
+//   "database 'PATH': table executions is missing; not a selfassess database or damaged"
+//   "database 'PATH': table executions has no column outcome; not a selfassess ..."
+// Writes nothing to `db`. SQLite exceptions propagate.
+[[nodiscard]] Result<void> CheckTables(SQLite::Database& db, std::string_view path,
+                                       int version,
+                                       std::span<const Migration> migrations = Migrations());
 
 // The database's PRAGMA user_version. Forces a read of the file header, so a file
 // that is not a database fails here (as a SQLite exception).

@@ -162,6 +162,12 @@ Result<std::unique_ptr<SqliteExperienceStore>> SqliteExperienceStore::Open(
     auto checked = internal::CheckSchema(db, path, internal::kSchemaVersion);
     if (!checked) return std::unexpected(checked.error());
     int version = *checked;
+    // A file whose version says selfassess must hold the tables of that version: a
+    // damaged one is refused here, with what is missing, rather than on first use.
+    if (version > 0) {
+      if (auto tables = internal::CheckTables(db, path, version); !tables)
+        return std::unexpected(tables.error());
+    }
     if (options.read_only && version != internal::kSchemaVersion) {
       return MakeError(ErrorCode::kDatabase,
                        fmt::format("database '{}': schema version {} is older than this "

@@ -57,13 +57,19 @@ struct SqliteExperienceStore::Impl {
   std::vector<std::pair<std::string, int64_t>> new_signatures;
   std::vector<std::pair<std::string, int64_t>> new_contexts;
 
-  // The cached statement for `sql`, reset and with its bindings cleared.
+  // The cached statement for `sql`, reset and with its bindings cleared. Throws
+  // SQLite::Exception when it cannot be prepared ("no such table"); then nothing is
+  // cached, so no empty slot is left for ResetStatements() to reset.
   SQLite::Statement& Statement(const std::string& sql) {
-    std::unique_ptr<SQLite::Statement>& slot = statements[sql];
-    if (!slot) slot = std::make_unique<SQLite::Statement>(db, sql);
-    slot->tryReset();  // a failed step leaves its error in reset(): ignore it
-    slot->clearBindings();
-    return *slot;
+    auto it = statements.find(sql);
+    if (it == statements.end()) {
+      auto prepared = std::make_unique<SQLite::Statement>(db, sql);  // may throw
+      it = statements.emplace(sql, std::move(prepared)).first;
+    }
+    SQLite::Statement& statement = *it->second;
+    statement.tryReset();  // a failed step leaves its error in reset(): ignore it
+    statement.clearBindings();
+    return statement;
   }
 
   // Insert-or-get the id of a signature / context. REQUIRES: inside a write
@@ -146,7 +152,9 @@ struct SqliteExperienceStore::Impl {
   // Resets every cached statement, so that none keeps a read transaction (and an old
   // snapshot) open between calls.
   void ResetStatements() {
-    for (auto& [sql, statement] : statements) statement->tryReset();
+    for (auto& [sql, statement] : statements) {
+      if (statement) statement->tryReset();
+    }
   }
 
   template <typename Body>

@@ -144,6 +144,36 @@ TEST_F(CliTest, ReadingCommandsCreateNothing) {
   EXPECT_FALSE(std::filesystem::exists(db_)) << "nothing was created";
 }
 
+// A database whose version says selfassess but that lacks its tables (never made, or
+// executions dropped) used to crash every command (exit 139, nothing printed): each
+// command now fails with one line naming the database and the missing table, exit 1.
+TEST_F(CliTest, ADamagedDatabaseIsOneClearErrorNotACrash) {
+  ASSERT_EQ(RunCommand("sqlite3 " + ShellQuote(db_) + " 'PRAGMA user_version = 1'").exit_code,
+            0);
+  const std::string dropped = dir_ / "dropped.db";
+  ASSERT_EQ(RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(dropped) +
+                       " record dance --outcome success")
+                .exit_code,
+            0);
+  ASSERT_EQ(RunCommand("sqlite3 " + ShellQuote(dropped) + " 'DROP TABLE executions'").exit_code,
+            0);
+  const std::vector<std::pair<std::string, std::string>> databases = {
+      {db_, "table contexts is missing"}, {dropped, "table executions is missing"}};
+  for (const auto& [database, missing] : databases) {
+    for (const char* arguments :
+         {"query dance", "compare dance 'look(left)'", "report", "record dance --outcome success",
+          "simulate --missions 1", "chat --script /dev/null"}) {
+      CommandResult result = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(database) +
+                                        " " + arguments);
+      EXPECT_EQ(result.exit_code, 1) << arguments << ": " << result.err;
+      ExpectOneLineError(result);
+      EXPECT_THAT(result.err, HasSubstr("database '" + database + "': " + missing +
+                                        "; not a selfassess database or damaged"))
+          << arguments;
+    }
+  }
+}
+
 // Bad input that used to leave traces: a goal with an unbound argument, a chat script
 // that does not load. Nothing is recorded for them.
 TEST_F(CliTest, RejectedMissionsLeaveNoMission) {

@@ -11,6 +11,8 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "data/sqlite_experience_store.h"
 #include "tests/data/store_test_support.h"
@@ -182,6 +184,73 @@ TEST(OpenErrors, InMemoryStoreWorks) {
   auto model = store->RebuildModel();
   ASSERT_OK(model);
   EXPECT_EQ(model->size(), 1u);
+}
+
+// A file whose schema version says selfassess but whose tables were never made or
+// were dropped is refused at open with what is missing (it used to crash on first use),
+// read-write and read-only, and is left as it was.
+TEST(OpenErrors, ASchemaVersionWithoutItsTablesIsRefusedNamingWhatIsMissing) {
+  TempDir dir;
+  const std::string bare = dir.File("bare.db");
+  {
+    RawDb raw(bare);
+    ASSERT_EQ(raw.Exec("PRAGMA user_version = 1"), SQLITE_OK);
+  }
+  const std::string dropped = dir.File("dropped.db");
+  ASSERT_NE(OpenOrDie(dropped), nullptr);
+  {
+    RawDb raw(dropped);
+    ASSERT_EQ(raw.Exec("DROP TABLE executions"), SQLITE_OK) << raw.last_error();
+  }
+  const std::string no_column = dir.File("no_column.db");
+  ASSERT_NE(OpenOrDie(no_column), nullptr);
+  {
+    RawDb raw(no_column);
+    ASSERT_EQ(raw.Exec("ALTER TABLE executions DROP COLUMN duration_s"), SQLITE_OK)
+        << raw.last_error();
+  }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {bare, "table contexts is missing"},
+      {dropped, "table executions is missing"},
+      {no_column, "table executions has no column duration_s"}};
+  for (const auto& [path, missing] : cases) {
+    for (bool read_only : {false, true}) {
+      SqliteStoreOptions options;
+      options.read_only = read_only;
+      auto store = SqliteExperienceStore::Open(path, options);
+      ASSERT_FALSE(store.has_value()) << path;
+      EXPECT_EQ(store.error().code, ErrorCode::kDatabase);
+      EXPECT_EQ(store.error().message, "database '" + path + "': " + missing +
+                                           "; not a selfassess database or damaged");
+    }
+  }
+  RawDb raw(bare);
+  EXPECT_EQ(raw.QueryInt("SELECT count(*) FROM sqlite_schema"), 0);
+  EXPECT_EQ(raw.QueryInt("PRAGMA user_version"), 1);
+}
+
+// A table dropped behind an open store's back: its statement cannot be prepared. That
+// is an error of the call, and the store keeps working (an empty cache slot used to be
+// reset after the failure: a segfault).
+TEST(OpenErrors, ATableDroppedWhileTheStoreIsOpenIsAnErrorNotACrash) {
+  TempDir dir;
+  const std::string path = dir.File("dropped_later.db");
+  auto store = OpenOrDie(path);
+  ASSERT_NE(store, nullptr);
+  {
+    RawDb raw(path);
+    ASSERT_EQ(raw.Exec("DROP TABLE executions"), SQLITE_OK) << raw.last_error();
+  }
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    auto written =
+        store->RecordExecution(ExecutionRecord(Obs("raise(arms)", Outcome::kSuccess)));
+    ASSERT_FALSE(written.has_value());
+    EXPECT_EQ(written.error().code, ErrorCode::kDatabase);
+    EXPECT_THAT(written.error().message, AllOf(HasSubstr(path), HasSubstr("executions")));
+    auto rebuilt = store->RebuildModel();
+    EXPECT_FALSE(rebuilt.has_value());
+  }
+  EXPECT_OK(store->Missions());  // the other tables still answer
 }
 
 // Another program holds the write lock: writes wait busy_timeout_ms, then fail
