@@ -32,21 +32,32 @@ Result<std::unique_ptr<SqliteExperienceStore>> OpenStoreForWriting(const GlobalF
   return SqliteExperienceStore::Open(*path);
 }
 
+// Whether nothing has been recorded at `path` yet: there is no file (in an existing
+// directory or not: a writing command would make it), or an empty one, 0 bytes with no
+// write-ahead log beside it. SQLite reads a 0-byte file as an empty database, and a
+// writer's first open leaves one for an instant; read-only, it cannot be migrated, and
+// it holds nothing to read. A path through a regular file ("file.txt/x.db") is not
+// "nothing yet": the store names that error.
+bool NothingRecordedYet(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (status.type() == fs::file_type::not_found) return true;
+  if (error || !fs::is_regular_file(status)) return false;
+  const bool empty = fs::file_size(path, error) == 0 && !error;
+  const std::string log = path + "-wal";
+  const bool has_log = fs::exists(log, error) && fs::file_size(log, error) > 0;
+  return empty && !has_log;
+}
+
 // The store of a command that only reads (query, compare, report), opened read-only:
 // a database the user may only read can be queried, and nothing is ever written or
-// created. nullptr when the file does not exist in an existing directory: nothing has
-// been recorded there yet. A missing or unusable directory is the store's error.
+// created. nullptr when nothing has been recorded at the path yet (NothingRecordedYet):
+// then the priors answer, and no file or directory is made.
 Result<std::unique_ptr<SqliteExperienceStore>> OpenStoreForReading(const GlobalFlags& global) {
-  namespace fs = std::filesystem;
   auto path = ResolveDatabasePath(global.database);
   if (!path) return std::unexpected(path.error());
-  std::error_code error;
-  if (!fs::exists(*path, error)) {
-    const fs::path parent = fs::path(*path).parent_path();
-    if (fs::is_directory(parent.empty() ? fs::path(".") : parent, error)) {
-      return std::unique_ptr<SqliteExperienceStore>();
-    }
-  }
+  if (NothingRecordedYet(*path)) return std::unique_ptr<SqliteExperienceStore>();
   SqliteExperienceStore::Options options;
   options.read_only = true;
   return SqliteExperienceStore::Open(*path, options);
@@ -339,7 +350,8 @@ Result<void> RunReport(const GlobalFlags& global, const ReportFlags& flags) {
   if (!store) return std::unexpected(store.error());
   if (!*store) {
     return MakeError(ErrorCode::kNotFound,
-                     fmt::format("no missions recorded: the database '{}' does not exist",
+                     fmt::format("no missions recorded: nothing has been recorded in "
+                                 "'{}' yet",
                                  *ResolveDatabasePath(global.database)));
   }
   int64_t mission_id = 0;

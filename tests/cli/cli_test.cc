@@ -354,6 +354,36 @@ TEST_F(CliTest, BadLevelsAndThresholdsAreBadInput) {
   }
 }
 
+// README.md: a database that does not exist yet answers from the priors. An empty
+// 0-byte file and a path in a directory that does not exist are such databases for
+// the reading commands, which leave them as they are (they used to fail).
+TEST_F(CliTest, AnEmptyFileOrAMissingDirectoryAnswersFromThePriors) {
+  WriteFile(db_, "");
+  const std::string in_missing = dir_ / "no/such/dir/x.db";
+  for (const std::string& database : {db_, in_missing}) {
+    const std::string db = " --db " + ShellQuote(database) + " ";
+    CommandResult query = RunCommand(ShellQuote(kBinary) + db + "query dance");
+    EXPECT_EQ(query.exit_code, 0) << database << ": " << query.err;
+    EXPECT_THAT(query.out, HasSubstr("mean 0.9,"));
+    EXPECT_THAT(query.out, HasSubstr("prior"));
+    CommandResult compare =
+        RunCommand(ShellQuote(kBinary) + db + "compare dance 'look(left)' --samples 2000");
+    EXPECT_EQ(compare.exit_code, 0) << database << ": " << compare.err;
+    CommandResult report = RunCommand(ShellQuote(kBinary) + db + "report");
+    EXPECT_EQ(report.exit_code, 2) << database;
+    ExpectOneLineError(report);
+    EXPECT_THAT(report.err, HasSubstr("no missions recorded"));
+  }
+  EXPECT_EQ(std::filesystem::file_size(db_), 0u) << "the empty file is left as it was";
+  for (const char* suffix : {"-wal", "-shm", "-lock"}) {
+    EXPECT_FALSE(std::filesystem::exists(db_ + suffix)) << suffix;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "no")) << "no directory is created";
+  // A writing command makes the empty file a database.
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);
+  EXPECT_EQ(ExecutionCount(), 1);
+}
+
 TEST_F(CliTest, ADatabaseInAMissingOrUnwritableDirectoryFailsWithOneLine) {
   CommandResult missing = RunCommand(ShellQuote(kBinary) + " --db " +
                                      ShellQuote(dir_ / "no/such/dir/x.db") +
@@ -361,6 +391,8 @@ TEST_F(CliTest, ADatabaseInAMissingOrUnwritableDirectoryFailsWithOneLine) {
   EXPECT_EQ(missing.exit_code, 1);
   ExpectOneLineError(missing);
   EXPECT_THAT(missing.err, HasSubstr("does not exist"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "no")) << "an explicit --db's directory is "
+                                                        "not created";
   // A regular file used as a directory cannot be written, even by root.
   std::string file = dir_ / "plain-file";
   WriteFile(file, "x");
