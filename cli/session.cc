@@ -112,7 +112,7 @@ Result<std::string> Session::Finish(const std::string& report_dir) {
       Snapshot(library_, model_, {executed.begin(), executed.end()}, mission_id_, "after");
   if (!after) return std::unexpected(after.error());
   if (auto saved = store_->SaveModelSnapshot(*after); !saved) return std::unexpected(saved.error());
-  if (auto ended = store_->EndMission(mission_id_); !ended) return std::unexpected(ended.error());
+  if (auto ended = store_->EndMission(mission_id_, MissionEnd::kCompleted); !ended) return std::unexpected(ended.error());
 
   std::vector<std::string> errors = observer_->errors();
   if (!errors.empty()) {

@@ -3,6 +3,8 @@
 selfassess_module(data
   SOURCES
     experience_store.h
+    mission_owner_locks.cc
+    mission_owner_locks.h
     records.cc
     records.h
     schema.cc

@@ -35,10 +35,15 @@ class ExperienceStore {
 
   // --- Missions -------------------------------------------------------------------
 
-  // Starts a mission; stamps started_at. Returns the new mission id.
+  // Starts a mission; stamps started_at. Returns the new mission id. The mission is
+  // this store's until EndMission: if the store (or its program) goes away first, the
+  // next write to the database, by any program, closes it as interrupted.
   [[nodiscard]] virtual Result<int64_t> BeginMission(const MissionRecord& mission) = 0;
-  // Stamps ended_at of mission `mission_id`. kNotFound when there is no such mission.
-  [[nodiscard]] virtual Result<void> EndMission(int64_t mission_id) = 0;
+  // Stamps ended_at of mission `mission_id` and records how it ended (kInterrupted
+  // for a mission whose events could not all be recorded); a mission already closed
+  // as interrupted stays interrupted. kNotFound when there is no such mission.
+  [[nodiscard]] virtual Result<void> EndMission(
+      int64_t mission_id, MissionEnd end) = 0;
   // The mission with this id, or kNotFound.
   [[nodiscard]] virtual Result<MissionRecord> LoadMission(int64_t mission_id) = 0;
   // The mission with the highest id, or kNotFound when the store has none.

@@ -19,6 +19,7 @@ constexpr std::array<std::string_view, 7> kNodeStatuses = {
     "pending", "checking-preconditions", "running", "paused", "succeeded", "failed",
     "canceled"};
 constexpr std::array<std::string_view, 2> kPhases = {"before", "after"};
+constexpr std::array<std::string_view, 2> kMissionEnds = {"completed", "interrupted"};
 
 template <std::size_t N>
 bool Contains(const std::array<std::string_view, N>& values, std::string_view value) {
@@ -158,6 +159,19 @@ Result<void> ModelSnapshotRow::Validate() const {
         fmt::format("{}: phase '{}' is not one of {}", what, phase, Join(kPhases)));
   }
   return CheckEstimate(what, mean, sd, level, lower, upper, alpha, beta, n);
+}
+
+std::string_view ToString(MissionEnd end) {
+  return kMissionEnds[static_cast<std::size_t>(end)];
+}
+
+Result<MissionEnd> ParseMissionEnd(std::string_view text) {
+  for (std::size_t i = 0; i < kMissionEnds.size(); ++i) {
+    if (kMissionEnds[i] == text) return static_cast<MissionEnd>(i);
+  }
+  return MakeError(ErrorCode::kInvalidArgument,
+                   fmt::format("unknown mission end '{}': expected one of {}", text,
+                               Join(kMissionEnds)));
 }
 
 }  // namespace selfassess

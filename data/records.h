@@ -16,6 +16,14 @@
 
 namespace selfassess {
 
+// How a mission ended: closed by its program (kCompleted), or found open after its
+// program had died (a crash, kill -9, a lost power supply) or with events it could
+// not record, and closed by the store (kInterrupted). Stored as "completed" /
+// "interrupted" in missions.end_status.
+enum class MissionEnd { kCompleted, kInterrupted };
+std::string_view ToString(MissionEnd end);
+[[nodiscard]] Result<MissionEnd> ParseMissionEnd(std::string_view text);
+
 // One run of the program that touched the store: a demo, a chat session, a
 // simulation, a single `record` or an import.
 struct MissionRecord {
@@ -29,6 +37,8 @@ struct MissionRecord {
   // the store; ended_at is "" while the mission is open.
   std::string started_at;
   std::string ended_at;
+  // How it ended; absent while the mission is open. Written by the store.
+  std::optional<MissionEnd> end;
 
   // Errors (kInvalidArgument) for an unknown kind, naming it.
   [[nodiscard]] Result<void> Validate() const;

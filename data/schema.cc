@@ -123,8 +123,20 @@ CREATE TABLE model_snapshots (
 );
 )sql";
 
-constexpr std::array<Migration, 1> kMigrations = {{
+// Version 2: how a mission ended, so that one whose program died can be closed as
+// interrupted; the missions ended before it were closed by their programs. The partial
+// index keeps the look-up of open missions, made on every write, independent of the
+// number of missions.
+constexpr std::string_view kVersion2 = R"sql(
+ALTER TABLE missions ADD COLUMN end_status TEXT
+  CHECK (end_status IN ('completed', 'interrupted'));
+UPDATE missions SET end_status = 'completed' WHERE ended_at IS NOT NULL;
+CREATE INDEX missions_open ON missions(id) WHERE ended_at IS NULL;
+)sql";
+
+constexpr std::array<Migration, 2> kMigrations = {{
     {1, "missions, goals, nodes, predictions, executions, model snapshots", kVersion1},
+    {2, "how each mission ended: completed or interrupted", kVersion2},
 }};
 
 int CountUserTables(SQLite::Database& db) {

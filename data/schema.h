@@ -7,7 +7,7 @@
 // transaction, when a store is opened read-write; a database of a newer version than
 // this code is refused.
 //
-// Schema, version 1 (every table is a rowid table; `id INTEGER PRIMARY KEY` is the
+// Schema, version 2 (every table is a rowid table; `id INTEGER PRIMARY KEY` is the
 // rowid; REAL times "_s" are seconds on the mission clock, TEXT times "_at" are
 // ISO-8601 UTC wall times with milliseconds, "2026-12-12T10:07:55.123Z"):
 //
@@ -21,6 +21,11 @@
 //                                      int64), NULL when none
 //     started_at     TEXT NOT NULL
 //     ended_at       TEXT              NULL while the mission is open
+//     end_status     TEXT              completed (closed by its program) |
+//                                      interrupted (closed by a later write: its
+//                                      program died, or events were lost); NULL
+//                                      while open                 index missions_open
+//                                      (partial: WHERE ended_at IS NULL)
 //
 //   goals            a goal submitted during a mission       index goals_by_mission
 //     id             INTEGER PRIMARY KEY
@@ -94,6 +99,12 @@
 //     mean, sd, lower, upper, level, alpha, beta, n   REAL NOT NULL
 //     source         TEXT NOT NULL
 //     PRIMARY KEY (mission_id, phase, signature, context)
+//
+// History: version 1 had no missions.end_status; migrating to 2 marks every ended
+// mission completed.
+//
+// Beside the database, PATH-lock holds one advisory lock per mission that is running
+// (data/mission_owner_locks.h): how a later write tells a dead mission from a live one.
 #ifndef SELFASSESS_DATA_SCHEMA_H_
 #define SELFASSESS_DATA_SCHEMA_H_
 
@@ -111,7 +122,7 @@ class Database;
 namespace selfassess::internal {
 
 // The schema version this code writes and reads.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 // One step: the SQL that takes a database from version `version - 1` to `version`.
 struct Migration {

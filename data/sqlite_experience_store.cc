@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "data/mission_owner_locks.h"
 #include "data/schema.h"
 #include "data/sqlite_store_impl.h"
 
@@ -191,7 +192,14 @@ Result<std::unique_ptr<SqliteExperienceStore>> SqliteExperienceStore::Open(
       if (!migrated) return std::unexpected(migrated.error());
       version = *migrated;
     }
-    auto impl = std::make_unique<Impl>(path, options, std::move(db), version);
+    auto locks = std::make_unique<internal::MissionOwnerLocks>();
+    if (!options.read_only && !in_memory) {
+      auto opened = internal::MissionOwnerLocks::Open(path);
+      if (!opened) return std::unexpected(opened.error());
+      locks = std::move(*opened);
+    }
+    auto impl =
+        std::make_unique<Impl>(path, options, std::move(db), version, std::move(locks));
     return std::unique_ptr<SqliteExperienceStore>(
         new SqliteExperienceStore(std::move(impl)));
   } catch (const SQLite::Exception& exception) {

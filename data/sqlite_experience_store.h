@@ -70,7 +70,8 @@ class SqliteExperienceStore final : public ExperienceStore {
   // the lock within busy_timeout_ms fails with kDatabase "locked". Thread-safe: one
   // internal mutex serializes all calls.
   [[nodiscard]] Result<int64_t> BeginMission(const MissionRecord& mission) override;
-  [[nodiscard]] Result<void> EndMission(int64_t mission_id) override;
+  [[nodiscard]] Result<void> EndMission(
+      int64_t mission_id, MissionEnd end) override;
   [[nodiscard]] Result<MissionRecord> LoadMission(int64_t mission_id) override;
   [[nodiscard]] Result<MissionRecord> LatestMission() override;
   [[nodiscard]] Result<std::vector<MissionRecord>> Missions() override;

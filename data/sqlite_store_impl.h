@@ -22,9 +22,11 @@
 #include <utility>
 #include <vector>
 
+#include "data/mission_owner_locks.h"
 #include "data/records.h"
 #include "data/sqlite_errors.h"
 #include "data/sqlite_experience_store.h"
+#include "data/timestamp.h"
 #include "model/context.h"
 #include "model/error.h"
 #include "model/signature.h"
@@ -32,15 +34,21 @@
 namespace selfassess {
 
 struct SqliteExperienceStore::Impl {
-  Impl(std::string path_in, Options options_in, SQLite::Database db_in, int version)
+  Impl(std::string path_in, Options options_in, SQLite::Database db_in, int version,
+       std::unique_ptr<internal::MissionOwnerLocks> locks)
       : path(std::move(path_in)),
         options(options_in),
         schema_version(version),
+        owner_locks(std::move(locks)),
         db(std::move(db_in)) {}
 
   const std::string path;
   const Options options;
   const int schema_version;
+  // The locks of the missions this store runs (never null; without a side file for
+  // read-only and in-memory stores). Declared before db: destroyed after it, so a
+  // mission's lock outlives every write of the connection.
+  const std::unique_ptr<internal::MissionOwnerLocks> owner_locks;
 
   std::mutex mutex;  // guards everything below
   SQLite::Database db;
@@ -126,7 +134,9 @@ struct SqliteExperienceStore::Impl {
   }
 
   // Runs `body` under the lock in one IMMEDIATE transaction: committed when it
-  // returns a value, rolled back (with the id caches) on an error or exception.
+  // returns a value, rolled back (with the id caches) on an error or exception. Each
+  // transaction first closes, as interrupted, the open missions whose program has
+  // died (CloseMissionsOfGoneOwners): "on the next write", whoever makes it.
   template <typename Body>
   auto Write(std::string_view operation, Body&& body) -> decltype(body()) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -137,6 +147,7 @@ struct SqliteExperienceStore::Impl {
     }
     return Unlocked(operation, [&]() -> decltype(body()) {
       SQLite::Transaction transaction(db, SQLite::TransactionBehavior::IMMEDIATE);
+      CloseMissionsOfGoneOwners();
       auto result = body();
       if (!result) {
         ForgetNewIds();
@@ -149,6 +160,36 @@ struct SqliteExperienceStore::Impl {
   }
 
  private:
+  // Marks every open mission whose lock nobody holds (its program ended without
+  // ending it) as ended now, interrupted. Under the write transaction, so no mission
+  // can begin or end meanwhile; a mission's lock is taken before its BeginMission
+  // commits, so a mission seen open here without a lock is really orphaned. One
+  // look-up of the partial index missions_open per write, plus one fcntl per open
+  // mission of another store. Throws SQLite::Exception.
+  void CloseMissionsOfGoneOwners() {
+    SQLite::Statement& open = Statement("SELECT id FROM missions WHERE ended_at IS NULL");
+    std::vector<int64_t> gone;
+    while (open.executeStep()) {
+      const int64_t id = open.getColumn(0).getInt64();
+      if (owner_locks->Probe(id) == internal::MissionOwnerLocks::Owner::kGone) {
+        gone.push_back(id);
+      }
+    }
+    open.tryReset();
+    if (gone.empty()) return;
+    SQLite::Statement& close = Statement(
+        "UPDATE missions SET ended_at = ?, end_status = 'interrupted' WHERE id = ? AND "
+        "ended_at IS NULL");
+    const std::string now = NowUtcTimestamp();
+    for (int64_t id : gone) {
+      close.tryReset();
+      close.clearBindings();
+      close.bind(1, now);
+      close.bind(2, id);
+      close.exec();
+    }
+  }
+
   // Resets every cached statement, so that none keeps a read transaction (and an old
   // snapshot) open between calls.
   void ResetStatements() {

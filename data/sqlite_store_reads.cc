@@ -100,8 +100,8 @@ Result<Context> StoredContext(const SqliteExperienceStore::Impl& impl,
 }
 
 constexpr const char* kMissionColumns =
-    "SELECT id, kind, robot, library_path, context, seed, started_at, ended_at FROM "
-    "missions";
+    "SELECT id, kind, robot, library_path, context, seed, started_at, ended_at, "
+    "end_status FROM missions";
 
 Result<MissionRecord> ReadMission(const SqliteExperienceStore::Impl& impl,
                                   SQLite::Statement& row) {
@@ -118,6 +118,14 @@ Result<MissionRecord> ReadMission(const SqliteExperienceStore::Impl& impl,
     mission.seed = static_cast<uint64_t>(*seed);
   mission.started_at = row.getColumn(6).getString();
   if (!row.getColumn(7).isNull()) mission.ended_at = row.getColumn(7).getString();
+  if (!row.getColumn(8).isNull()) {
+    auto end = ParseMissionEnd(row.getColumn(8).getString());
+    if (!end) {
+      return std::unexpected(impl.DatabaseError(
+          "read missions", fmt::format("mission {}: {}", mission.id, end.error().message)));
+    }
+    mission.end = *end;
+  }
   return mission;
 }
 

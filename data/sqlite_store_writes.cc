@@ -140,22 +140,31 @@ int64_t SqliteExperienceStore::Impl::InsertExecution(SQLite::Statement& insert,
 
 Result<int64_t> SqliteExperienceStore::BeginMission(const MissionRecord& mission) {
   if (auto valid = mission.Validate(); !valid) return std::unexpected(valid.error());
-  return impl_->Write("begin mission", [&]() -> Result<int64_t> {
+  int64_t locked = 0;
+  auto begun = impl_->Write("begin mission", [&]() -> Result<int64_t> {
     SQLite::Statement& insert = impl_->Statement(
         "INSERT INTO missions (kind, robot, library_path, context, seed, started_at) "
         "VALUES (?, ?, ?, ?, ?, ?)");
     BindAll(insert, mission.kind, mission.robot, mission.library_path,
             mission.context.ToString(), SeedColumn(mission.seed), NowUtcTimestamp());
     insert.exec();
-    return impl_->db.getLastInsertRowid();
+    const int64_t id = impl_->db.getLastInsertRowid();
+    // Locked before the commit: no other writer can see the mission open and unowned.
+    if (auto held = impl_->owner_locks->Hold(id); !held) return std::unexpected(held.error());
+    locked = id;
+    return id;
   });
+  if (!begun && locked != 0) impl_->owner_locks->Release(locked);  // not committed
+  return begun;
 }
 
-Result<void> SqliteExperienceStore::EndMission(int64_t mission_id) {
-  return impl_->Write("end mission", [&]() -> Result<void> {
-    SQLite::Statement& update =
-        impl_->Statement("UPDATE missions SET ended_at = ? WHERE id = ?");
-    BindAll(update, NowUtcTimestamp(), mission_id);
+Result<void> SqliteExperienceStore::EndMission(int64_t mission_id, MissionEnd end) {
+  auto ended = impl_->Write("end mission", [&]() -> Result<void> {
+    // A mission already closed as interrupted stays so: its record is incomplete.
+    SQLite::Statement& update = impl_->Statement(
+        "UPDATE missions SET ended_at = ?, end_status = CASE WHEN end_status = "
+        "'interrupted' THEN 'interrupted' ELSE ? END WHERE id = ?");
+    BindAll(update, NowUtcTimestamp(), std::string(ToString(end)), mission_id);
     if (update.exec() == 0) {
       return MakeError(
           ErrorCode::kNotFound,
@@ -163,6 +172,8 @@ Result<void> SqliteExperienceStore::EndMission(int64_t mission_id) {
     }
     return Ok();
   });
+  if (ended) impl_->owner_locks->Release(mission_id);  // after the commit
+  return ended;
 }
 
 // --- Goals -------------------------------------------------------------------------

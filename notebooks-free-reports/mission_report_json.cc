@@ -69,6 +69,8 @@ Json MissionJson(const MissionRecord& mission) {
   json["seed"] = Nullable(mission.seed);
   json["started_at"] = mission.started_at;
   json["ended_at"] = mission.ended_at.empty() ? Json(nullptr) : Json(mission.ended_at);
+  // "completed", "interrupted", or null while the mission is open.
+  json["end_status"] = mission.end ? Json(std::string(ToString(*mission.end))) : Json(nullptr);
   return json;
 }
 

@@ -43,9 +43,16 @@ void AppendSummary(const MissionReport& report, std::string& out) {
   fmt::format_to(it, "- Context: {}\n", ContextText(mission.context));
   if (mission.seed) fmt::format_to(it, "- Seed: {}\n", *mission.seed);
   fmt::format_to(it, "- Started: {}\n", mission.started_at);
-  fmt::format_to(it, "- Ended: {}\n",
-                 mission.ended_at.empty() ? "not yet (the mission is still open)"
-                                          : mission.ended_at);
+  if (mission.ended_at.empty()) {
+    fmt::format_to(it, "- Ended: not yet (the mission is still open)\n");
+  } else if (mission.end == MissionEnd::kInterrupted) {
+    fmt::format_to(it,
+                   "- Ended: interrupted, closed at {} (its program ended before closing "
+                   "it, or could not record all of it: what follows may be incomplete)\n",
+                   mission.ended_at);
+  } else {
+    fmt::format_to(it, "- Ended: {}\n", mission.ended_at);
+  }
   fmt::format_to(it, "- Goals: {} satisfied, {} failed, {} canceled", counts.goals_satisfied,
                  counts.goals_failed, counts.goals_canceled);
   if (counts.goals_open > 0) fmt::format_to(it, ", {} still open", counts.goals_open);

@@ -4,6 +4,7 @@ selfassess_test(data_test
   SOURCES
     durability_test.cc
     experience_store_test.cc
+    mission_end_test.cc
     open_errors_test.cc
     rebuild_test.cc
     records_test.cc

@@ -75,7 +75,7 @@ TEST_F(ExperienceStoreTest, MissionRoundTrip) {
   EXPECT_TRUE(std::regex_match(loaded->started_at, kTimestamp)) << loaded->started_at;
   EXPECT_EQ(loaded->ended_at, "");
 
-  ASSERT_OK(store_->EndMission(*id));
+  ASSERT_OK(store_->EndMission(*id, MissionEnd::kCompleted));
   loaded = store_->LoadMission(*id);
   ASSERT_OK(loaded);
   EXPECT_TRUE(std::regex_match(loaded->ended_at, kTimestamp)) << loaded->ended_at;
@@ -112,7 +112,7 @@ TEST_F(ExperienceStoreTest, UnknownMissionIsNotFound) {
   ASSERT_FALSE(loaded.has_value());
   EXPECT_EQ(loaded.error().code, ErrorCode::kNotFound);
   EXPECT_THAT(loaded.error().message, HasSubstr("mission 42"));
-  auto ended = store_->EndMission(42);
+  auto ended = store_->EndMission(42, MissionEnd::kCompleted);
   ASSERT_FALSE(ended.has_value());
   EXPECT_EQ(ended.error().code, ErrorCode::kNotFound);
 }

@@ -202,6 +202,53 @@ TEST(Schema, ReadOnlyOpenCreatesNothing) {
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 
+// A database of version 1 (before missions.end_status): migrated on the first
+// read-write open, its ended missions become completed, its open ones stay open until
+// a write finds their program gone. Read-only, it is refused until then.
+TEST(Schema, MigratesVersion1MissionsToVersion2) {
+  TempDir dir;
+  const std::string path = dir.File("version1.db");
+  {
+    SQLite::Database db(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    ASSERT_OK(internal::Migrate(db, path, internal::Migrations().first(1)));
+    db.exec(
+        "INSERT INTO missions (kind, robot, library_path, context, started_at, ended_at) "
+        "VALUES ('demo', 'nao', '', '', '2026-01-01T00:00:00.000Z', "
+        "'2026-01-01T00:01:00.000Z'), ('simulate', 'nao', '', '', "
+        "'2026-01-02T00:00:00.000Z', NULL)");
+  }
+  {
+    RawDb raw(path);
+    EXPECT_EQ(raw.QueryInt("PRAGMA user_version"), 1);
+  }
+  SqliteStoreOptions read_only;
+  read_only.read_only = true;
+  auto refused = SqliteExperienceStore::Open(path, read_only);
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_THAT(refused.error().message, HasSubstr("schema version 1 is older"));
+
+  auto store = OpenOrDie(path);
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->SchemaVersion(), 2);
+  auto ended = store->LoadMission(1);
+  ASSERT_OK(ended);
+  EXPECT_EQ(ended->end, MissionEnd::kCompleted);
+  EXPECT_EQ(ended->ended_at, "2026-01-01T00:01:00.000Z");
+  auto open = store->LoadMission(2);
+  ASSERT_OK(open);
+  EXPECT_FALSE(open->end.has_value());
+  EXPECT_TRUE(open->ended_at.empty());
+  ASSERT_OK(
+      store->RecordExecution(ExecutionRecord(Obs("raise(arms)", Outcome::kSuccess))));
+  open = store->LoadMission(2);
+  ASSERT_OK(open);
+  EXPECT_EQ(open->end, MissionEnd::kInterrupted);
+  RawDb raw(path);
+  EXPECT_EQ(raw.QueryInt("PRAGMA user_version"), 2);
+  EXPECT_THAT(raw.QueryStrings("SELECT name FROM sqlite_schema WHERE type = 'index'"),
+              IsSupersetOf({"missions_open"}));
+}
+
 TEST(Schema, OutcomeCodesAreStable) {
   // These numbers are on disk: changing them would misread every old database.
   EXPECT_EQ(internal::OutcomeCode(Outcome::kSuccess), 0);

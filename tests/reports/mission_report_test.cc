@@ -213,7 +213,7 @@ class MissionReportTest : public testing::Test {
     };
     Unwrap(store_->SaveModelSnapshot(before));
     Unwrap(store_->SaveModelSnapshot(after));
-    Unwrap(store_->EndMission(mission));
+    Unwrap(store_->EndMission(mission, MissionEnd::kCompleted));
     return mission;
   }
 
@@ -368,6 +368,7 @@ TEST_F(MissionReportTest, JsonHasTheExpectedFieldsAndValues) {
   EXPECT_EQ(json["mission"]["context"], "");
   EXPECT_EQ(json["mission"]["seed"], 42);
   EXPECT_EQ(json["mission"]["ended_at"], report.mission.ended_at);
+  EXPECT_EQ(json["mission"]["end_status"], "completed");
   EXPECT_EQ(json["summary"]["goals_satisfied"], 1);
   EXPECT_EQ(json["summary"]["goals_failed"], 1);
   EXPECT_EQ(json["summary"]["steps_run"], 3);
@@ -437,6 +438,29 @@ TEST_F(MissionReportTest, WriteCreatesNestedDirectoriesAndMatchesRender) {
     EXPECT_EQ(entry.path().filename().string().find(".mission"), std::string::npos);
   }
   EXPECT_EQ(files, 2);
+}
+
+// A mission whose program went away without ending it (here: its store closed) is
+// closed as interrupted by the next write, and both reports say so.
+TEST_F(MissionReportTest, ReportsSayAMissionWasInterrupted) {
+  const int64_t mission = Begin("", 7);
+  Execute(mission, std::nullopt, "wave(hand)", Outcome::kSuccess, 2.0);
+  store_.reset();  // the program ends without EndMission
+  auto reopened = SqliteExperienceStore::Open((root_ / "experience.db").string());
+  ASSERT_TRUE(reopened.has_value()) << reopened.error().message;
+  store_ = std::move(*reopened);
+  const MissionReport open = Unwrap(BuildMissionReport(*store_, mission));
+  EXPECT_THAT(RenderMarkdown(open), HasSubstr("- Ended: not yet (the mission is still open)"));
+  Execute(mission, std::nullopt, "wave(hand)", Outcome::kFailure, 1.0);  // the next write
+
+  const MissionReport report = Unwrap(BuildMissionReport(*store_, mission));
+  EXPECT_EQ(report.mission.end, MissionEnd::kInterrupted);
+  EXPECT_FALSE(report.mission.ended_at.empty());
+  EXPECT_THAT(RenderMarkdown(report),
+              HasSubstr("- Ended: interrupted, closed at " + report.mission.ended_at));
+  const nlohmann::json json = nlohmann::json::parse(RenderJson(report));
+  EXPECT_EQ(json["mission"]["end_status"], "interrupted");
+  EXPECT_EQ(json["mission"]["ended_at"], report.mission.ended_at);
 }
 
 TEST_F(MissionReportTest, UnknownMissionIsNotFound) {
