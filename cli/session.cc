@@ -111,14 +111,12 @@ Result<std::string> Session::Finish(const std::string& report_dir) {
   auto after =
       Snapshot(library_, model_, {executed.begin(), executed.end()}, mission_id_, "after");
   if (!after) return std::unexpected(after.error());
-  if (auto saved = store_->SaveModelSnapshot(*after); !saved) return std::unexpected(saved.error());
-  if (auto ended = store_->EndMission(mission_id_, MissionEnd::kCompleted); !ended) return std::unexpected(ended.error());
-
-  std::vector<std::string> errors = observer_->errors();
-  if (!errors.empty()) {
-    return MakeError(ErrorCode::kDatabase,
-                     fmt::format("{} event(s) of mission {} could not be recorded; the first: {}",
-                                 errors.size(), mission_id_, errors.front()));
+  if (auto saved = store_->SaveModelSnapshot(*after); !saved) {
+    observer_->NoteLost(saved.error(), "saving the after-mission model snapshot");
+  }
+  // Completed, or interrupted when anything of it was lost (the error says what).
+  if (auto ended = EndObservedMission(*store_, *observer_, mission_id_); !ended) {
+    return std::unexpected(ended.error());
   }
   return WriteMissionReport(*store_, mission_id_, report_dir, "md");
 }

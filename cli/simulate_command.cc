@@ -102,11 +102,8 @@ Result<bool> RunMission(SqliteExperienceStore& store, const ActionLibrary& libra
     auto outcome = manager.GetGoal(*id);
     satisfied = outcome && outcome->status == GoalStatus::kSatisfied;
   }
-  if (auto ended = store.EndMission(*mission_id, MissionEnd::kCompleted); !ended) return std::unexpected(ended.error());
-  if (auto errors = observer.errors(); !errors.empty()) {
-    return MakeError(ErrorCode::kDatabase,
-                     fmt::format("mission {}: {} event(s) could not be recorded; the first: {}",
-                                 *mission_id, errors.size(), errors.front()));
+  if (auto ended = EndObservedMission(store, observer, *mission_id); !ended) {
+    return std::unexpected(ended.error());
   }
   return satisfied;
 }

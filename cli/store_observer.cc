@@ -57,7 +57,50 @@ std::string ModelStateJson(const SuccessEstimate& estimate) {
 }
 
 void StoreObserver::Note(const Error& error, std::string_view what) {
+  if (errors_.empty()) first_cause_ = error.message;
   errors_.push_back(fmt::format("{}: {}", what, error.message));
+}
+
+void StoreObserver::NoteLost(const Error& error, std::string_view what) {
+  std::lock_guard lock(mutex_);
+  ++other_events_lost_;
+  Note(error, what);
+}
+
+std::string StoreObserver::LossSummary() const {
+  std::lock_guard lock(mutex_);
+  if (errors_.empty()) return "";
+  std::vector<std::string> lost;
+  if (executions_lost_ > 0) {
+    const bool the_last = executions_lost_ == executions_ - first_execution_lost_;
+    if (executions_lost_ == executions_) {
+      lost.push_back(fmt::format("all {} of its executions", executions_));
+    } else if (the_last) {
+      lost.push_back(fmt::format("its last {} of {} executions", executions_lost_, executions_));
+    } else {
+      lost.push_back(fmt::format("{} of its {} executions", executions_lost_, executions_));
+    }
+  }
+  if (other_events_lost_ > 0) {
+    lost.push_back(fmt::format("{} {}event{} (goals, steps, predictions, snapshots)",
+                               other_events_lost_, executions_lost_ > 0 ? "other " : "",
+                               other_events_lost_ == 1 ? "" : "s"));
+  }
+  const int count = executions_lost_ + other_events_lost_;
+  return fmt::format("{} {} not recorded: {}", fmt::join(lost, " and "),
+                     count == 1 ? "was" : "were", first_cause_);
+}
+
+Result<void> EndObservedMission(ExperienceStore& store, const StoreObserver& observer,
+                                int64_t mission_id) {
+  const std::string lost = observer.LossSummary();
+  if (lost.empty()) return store.EndMission(mission_id, MissionEnd::kCompleted);
+  auto ended = store.EndMission(mission_id, MissionEnd::kInterrupted);
+  return MakeError(ErrorCode::kDatabase,
+                   fmt::format("mission {}: {}; {}", mission_id, lost,
+                               ended ? "the mission is marked interrupted"
+                                     : "it could not be closed either, and the next write "
+                                       "to the database will mark it interrupted"));
 }
 
 int64_t StoreObserver::GoalRecordId(const Goal& goal) {
@@ -71,12 +114,16 @@ void StoreObserver::OnGoal(const Goal& goal) {
   auto it = goal_ids_.find(goal.id);
   if (it == goal_ids_.end()) {
     auto id = store_.InsertGoal(record);
-    if (!id) return Note(id.error(), fmt::format("recording goal {}", record.goal));
+    if (!id) {
+      ++other_events_lost_;
+      return Note(id.error(), fmt::format("recording goal {}", record.goal));
+    }
     goal_ids_[goal.id] = *id;
     return;
   }
   record.id = it->second;
   if (auto updated = store_.UpdateGoal(record); !updated) {
+    ++other_events_lost_;
     Note(updated.error(), fmt::format("updating goal {}", record.goal));
   }
 }
@@ -84,7 +131,10 @@ void StoreObserver::OnGoal(const Goal& goal) {
 void StoreObserver::OnNode(const Goal& goal, const ExecutionNode& node) {
   std::lock_guard lock(mutex_);
   int64_t goal_id = GoalRecordId(goal);
-  if (goal_id == 0) return;  // the goal itself could not be recorded (already noted)
+  if (goal_id == 0) {  // the goal itself could not be recorded (already noted)
+    ++other_events_lost_;
+    return;
+  }
   NodeRecord record;
   record.goal_id = goal_id;
   record.kind = std::string(ToString(node.kind));
@@ -105,17 +155,24 @@ void StoreObserver::OnNode(const Goal& goal, const ExecutionNode& node) {
   if (it == node_ids_.end()) {
     if (node.parent != kNoNode) {
       auto parent = node_ids_.find(std::make_pair(goal.id, node.parent));
-      if (parent == node_ids_.end()) return;  // the parent failed to record (noted)
+      if (parent == node_ids_.end()) {  // the parent failed to record (noted)
+        ++other_events_lost_;
+        return;
+      }
       record.parent_id = parent->second;
     }
     record.ordinal = node.ordinal;
     auto id = store_.InsertNode(record);
-    if (!id) return Note(id.error(), fmt::format("recording step {}", record.signature));
+    if (!id) {
+      ++other_events_lost_;
+      return Note(id.error(), fmt::format("recording step {}", record.signature));
+    }
     node_ids_[key] = *id;
     return;
   }
   record.id = it->second;
   if (auto updated = store_.UpdateNode(record); !updated) {
+    ++other_events_lost_;
     Note(updated.error(), fmt::format("updating step {}", record.signature));
   }
 }
@@ -143,6 +200,7 @@ void StoreObserver::OnPrediction(const Goal& goal, const ExecutionNode& node,
   record.n = prediction.n;
   record.model_state = ModelStateJson(prediction);
   if (auto id = store_.RecordPrediction(record); !id) {
+    ++other_events_lost_;
     Note(id.error(), fmt::format("recording the prediction for {}", record.signature));
   }
 }
@@ -155,7 +213,9 @@ void StoreObserver::OnExecution(const Goal& goal, const ExecutionNode& node,
   if (auto it = node_ids_.find(std::make_pair(goal.id, node.id)); it != node_ids_.end()) {
     record.node_id = it->second;
   }
+  ++executions_;
   if (auto id = store_.RecordExecution(record); !id) {
+    if (executions_lost_++ == 0) first_execution_lost_ = executions_ - 1;
     Note(id.error(), fmt::format("recording the execution of {}", observation.signature.key()));
   }
 }

@@ -31,6 +31,14 @@ class StoreObserver final : public ExecutionObserver {
 
   // The store errors met so far, one line each (empty when every write succeeded).
   std::vector<std::string> errors() const;
+  // Counts a write of the mission made outside the observer (the after-mission model
+  // snapshot, say) that failed, as one lost event.
+  void NoteLost(const Error& error, std::string_view what);
+
+  // What the store did not record, in one phrase: "its last 12 of 40 executions and 3
+  // other events (goals, steps, predictions, snapshots) were not recorded: CAUSE", the
+  // cause being the first error. "" when nothing was lost.
+  std::string LossSummary() const;
 
  private:
   void Note(const Error& error, std::string_view what);
@@ -42,7 +50,22 @@ class StoreObserver final : public ExecutionObserver {
   std::map<GoalId, int64_t> goal_ids_;
   std::map<std::pair<GoalId, NodeId>, int64_t> node_ids_;
   std::vector<std::string> errors_;
+  std::string first_cause_;       // the message of the first failed write
+  int executions_ = 0;            // executions offered to the store
+  int executions_lost_ = 0;       // ...of which not recorded
+  int first_execution_lost_ = 0;  // index (from 0) of the first one not recorded
+  int other_events_lost_ = 0;     // goals, steps, predictions, snapshots not recorded
 };
+
+// Ends mission `mission_id`, whose events `observer` recorded: as completed when every
+// one was recorded, else as interrupted (its record is incomplete). Errors (kDatabase)
+// when events were lost, saying what was not recorded, why, and whether the mission
+// could be marked interrupted ("...; the mission is marked interrupted") or not
+// ("...; it could not be closed either, and the next write to the database will mark
+// it interrupted"); the store's error when only the end itself failed.
+[[nodiscard]] Result<void> EndObservedMission(ExperienceStore& store,
+                                              const StoreObserver& observer,
+                                              int64_t mission_id);
 
 // JSON object text of the script-argument bindings of a node: {"part":"arms"}.
 std::string ArgumentsJson(const ExecutionNode& node);

@@ -39,8 +39,12 @@ Error SqliteError(int extended_code, std::string_view message,
     case SQLITE_CANTOPEN:
       return Error{ErrorCode::kIo,
                    fmt::format("cannot open database '{}': {}", where.path, message)};
-    case SQLITE_IOERR:
     case SQLITE_FULL:
+      return Error{ErrorCode::kIo,
+                   fmt::format("database '{}' is full (no space left on its disk, or its "
+                               "size limit reached): {} failed",
+                               where.path, where.operation)};
+    case SQLITE_IOERR:
     case SQLITE_READONLY:
     case SQLITE_PERM:
       return Error{ErrorCode::kIo, fmt::format("database '{}': {} failed: {}", where.path,

@@ -29,7 +29,9 @@ struct SqliteErrorContext {
 //   CORRUPT              -> kDatabase "database 'PATH' is corrupt: ..."
 //   CONSTRAINT_FOREIGNKEY-> kNotFound (a referenced mission, goal or node is missing)
 //   other CONSTRAINT     -> kInvalidArgument
-//   CANTOPEN, IOERR, FULL, READONLY, PERM -> kIo
+//   FULL                 -> kIo "database 'PATH' is full (no space left on its disk,
+//                           or its size limit reached): OP failed"
+//   CANTOPEN, IOERR, READONLY, PERM -> kIo
 //   anything else        -> kDatabase "database 'PATH': OP: MESSAGE"
 Error SqliteError(int extended_code, std::string_view message,
                   const SqliteErrorContext& where);

@@ -174,6 +174,32 @@ TEST_F(CliTest, ADamagedDatabaseIsOneClearErrorNotACrash) {
   }
 }
 
+// A disk that fills during `simulate` (here: a file-size limit, which fails SQLite's
+// writes as a full disk does) used to report only "end mission failed". The error now
+// says which mission lost what and what became of it, and the next write closes the
+// mission as interrupted.
+TEST_F(CliTest, AFullDiskDuringSimulateSaysWhatWasNotRecorded) {
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);  // the schema, checkpointed
+  // SIGXFSZ ignored, so that a write past the limit fails (EFBIG) instead of killing.
+  CommandResult simulate = RunCommand("trap '' XFSZ; ulimit -f 160; exec " +
+                                      ShellQuote(kBinary) + " --db " + ShellQuote(db_) +
+                                      " simulate --missions 50 --seed 3");
+  EXPECT_EQ(simulate.exit_code, 1) << simulate.out << simulate.err;
+  ExpectOneLineError(simulate);
+  EXPECT_THAT(simulate.err, testing::MatchesRegex(
+                                "selfassess: mission [0-9]+: .*executions.* not recorded: "
+                                "database '.*failed.*; (the mission is marked "
+                                "interrupted|it could not be closed either, and the next "
+                                "write to the database will mark it interrupted)\n"));
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);  // the next write
+  CommandResult open = RunCommand(
+      "sqlite3 " + ShellQuote(db_) + " " +
+      ShellQuote("select count(*) from missions where ended_at is null; "
+                 "select count(*) from missions where end_status = 'interrupted'"));
+  EXPECT_EQ(open.out, "0\n1\n") << "no mission left open; the one that lost events "
+                                   "is interrupted";
+}
+
 // Bad input that used to leave traces: a goal with an unbound argument, a chat script
 // that does not load. Nothing is recorded for them.
 TEST_F(CliTest, RejectedMissionsLeaveNoMission) {
