@@ -5,6 +5,8 @@
 #                 libraries (lib), their headers (include/selfassess), the CMake package
 #                 (lib/cmake/selfassess) and the Nao library and demo script
 #                 (share/selfassess/nao)
+#   make stress   builds, then runs the crash stress test: STRESS_TRIALS trials (1000 by
+#                 default) of writers killed with SIGKILL (tests/stress/crash_stress.py)
 # Variables: BUILD (build directory), BUILD_TYPE, WERROR=ON (warnings as errors),
 # SANITIZE=ON (address + undefined behaviour sanitizers, in build-asan by default),
 # PREFIX (where make install installs: /usr/local by default, which needs root;
@@ -17,8 +19,9 @@ SANITIZE ?= OFF
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= out/demo
 PREFIX ?= /usr/local
+STRESS_TRIALS ?= 1000
 
-.PHONY: all deps configure build demo test bench asan install clean
+.PHONY: all deps configure build demo test bench asan stress install clean
 
 all: build
 
@@ -41,6 +44,9 @@ test: build
 
 bench: build
 	scripts/run-benchmarks $(BUILD)
+
+stress: build
+	python3 tests/stress/crash_stress.py --binary $(BUILD)/cli/selfassess --trials $(STRESS_TRIALS)
 
 asan:
 	$(MAKE) test BUILD=build-asan BUILD_TYPE=Debug SANITIZE=ON
