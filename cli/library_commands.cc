@@ -27,7 +27,7 @@ Result<ActionLibrary> LoadLibrary(const GlobalFlags& global) {
 
 // The store `record` writes to, created when missing.
 Result<std::unique_ptr<SqliteExperienceStore>> OpenStoreForWriting(const GlobalFlags& global) {
-  auto path = ResolveDatabasePath(global.database);
+  auto path = ResolveDatabasePath(global.database, DatabaseUse::kWrite);
   if (!path) return std::unexpected(path.error());
   return SqliteExperienceStore::Open(*path);
 }
@@ -55,7 +55,7 @@ bool NothingRecordedYet(const std::string& path) {
 // created. nullptr when nothing has been recorded at the path yet (NothingRecordedYet):
 // then the priors answer, and no file or directory is made.
 Result<std::unique_ptr<SqliteExperienceStore>> OpenStoreForReading(const GlobalFlags& global) {
-  auto path = ResolveDatabasePath(global.database);
+  auto path = ResolveDatabasePath(global.database, DatabaseUse::kRead);
   if (!path) return std::unexpected(path.error());
   if (NothingRecordedYet(*path)) return std::unique_ptr<SqliteExperienceStore>();
   SqliteExperienceStore::Options options;
@@ -352,7 +352,7 @@ Result<void> RunReport(const GlobalFlags& global, const ReportFlags& flags) {
     return MakeError(ErrorCode::kNotFound,
                      fmt::format("no missions recorded: nothing has been recorded in "
                                  "'{}' yet",
-                                 *ResolveDatabasePath(global.database)));
+                                 *ResolveDatabasePath(global.database, DatabaseUse::kRead)));
   }
   int64_t mission_id = 0;
   if (flags.mission) {

@@ -31,7 +31,7 @@ std::string DataFile(const std::filesystem::path& relative) {
 
 }  // namespace
 
-Result<std::string> ResolveDatabasePath(const std::string& flag) {
+Result<std::string> ResolveDatabasePath(const std::string& flag, DatabaseUse use) {
   if (!flag.empty()) return flag;
   if (std::string env = Env("SELFASSESS_DB"); !env.empty()) return env;
   std::filesystem::path base;
@@ -45,6 +45,7 @@ Result<std::string> ResolveDatabasePath(const std::string& flag) {
                      "XDG_DATA_HOME or HOME");
   }
   std::filesystem::path directory = base / "selfassess";
+  if (use == DatabaseUse::kRead) return (directory / "experience.db").string();
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error) {

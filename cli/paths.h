@@ -11,11 +11,15 @@
 
 namespace selfassess::cli {
 
+// What a command does with the database: a reading command creates nothing.
+enum class DatabaseUse { kRead, kWrite };
+
 // Resolves the database path. For the default locations (no flag, no $SELFASSESS_DB)
-// the directory is created; an explicit path is used as given, so a missing
-// directory is reported by the store. Errors (kIo) when the default directory cannot
-// be created or neither $XDG_DATA_HOME nor $HOME is set.
-[[nodiscard]] Result<std::string> ResolveDatabasePath(const std::string& flag);
+// the directory is created when `use` is kWrite; an explicit path is used as given, so
+// a missing directory is reported by the store. Errors (kIo) when the default
+// directory cannot be created or neither $XDG_DATA_HOME nor $HOME is set.
+[[nodiscard]] Result<std::string> ResolveDatabasePath(const std::string& flag,
+                                                      DatabaseUse use);
 
 // Resolves the action library path (never fails; the loader reports a bad path): the
 // flag, else $SELFASSESS_LIBRARY, else the Nao library installed with the program

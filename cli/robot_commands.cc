@@ -111,7 +111,7 @@ Result<void> Interactive(Session& session, const std::string& speaker,
 Result<void> RunChat(const GlobalFlags& global, const ChatFlags& flags) {
   auto context = Context::Parse(flags.context);
   if (!context) return std::unexpected(context.error().WithContext("--context"));
-  auto database = ResolveDatabasePath(global.database);
+  auto database = ResolveDatabasePath(global.database, DatabaseUse::kWrite);
   if (!database) return std::unexpected(database.error());
   // A script that does not load is bad input: no mission is started for it.
   std::optional<ChatScript> script;

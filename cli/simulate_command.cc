@@ -124,7 +124,7 @@ Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) 
       [](const Term&, const Context&) -> Result<SuccessEstimate> { return SuccessEstimate{}; },
       request->fixed);
   if (!selectable) return std::unexpected(selectable.error().WithContext("--goal"));
-  auto database = ResolveDatabasePath(global.database);
+  auto database = ResolveDatabasePath(global.database, DatabaseUse::kWrite);
   if (!database) return std::unexpected(database.error());
   auto store = SqliteExperienceStore::Open(*database);
   if (!store) return std::unexpected(store.error());

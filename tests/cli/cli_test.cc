@@ -410,6 +410,18 @@ TEST_F(CliTest, AnEmptyFileOrAMissingDirectoryAnswersFromThePriors) {
   EXPECT_EQ(ExecutionCount(), 1);
 }
 
+// The default location's directory is made by the writing commands only.
+TEST_F(CliTest, ReadingCommandsDoNotCreateTheDefaultDirectory) {
+  const std::string env = "env -u SELFASSESS_DB -u XDG_DATA_HOME HOME=" +
+                          ShellQuote(dir_ / "home") + " " + ShellQuote(kBinary) + " ";
+  std::filesystem::create_directories(dir_ / "home");
+  CommandResult query = RunCommand(env + "query dance");
+  EXPECT_EQ(query.exit_code, 0) << query.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "home/.local")) << "query created a directory";
+  ASSERT_EQ(RunCommand(env + "record dance --outcome success").exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "home/.local/share/selfassess/experience.db"));
+}
+
 TEST_F(CliTest, ADatabaseInAMissingOrUnwritableDirectoryFailsWithOneLine) {
   CommandResult missing = RunCommand(ShellQuote(kBinary) + " --db " +
                                      ShellQuote(dir_ / "no/such/dir/x.db") +
