@@ -1,13 +1,12 @@
 #include "data/mission_owner_locks.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <memory>
-
-#include <fmt/format.h>
 
 namespace selfassess::internal {
 namespace {
@@ -24,7 +23,9 @@ struct flock ByteOf(int64_t id, short type) {
 }
 
 // The filesystem (or kernel) does not do open-file-description locks.
-bool Unsupported(int error) { return error == EINVAL || error == ENOLCK || error == ENOSYS; }
+bool Unsupported(int error) {
+  return error == EINVAL || error == ENOLCK || error == ENOSYS;
+}
 
 }  // namespace
 
@@ -33,9 +34,10 @@ Result<std::unique_ptr<MissionOwnerLocks>> MissionOwnerLocks::Open(
   std::string path = database_path + "-lock";
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
-    return MakeError(ErrorCode::kIo,
-                     fmt::format("cannot open the mission lock file '{}' of database '{}': {}",
-                                 path, database_path, std::strerror(errno)));
+    return MakeError(
+        ErrorCode::kIo,
+        fmt::format("cannot open the mission lock file '{}' of database '{}': {}", path,
+                    database_path, std::strerror(errno)));
   }
   return std::unique_ptr<MissionOwnerLocks>(new MissionOwnerLocks(fd, std::move(path)));
 }

@@ -28,6 +28,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "model/error.h"
 
@@ -66,7 +67,8 @@ class MissionOwnerLocks {
   Owner Probe(int64_t id) const;
 
  private:
-  explicit MissionOwnerLocks(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  explicit MissionOwnerLocks(int fd, std::string path)
+      : fd_(fd), path_(std::move(path)) {}
 
   int fd_ = -1;
   std::string path_;

@@ -30,7 +30,8 @@ MissionRecord SimulateMission() {
 
 // One write that has nothing to do with missions.
 void WriteSomething(SqliteExperienceStore& store) {
-  ASSERT_OK(store.RecordExecution(ExecutionRecord(Obs("raise(arms)", Outcome::kSuccess))));
+  ASSERT_OK(
+      store.RecordExecution(ExecutionRecord(Obs("raise(arms)", Outcome::kSuccess))));
 }
 
 MissionRecord Load(SqliteExperienceStore& store, int64_t id) {
@@ -168,10 +169,11 @@ TEST(MissionEnd, AnUnknownStoredEndIsADatabaseError) {
   {
     RawDb raw(path);
     // Bypasses the CHECK constraint, as a damaged file could.
-    ASSERT_EQ(raw.Exec("PRAGMA ignore_check_constraints = ON; INSERT INTO missions (kind, "
-                       "robot, library_path, context, started_at, ended_at, end_status) "
-                       "VALUES ('chat', 'r', '', '', 't', 't', 'exploded')"),
-              SQLITE_OK)
+    ASSERT_EQ(
+        raw.Exec("PRAGMA ignore_check_constraints = ON; INSERT INTO missions (kind, "
+                 "robot, library_path, context, started_at, ended_at, end_status) "
+                 "VALUES ('chat', 'r', '', '', 't', 't', 'exploded')"),
+        SQLITE_OK)
         << raw.last_error();
   }
   auto store = OpenOrDie(path);
