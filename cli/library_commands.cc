@@ -42,7 +42,13 @@ bool NothingRecordedYet(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
-  if (status.type() == fs::file_type::not_found) return true;
+  if (status.type() == fs::file_type::not_found) {
+    // Not found is also what a path through a regular file gives (ENOTDIR): only a
+    // path whose nearest existing ancestor is a directory is "nothing yet".
+    fs::path ancestor = fs::path(path).parent_path();
+    while (!ancestor.empty() && !fs::exists(ancestor, error)) ancestor = ancestor.parent_path();
+    return ancestor.empty() || fs::is_directory(ancestor, error);
+  }
   if (error || !fs::is_regular_file(status)) return false;
   const bool empty = fs::file_size(path, error) == 0 && !error;
   const std::string log = path + "-wal";
