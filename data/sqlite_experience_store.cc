@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "data/mission_owner_locks.h"
 #include "data/schema.h"
 #include "data/sqlite_store_impl.h"
 
@@ -162,6 +163,12 @@ Result<std::unique_ptr<SqliteExperienceStore>> SqliteExperienceStore::Open(
     auto checked = internal::CheckSchema(db, path, internal::kSchemaVersion);
     if (!checked) return std::unexpected(checked.error());
     int version = *checked;
+    // A file whose version says selfassess must hold the tables of that version: a
+    // damaged one is refused here, with what is missing, rather than on first use.
+    if (version > 0) {
+      if (auto tables = internal::CheckTables(db, path, version); !tables)
+        return std::unexpected(tables.error());
+    }
     if (options.read_only && version != internal::kSchemaVersion) {
       return MakeError(ErrorCode::kDatabase,
                        fmt::format("database '{}': schema version {} is older than this "
@@ -185,7 +192,14 @@ Result<std::unique_ptr<SqliteExperienceStore>> SqliteExperienceStore::Open(
       if (!migrated) return std::unexpected(migrated.error());
       version = *migrated;
     }
-    auto impl = std::make_unique<Impl>(path, options, std::move(db), version);
+    auto locks = std::make_unique<internal::MissionOwnerLocks>();
+    if (!options.read_only && !in_memory) {
+      auto opened = internal::MissionOwnerLocks::Open(path);
+      if (!opened) return std::unexpected(opened.error());
+      locks = std::move(*opened);
+    }
+    auto impl =
+        std::make_unique<Impl>(path, options, std::move(db), version, std::move(locks));
     return std::unique_ptr<SqliteExperienceStore>(
         new SqliteExperienceStore(std::move(impl)));
   } catch (const SQLite::Exception& exception) {

@@ -144,6 +144,62 @@ TEST_F(CliTest, ReadingCommandsCreateNothing) {
   EXPECT_FALSE(std::filesystem::exists(db_)) << "nothing was created";
 }
 
+// A database whose version says selfassess but that lacks its tables (never made, or
+// executions dropped) used to crash every command (exit 139, nothing printed): each
+// command now fails with one line naming the database and the missing table, exit 1.
+TEST_F(CliTest, ADamagedDatabaseIsOneClearErrorNotACrash) {
+  ASSERT_EQ(RunCommand("sqlite3 " + ShellQuote(db_) + " 'PRAGMA user_version = 1'").exit_code,
+            0);
+  const std::string dropped = dir_ / "dropped.db";
+  ASSERT_EQ(RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(dropped) +
+                       " record dance --outcome success")
+                .exit_code,
+            0);
+  ASSERT_EQ(RunCommand("sqlite3 " + ShellQuote(dropped) + " 'DROP TABLE executions'").exit_code,
+            0);
+  const std::vector<std::pair<std::string, std::string>> databases = {
+      {db_, "table contexts is missing"}, {dropped, "table executions is missing"}};
+  for (const auto& [database, missing] : databases) {
+    for (const char* arguments :
+         {"query dance", "compare dance 'look(left)'", "report", "record dance --outcome success",
+          "simulate --missions 1", "chat --script /dev/null"}) {
+      CommandResult result = RunCommand(ShellQuote(kBinary) + " --db " + ShellQuote(database) +
+                                        " " + arguments);
+      EXPECT_EQ(result.exit_code, 1) << arguments << ": " << result.err;
+      ExpectOneLineError(result);
+      EXPECT_THAT(result.err, HasSubstr("database '" + database + "': " + missing +
+                                        "; not a selfassess database or damaged"))
+          << arguments;
+    }
+  }
+}
+
+// A disk that fills during `simulate` (here: a file-size limit, which fails SQLite's
+// writes as a full disk does) used to report only "end mission failed". The error now
+// says which mission lost what and what became of it, and the next write closes the
+// mission as interrupted.
+TEST_F(CliTest, AFullDiskDuringSimulateSaysWhatWasNotRecorded) {
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);  // the schema, checkpointed
+  // SIGXFSZ ignored, so that a write past the limit fails (EFBIG) instead of killing.
+  CommandResult simulate = RunCommand("trap '' XFSZ; ulimit -f 160; exec " +
+                                      ShellQuote(kBinary) + " --db " + ShellQuote(db_) +
+                                      " simulate --missions 50 --seed 3");
+  EXPECT_EQ(simulate.exit_code, 1) << simulate.out << simulate.err;
+  ExpectOneLineError(simulate);
+  EXPECT_THAT(simulate.err, testing::MatchesRegex(
+                                "selfassess: mission [0-9]+: .*executions.* not recorded: "
+                                "database '.*failed.*; (the mission is marked "
+                                "interrupted|it could not be closed either, and the next "
+                                "write to the database will mark it interrupted)\n"));
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);  // the next write
+  CommandResult open = RunCommand(
+      "sqlite3 " + ShellQuote(db_) + " " +
+      ShellQuote("select count(*) from missions where ended_at is null; "
+                 "select count(*) from missions where end_status = 'interrupted'"));
+  EXPECT_EQ(open.out, "0\n1\n") << "no mission left open; the one that lost events "
+                                   "is interrupted";
+}
+
 // Bad input that used to leave traces: a goal with an unbound argument, a chat script
 // that does not load. Nothing is recorded for them.
 TEST_F(CliTest, RejectedMissionsLeaveNoMission) {
@@ -324,6 +380,48 @@ TEST_F(CliTest, BadLevelsAndThresholdsAreBadInput) {
   }
 }
 
+// README.md: a database that does not exist yet answers from the priors. An empty
+// 0-byte file and a path in a directory that does not exist are such databases for
+// the reading commands, which leave them as they are (they used to fail).
+TEST_F(CliTest, AnEmptyFileOrAMissingDirectoryAnswersFromThePriors) {
+  WriteFile(db_, "");
+  const std::string in_missing = dir_ / "no/such/dir/x.db";
+  for (const std::string& database : {db_, in_missing}) {
+    const std::string db = " --db " + ShellQuote(database) + " ";
+    CommandResult query = RunCommand(ShellQuote(kBinary) + db + "query dance");
+    EXPECT_EQ(query.exit_code, 0) << database << ": " << query.err;
+    EXPECT_THAT(query.out, HasSubstr("mean 0.9,"));
+    EXPECT_THAT(query.out, HasSubstr("prior"));
+    CommandResult compare =
+        RunCommand(ShellQuote(kBinary) + db + "compare dance 'look(left)' --samples 2000");
+    EXPECT_EQ(compare.exit_code, 0) << database << ": " << compare.err;
+    CommandResult report = RunCommand(ShellQuote(kBinary) + db + "report");
+    EXPECT_EQ(report.exit_code, 2) << database;
+    ExpectOneLineError(report);
+    EXPECT_THAT(report.err, HasSubstr("no missions recorded"));
+  }
+  EXPECT_EQ(std::filesystem::file_size(db_), 0u) << "the empty file is left as it was";
+  for (const char* suffix : {"-wal", "-shm", "-lock"}) {
+    EXPECT_FALSE(std::filesystem::exists(db_ + suffix)) << suffix;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "no")) << "no directory is created";
+  // A writing command makes the empty file a database.
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);
+  EXPECT_EQ(ExecutionCount(), 1);
+}
+
+// The default location's directory is made by the writing commands only.
+TEST_F(CliTest, ReadingCommandsDoNotCreateTheDefaultDirectory) {
+  const std::string env = "env -u SELFASSESS_DB -u XDG_DATA_HOME HOME=" +
+                          ShellQuote(dir_ / "home") + " " + ShellQuote(kBinary) + " ";
+  std::filesystem::create_directories(dir_ / "home");
+  CommandResult query = RunCommand(env + "query dance");
+  EXPECT_EQ(query.exit_code, 0) << query.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "home/.local")) << "query created a directory";
+  ASSERT_EQ(RunCommand(env + "record dance --outcome success").exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "home/.local/share/selfassess/experience.db"));
+}
+
 TEST_F(CliTest, ADatabaseInAMissingOrUnwritableDirectoryFailsWithOneLine) {
   CommandResult missing = RunCommand(ShellQuote(kBinary) + " --db " +
                                      ShellQuote(dir_ / "no/such/dir/x.db") +
@@ -331,6 +429,8 @@ TEST_F(CliTest, ADatabaseInAMissingOrUnwritableDirectoryFailsWithOneLine) {
   EXPECT_EQ(missing.exit_code, 1);
   ExpectOneLineError(missing);
   EXPECT_THAT(missing.err, HasSubstr("does not exist"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "no")) << "an explicit --db's directory is "
+                                                        "not created";
   // A regular file used as a directory cannot be written, even by root.
   std::string file = dir_ / "plain-file";
   WriteFile(file, "x");
