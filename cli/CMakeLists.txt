@@ -5,6 +5,8 @@ selfassess_module(cli INTERNAL
     estimate_output.cc
     estimate_output.h
     library_commands.cc
+    number_flags.cc
+    number_flags.h
     paths.cc
     paths.h
     robot_commands.cc

@@ -16,6 +16,7 @@ namespace selfassess::cli {
 struct GlobalFlags {
   std::string database;  // --db
   std::string library;   // --library
+  std::vector<std::string> library_limits;  // --library-limit KEY=N (repeatable)
 };
 
 struct QueryFlags {

@@ -16,6 +16,7 @@
 #include "plans/plan_assessor.h"
 #include "estimators/success_estimator.h"
 #include "model/action_library.h"
+#include "model/text.h"
 #include "model/value_ranges.h"
 #include "notebooks-free-reports/mission_report.h"
 
@@ -23,7 +24,9 @@ namespace selfassess::cli {
 namespace {
 
 Result<ActionLibrary> LoadLibrary(const GlobalFlags& global) {
-  return ActionLibrary::LoadFile(ResolveLibraryPath(global.library));
+  auto limits = ParseLibraryLimits(global.library_limits);
+  if (!limits) return std::unexpected(limits.error());
+  return ActionLibrary::LoadFile(ResolveLibraryPath(global.library), *limits);
 }
 
 // The store `record` writes to, created when missing.
@@ -115,7 +118,7 @@ Result<void> SetSampling(int64_t samples, uint64_t seed, AssessorOptions& option
 // A term the library knows: a parse error or an unknown action is bad input.
 Result<Term> ParseKnownAction(const ActionLibrary& library, const std::string& text) {
   auto term = Term::Parse(text);
-  if (!term) return std::unexpected(term.error().WithContext(fmt::format("term '{}'", text)));
+  if (!term) return std::unexpected(term.error().WithContext(fmt::format("term '{}'", Excerpt(text))));
   if (!library.Find(*term)) {
     return MakeError(ErrorCode::kNotFound,
                      library.HasActionNamed(term->name())

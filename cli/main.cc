@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "cli/number_flags.h"
 
 namespace {
 
@@ -21,7 +22,7 @@ namespace {
 std::optional<std::string> FirstCommandWord(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view argument = argv[i];
-    if (argument == "--db" || argument == "--library") {
+    if (argument == "--db" || argument == "--library" || argument == "--library-limit") {
       ++i;  // its value
       continue;
     }
@@ -55,7 +56,8 @@ Command AddDemo(CLI::App& app, const GlobalFlags& global) {
       "demo", "The paper's demonstration on a fresh database, then the mission report");
   demo->add_option("--out", flags->out, "Directory for the demo's fresh database and its report")
       ->capture_default_str();
-  demo->add_option("--seed", flags->seed, "Seed of the simulated Nao")->capture_default_str();
+  demo->add_option("--seed", flags->seed, "Seed of the simulated Nao")->capture_default_str()
+      ->check(WholeNumber());
   return {demo, [flags, &global] { return RunDemo(global, *flags); }};
 }
 
@@ -67,7 +69,8 @@ Command AddChat(CLI::App& app, const GlobalFlags& global) {
   chat->add_option("--script", flags->script,
                    "A chat script (Human: lines, @after STEP, @wait SECONDS|done): plays it on "
                    "a virtual clock and prints the transcript");
-  chat->add_option("--seed", flags->seed, "Seed of the simulated Nao")->capture_default_str();
+  chat->add_option("--seed", flags->seed, "Seed of the simulated Nao")->capture_default_str()
+      ->check(WholeNumber());
   chat->add_option("--context", flags->context,
                    "The situation, e.g. --context floor=carpet --context battery=0.4");
   chat->add_option("--report-dir", flags->report_dir,
@@ -80,9 +83,11 @@ Command AddSimulate(CLI::App& app, const GlobalFlags& global) {
   CLI::App* simulate = app.add_subcommand(
       "simulate", "Run simulated missions of the Nao and record everything (known truth)");
   simulate->add_option("--missions", flags->missions, "How many missions")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(SignedWholeNumber());
   simulate->add_option("--seed", flags->seed, "Seed of the first mission (then +1 each)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(WholeNumber());
   simulate->add_option("--goal", flags->goal, "The goal of every mission")
       ->capture_default_str();
   simulate->add_option("--context", flags->context,
@@ -99,18 +104,24 @@ Command AddQuery(CLI::App& app, const GlobalFlags& global) {
   query->add_option("TERM", flags->term, "The action, e.g. dance or 'raise(arms)'")->required();
   query->add_option("--context", flags->context, "A context feature k=v (repeatable)");
   query->add_option("--level", flags->level, "Credible level of the intervals")
-      ->capture_default_str();
-  query->add_option("--threshold", flags->threshold, "Also report P(p > threshold)");
-  query->add_option("--within", flags->within_s, "Also report P(done within this many seconds)");
+      ->capture_default_str()
+      ->check(DecimalNumber());
+  query->add_option("--threshold", flags->threshold, "Also report P(p > threshold)")
+      ->check(DecimalNumber());
+  query->add_option("--within", flags->within_s, "Also report P(done within this many seconds)")
+      ->check(DecimalNumber());
   query->add_option("--assume", flags->assume,
                     "What-if: a state assumed to hold, or not(STATE) assumed not to (repeatable)");
   query->add_option("--completed", flags->completed,
-                    "What-if: the first N top-level steps are already done");
+                    "What-if: the first N top-level steps are already done")
+      ->check(SignedWholeNumber());
   query->add_option("--without", flags->without,
                     "What-if: leave this step out wherever it occurs (repeatable)");
   query->add_option("--samples", flags->samples, "Monte Carlo samples for plans")
-      ->capture_default_str();
-  query->add_option("--seed", flags->seed, "Monte Carlo seed")->capture_default_str();
+      ->capture_default_str()
+      ->check(SignedWholeNumber());
+  query->add_option("--seed", flags->seed, "Monte Carlo seed")->capture_default_str()
+      ->check(WholeNumber());
   query->add_flag("--json", flags->json, "Print one JSON object");
   return {query, [flags, &global] { return RunQuery(global, *flags); }};
 }
@@ -127,8 +138,10 @@ Command AddCompare(CLI::App& app, const GlobalFlags& global) {
       ->capture_default_str();
   compare->add_option("--context", flags->context, "A context feature k=v (repeatable)");
   compare->add_option("--samples", flags->samples, "Monte Carlo samples for plans")
-      ->capture_default_str();
-  compare->add_option("--seed", flags->seed, "Monte Carlo seed")->capture_default_str();
+      ->capture_default_str()
+      ->check(SignedWholeNumber());
+  compare->add_option("--seed", flags->seed, "Monte Carlo seed")->capture_default_str()
+      ->check(WholeNumber());
   compare->add_flag("--json", flags->json, "Print one JSON object");
   return {compare, [flags, &global] { return RunCompare(global, *flags); }};
 }
@@ -160,7 +173,8 @@ Command AddDescribe(CLI::App& app, const GlobalFlags& global) {
 Command AddReport(CLI::App& app, const GlobalFlags& global) {
   auto flags = std::make_shared<ReportFlags>();
   CLI::App* report = app.add_subcommand("report", "A mission report from the experience store");
-  report->add_option("--mission", flags->mission, "Mission id (default: the latest)");
+  report->add_option("--mission", flags->mission, "Mission id (default: the latest)")
+      ->check(SignedWholeNumber());
   report->add_option("--format", flags->format, "md or json")->capture_default_str();
   report->add_option("--out", flags->out,
                      "Write mission-N.<format> into this directory instead of printing it");
@@ -207,6 +221,10 @@ int main(int argc, char** argv) {
                  "Action library YAML (default: $SELFASSESS_LIBRARY, else the installed "
                  "PREFIX/share/selfassess/nao/library/nao.yaml, else nao/library/nao.yaml "
                  "of the source tree)");
+  app.add_option("--library-limit", global.library_limits,
+                 "Raise or lower a bound of the library loader, KEY=N (repeatable): "
+                 "file_bytes (16777216), steps (100000), name_bytes (256), "
+                 "text_bytes (4096)");
   // In the order --help lists them.
   const std::vector<Command> commands = {
       AddDemo(app, global),   AddChat(app, global),    AddSimulate(app, global),

@@ -61,6 +61,14 @@ std::string ResolveLibraryPath(const std::string& flag) {
   return DataFile("nao/library/nao.yaml");
 }
 
+Result<LibraryLimits> ParseLibraryLimits(const std::vector<std::string>& assignments) {
+  LibraryLimits limits;
+  for (const std::string& assignment : assignments) {
+    if (auto ok = limits.Set(assignment); !ok) return std::unexpected(ok.error());
+  }
+  return limits;
+}
+
 std::string DefaultDemoScriptPath() { return DataFile("nao/demo.script"); }
 
 std::string ReportDirectoryFor(const std::string& database_path) {

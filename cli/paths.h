@@ -6,8 +6,10 @@
 #define SELFASSESS_CLI_PATHS_H_
 
 #include <string>
+#include <vector>
 
 #include "model/error.h"
+#include "model/library_limits.h"
 
 namespace selfassess::cli {
 
@@ -27,6 +29,11 @@ enum class DatabaseUse { kRead, kWrite };
 // exists, else that of this source tree (nao/library/nao.yaml), which the program of
 // a build tree reads.
 std::string ResolveLibraryPath(const std::string& flag);
+
+// The library limits with each "KEY=N" of `assignments` (--library-limit) applied.
+// Errors (kInvalidArgument) name the assignment.
+[[nodiscard]] Result<LibraryLimits> ParseLibraryLimits(
+    const std::vector<std::string>& assignments);
 
 // The demonstration chat script: the one installed with the program
 // (PREFIX/share/selfassess/nao/demo.script) when it exists, else that of this source

@@ -123,14 +123,19 @@ Result<void> RunChat(const GlobalFlags& global, const ChatFlags& flags) {
   SessionOptions options;
   options.database_path = *database;
   options.library_path = ResolveLibraryPath(global.library);
+  auto limits = ParseLibraryLimits(global.library_limits);
+  if (!limits) return std::unexpected(limits.error());
+  options.library_limits = *limits;
   options.mission_kind = "chat";
   options.real_time = flags.script.empty();
   options.seed = flags.seed;
   options.context = *context;
-  auto session = Session::Open(options);
-  if (!session) return std::unexpected(session.error());
   std::string report_dir =
       flags.report_dir.empty() ? ReportDirectoryFor(*database) : flags.report_dir;
+  options.report_dir = report_dir;
+  if (script) options.script = &*script;
+  auto session = Session::Open(options);
+  if (!session) return std::unexpected(session.error());
   if (!script) return Interactive(**session, flags.speaker, report_dir);
   auto report = PlayScript(**session, *script, flags.speaker, report_dir);
   if (!report) return std::unexpected(report.error());
@@ -168,6 +173,9 @@ Result<void> RunDemo(const GlobalFlags& global, const DemoFlags& flags) {
   SessionOptions options;
   options.database_path = database;
   options.library_path = ResolveLibraryPath(global.library);
+  auto limits = ParseLibraryLimits(global.library_limits);
+  if (!limits) return std::unexpected(limits.error());
+  options.library_limits = *limits;
   options.mission_kind = "demo";
   options.seed = flags.seed;
   auto session = Session::Open(options);

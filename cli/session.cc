@@ -42,9 +42,19 @@ Result<std::unique_ptr<Session>> Session::Open(const SessionOptions& options) {
   }
   std::unique_ptr<Session> session(new Session());
   session->options_ = options;
-  auto library = ActionLibrary::LoadFile(options.library_path);
+  auto library = ActionLibrary::LoadFile(options.library_path, options.library_limits);
   if (!library) return std::unexpected(library.error());
   session->library_ = std::move(*library);
+  if (options.script != nullptr) {
+    if (auto ok = CheckScriptSteps(*options.script, session->library_); !ok) {
+      return std::unexpected(ok.error());
+    }
+  }
+  if (!options.report_dir.empty()) {
+    if (auto ok = CreateReportDirectory(options.report_dir); !ok) {
+      return std::unexpected(ok.error());
+    }
+  }
   auto beliefs = session->library_.MakeInitialBeliefs();
   if (!beliefs) return std::unexpected(beliefs.error());
 

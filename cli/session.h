@@ -10,6 +10,7 @@
 
 #include "cli/store_observer.h"
 #include "data/sqlite_experience_store.h"
+#include "dialogue/chat_script.h"
 #include "goalmgr/clock.h"
 #include "goalmgr/goal_manager.h"
 #include "goalmgr/self_assessment.h"
@@ -23,6 +24,13 @@ namespace selfassess::cli {
 struct SessionOptions {
   std::string database_path;
   std::string library_path;
+  LibraryLimits library_limits;
+  // When set, checked against the library before the mission begins
+  // (CheckScriptSteps): a script that names no action starts no mission.
+  const ChatScript* script = nullptr;
+  // When set, created (with its parents) before the mission begins, so that a report
+  // directory that cannot be made is refused before anything is written.
+  std::string report_dir;
   std::string mission_kind = "chat";  // demo | chat | simulate
   bool real_time = false;             // real clock and a worker thread (interactive chat)
   uint64_t seed = 1;                  // the simulated Nao's seed

@@ -114,7 +114,9 @@ Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) 
   auto request = CheckFlags(flags);
   if (!request) return std::unexpected(request.error());
   std::string library_path = ResolveLibraryPath(global.library);
-  auto library = ActionLibrary::LoadFile(library_path);
+  auto limits = ParseLibraryLimits(global.library_limits);
+  if (!limits) return std::unexpected(limits.error());
+  auto library = ActionLibrary::LoadFile(library_path, *limits);
   if (!library) return std::unexpected(library.error());
   // Everything the goal manager would refuse (no action performs or achieves the goal,
   // an argument left unbound) is refused before any mission is written. The ranking

@@ -2,7 +2,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <system_error>
 #include <sstream>
 #include <utility>
 
@@ -101,7 +103,23 @@ Result<ChatScript> ParseChatScript(std::string_view text, std::string_view sourc
   return script;
 }
 
+Result<void> CheckScriptSteps(const ChatScript& script, const ActionLibrary& library) {
+  for (const ChatLine& line : script.lines) {
+    if (line.kind != ChatLine::Kind::kAfter || library.Find(line.step)) continue;
+    return MakeError(ErrorCode::kNotFound,
+                     fmt::format("{}:{}: @after {}: no action of the library is {}",
+                                 script.source_name, line.line, line.step.ToString(),
+                                 line.step.ToString()));
+  }
+  return Ok();
+}
+
 Result<ChatScript> LoadChatScript(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     fmt::format("{}: is a directory, not a chat script", path));
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     return MakeError(ErrorCode::kIo, fmt::format("{}: cannot open chat script", path));
@@ -128,8 +146,15 @@ Result<std::vector<std::string>> ScriptPlayer::Play(const ChatScript& script) {
         break;
       case ChatLine::Kind::kAfter:
         if (auto done = manager_.RunUntilFinished(line.step); !done) {
-          return std::unexpected(done.error().WithContext(fmt::format(
-              "{}:{}: @after {}", script.source_name, line.line, line.step.ToString())));
+          // The script asked for what cannot happen: bad input (exit 2), whatever the
+          // manager's reason (no goal running is its kFailedPrecondition).
+          Error error = done.error().WithContext(
+              fmt::format("{}:{}: @after {}", script.source_name, line.line,
+                          line.step.ToString()));
+          if (error.code == ErrorCode::kFailedPrecondition) {
+            error.code = ErrorCode::kInvalidArgument;
+          }
+          return std::unexpected(std::move(error));
         }
         break;
       case ChatLine::Kind::kWait:

@@ -18,6 +18,7 @@
 #include "dialogue/conversation.h"
 #include "goalmgr/clock.h"
 #include "goalmgr/goal_manager.h"
+#include "model/action_library.h"
 #include "model/error.h"
 #include "model/term.h"
 
@@ -43,7 +44,14 @@ struct ChatScript {
 // "demo.script:9: @after expects a step such as look(left): column 5: ...".
 [[nodiscard]] Result<ChatScript> ParseChatScript(std::string_view text,
                                                  std::string_view source_name);
-// Reads and parses a file; the path names it in messages. Unreadable file: kIo.
+// Checks, before anything runs, that every @after names an action of `library`
+// (kNotFound "SOURCE:LINE: @after fly(moon): no action of the library is fly(moon)"):
+// a script that could only fail at that line starts no mission.
+[[nodiscard]] Result<void> CheckScriptSteps(const ChatScript& script,
+                                            const ActionLibrary& library);
+
+// Reads and parses a file; the path names it in messages. Unreadable file: kIo; a
+// directory: kInvalidArgument.
 [[nodiscard]] Result<ChatScript> LoadChatScript(const std::string& path);
 
 class ScriptPlayer {
@@ -57,7 +65,8 @@ class ScriptPlayer {
   // "Robot: ANSWER". Directives drive the goal manager: @after -> RunUntilFinished(step),
   // @wait SECONDS -> RunFor(seconds, clock), @wait done -> RunUntilIdle(). Between lines
   // nothing else runs. Errors: a failing @after, as "SOURCE:LINE: @after look(left):
-  // message" with the manager's code (e.g. kFailedPrecondition when no goal runs).
+  // message" with the manager's code (kInvalidArgument when no goal runs: the script is
+  // wrong).
   [[nodiscard]] Result<std::vector<std::string>> Play(const ChatScript& script);
 
  private:

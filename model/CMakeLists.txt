@@ -28,10 +28,14 @@ selfassess_module(model
     golden_section.h
     hypotheses.cc
     hypotheses.h
+    library_limits.cc
+    library_limits.h
     number_format.cc
     number_format.h
     performance_model.cc
     performance_model.h
+    script_index.cc
+    script_index.h
     signature.cc
     signature.h
     term.cc

@@ -11,17 +11,26 @@
 #include <utility>
 
 #include "model/action_library_loader.h"
-#include "model/action_library_validation.h"
 
 namespace selfassess {
 namespace {
 
-Result<std::string> ReadWholeFile(const std::string& path) {
+Result<std::string> ReadWholeFile(const std::string& path, std::size_t max_bytes) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
     return MakeError(
         ErrorCode::kIo,
         fmt::format("cannot read action library '{}': it is a directory", path));
+  }
+  // A regular file larger than the limit is refused before it is read (a 50 MB name
+  // took 9 s to read and parse); a pipe is read and then checked by the loader.
+  if (std::filesystem::is_regular_file(path, error)) {
+    const auto size = std::filesystem::file_size(path, error);
+    if (!error && size > max_bytes) {
+      return MakeError(ErrorCode::kLimitExceeded,
+                       fmt::format("{}: the library has {} bytes, more than {} {}", path,
+                                   size, max_bytes, LimitHint("file_bytes", max_bytes)));
+    }
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -59,15 +68,17 @@ Bindings ActorBindings() {
 
 }  // namespace
 
-Result<ActionLibrary> ActionLibrary::LoadFile(const std::string& path) {
-  auto text = ReadWholeFile(path);
+Result<ActionLibrary> ActionLibrary::LoadFile(const std::string& path,
+                                              const LibraryLimits& limits) {
+  auto text = ReadWholeFile(path, limits.max_file_bytes);
   if (!text) return std::unexpected(text.error());
-  return LoadString(*text, path);
+  return LoadString(*text, path, limits);
 }
 
 Result<ActionLibrary> ActionLibrary::LoadString(std::string_view yaml,
-                                                std::string_view source_name) {
-  auto parts = internal::LoadLibraryParts(yaml, source_name);
+                                                std::string_view source_name,
+                                                const LibraryLimits& limits) {
+  auto parts = internal::LoadLibraryParts(yaml, source_name, limits);
   if (!parts) return std::unexpected(parts.error());
   return ActionLibrary(std::move(*parts));
 }
@@ -77,17 +88,16 @@ ActionLibrary::ActionLibrary(Parts parts)
       scripts_(std::move(parts.scripts)),
       types_(std::move(parts.types)),
       initial_facts_(std::move(parts.initial_facts)),
-      initial_rules_(std::move(parts.initial_rules)) {}
+      initial_rules_(std::move(parts.initial_rules)),
+      index_(scripts_) {}
 
 const ActionScript* ActionLibrary::FindByName(std::string_view name,
                                               std::size_t arity) const {
-  return internal::FindScript(scripts_, name, arity);
+  const auto position = index_.Find(name, arity);
+  return position ? &scripts_[*position] : nullptr;
 }
 
-bool ActionLibrary::HasActionNamed(std::string_view name) const {
-  return std::any_of(scripts_.begin(), scripts_.end(),
-                     [&](const ActionScript& script) { return script.name == name; });
-}
+bool ActionLibrary::HasActionNamed(std::string_view name) const { return index_.HasName(name); }
 
 bool ActionLibrary::IsOfType(const Term& value, const std::string& type) const {
   auto it = types_.find(type);

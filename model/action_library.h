@@ -14,6 +14,8 @@
 #include "model/action_script.h"
 #include "model/belief_store.h"
 #include "model/error.h"
+#include "model/library_limits.h"
+#include "model/script_index.h"
 #include "model/term.h"
 
 namespace selfassess {
@@ -31,12 +33,16 @@ class ActionLibrary {
 
   // Loads and validates a whole library. A malformed file is rejected whole: the
   // error (kParse or kInvalidArgument) reads "FILE:LINE:COLUMN: field: what was
-  // expected", e.g. "nao.yaml:14:13: actions[2].prior.mean: expected a number strictly
-  // between 0 and 1, got 1.5". An unreadable file is kIo.
-  [[nodiscard]] static Result<ActionLibrary> LoadFile(const std::string& path);
+  // expected", e.g. "nao.yaml:14:13: actions[2].prior.mean: expected a number from
+  // 1e-06 to 0.999999, got 1.5". An unreadable file is kIo.
+  // `limits` bound the file's size, its steps, names and texts and how deep its scripts
+  // nest (model/library_limits.h); a limit hit is kLimitExceeded, naming it.
+  [[nodiscard]] static Result<ActionLibrary> LoadFile(const std::string& path,
+                                                      const LibraryLimits& limits = {});
   // Same, from text; `source_name` stands for the file in error messages.
   [[nodiscard]] static Result<ActionLibrary> LoadString(std::string_view yaml,
-                                                        std::string_view source_name);
+                                                        std::string_view source_name,
+                                                        const LibraryLimits& limits = {});
 
   // The robot's name (robot.name), e.g. Dempster.
   const std::string& robot_name() const { return robot_name_; }
@@ -79,6 +85,7 @@ class ActionLibrary {
   std::map<std::string, std::vector<Term>> types_;
   std::vector<Term> initial_facts_;
   std::vector<Rule> initial_rules_;
+  ScriptIndex index_;  // of scripts_, by position: copies and moves keep it valid
 };
 
 }  // namespace selfassess

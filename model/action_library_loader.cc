@@ -1,6 +1,7 @@
 #include "model/action_library_loader.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -18,6 +19,9 @@
 #include "model/action_library_validation.h"
 #include "model/action_step_reader.h"
 #include "model/belief_store.h"
+#include "model/library_limits.h"
+#include "model/script_index.h"
+#include "model/text.h"
 #include "model/value_ranges.h"
 #include "model/yaml_field_reader.h"
 #include "model/yaml_flow_escape.h"
@@ -25,12 +29,26 @@
 namespace selfassess::internal {
 namespace {
 
+// Line and column (1-based, in bytes) of byte `offset` of `text`.
+SourceLocation LocationOfOffset(const std::string& file, std::string_view text,
+                                std::size_t offset) {
+  SourceLocation location{file, 1, 1};
+  const std::string_view before = text.substr(0, offset);
+  const std::size_t line_start = before.rfind('\n');
+  location.line = 1 + static_cast<int>(std::count(before.begin(), before.end(), '\n'));
+  location.column =
+      static_cast<int>(offset - (line_start == std::string_view::npos ? 0 : line_start + 1)) + 1;
+  return location;
+}
+
 // Reads one library document into ActionLibrary::Parts, validating as it goes. The
 // first error found is returned; nothing is kept from a failed load.
 class Loader {
  public:
-  Loader(std::string file, FlowEscapes escapes)
-      : reader_(std::move(file), std::move(escapes)) {}
+  Loader(std::string file, FlowEscapes escapes, const LibraryLimits& limits)
+      : reader_(std::move(file), std::move(escapes), limits), limits_(limits) {
+    step_budget_.max = limits.max_steps;
+  }
 
   Result<ActionLibrary::Parts> Load(const YAML::Node& root);
 
@@ -53,6 +71,8 @@ class Loader {
   Result<DurationPrior> ReadDurationPrior(const Field& field) const;
 
   FieldReader reader_;
+  LibraryLimits limits_;
+  StepBudget step_budget_;
   bool types_present_ = false;
   std::set<std::string, std::less<>> declared_types_;  // closed and open ones
   std::map<std::string, std::vector<Term>> types_;     // closed types only
@@ -102,11 +122,12 @@ Result<ActionLibrary::Parts> Loader::Load(const YAML::Node& root) {
 
   auto scripts = ReadActions(*mapping->Find("actions"));
   if (!scripts) return std::unexpected(scripts.error());
-  if (auto ok = CheckDuplicates(*scripts); !ok) return std::unexpected(ok.error());
-  if (auto ok = CheckReferences(*scripts, references_, types_); !ok) {
+  const ScriptIndex index(*scripts);
+  if (auto ok = CheckDuplicates(*scripts, index); !ok) return std::unexpected(ok.error());
+  if (auto ok = CheckReferences(*scripts, index, references_, types_); !ok) {
     return std::unexpected(ok.error());
   }
-  if (auto ok = CheckRecursion(*scripts, references_); !ok) {
+  if (auto ok = CheckRecursion(*scripts, index, references_, limits_.max_script_depth); !ok) {
     return std::unexpected(ok.error());
   }
 
@@ -125,6 +146,13 @@ Result<std::string> Loader::ReadRobot(const Field& field) const {
   auto text = reader_.ReadString(*name);
   if (!text) return text;
   if (text->empty()) return reader_.Fail(*name, "expected a non-empty robot name");
+  if (text->size() > limits_.max_name_bytes) {
+    return reader_.Fail(*name,
+                        fmt::format("a robot name of {} bytes is longer than {} bytes {}",
+                                    text->size(), limits_.max_name_bytes,
+                                    LimitHint("name_bytes", limits_.max_name_bytes)),
+                        ErrorCode::kLimitExceeded);
+  }
   return text;
 }
 
@@ -282,7 +310,8 @@ Result<ActionScript> Loader::ReadAction(const Field& field) {
   }
   const Field* steps = mapping->Find("steps");
   if (steps != nullptr) {
-    auto list = ReadSteps(reader_, *steps, script, current_script_, &references_);
+    auto list =
+        ReadSteps(reader_, *steps, script, current_script_, &references_, &step_budget_);
     if (!list) return std::unexpected(list.error());
     script.steps = std::move(*list);
   }
@@ -451,13 +480,38 @@ Result<DurationPrior> Loader::ReadDurationPrior(const Field& field) const {
 }  // namespace
 
 Result<ActionLibrary::Parts> LoadLibraryParts(std::string_view yaml,
-                                              std::string_view source_name) {
+                                              std::string_view source_name,
+                                              const LibraryLimits& limits) {
   std::string file(source_name);
+  if (auto ok = limits.Validate(); !ok) return std::unexpected(ok.error());
+  if (yaml.size() > limits.max_file_bytes) {
+    return MakeError(ErrorCode::kLimitExceeded,
+                     fmt::format("{}: the library has {} bytes, more than {} {}", file,
+                                 yaml.size(), limits.max_file_bytes,
+                                 LimitHint("file_bytes", limits.max_file_bytes)));
+  }
+  if (auto bad = FindInvalidUtf8OrNul(yaml)) {
+    const SourceLocation location = LocationOfOffset(file, yaml, *bad);
+    return MakeError(ErrorCode::kParse,
+                     fmt::format("{}: {} (a library is UTF-8 text)", location.ToString(),
+                                 yaml[*bad] == '\0' ? std::string("a NUL byte")
+                                                    : fmt::format("byte \\x{:02x} is not UTF-8",
+                                                                  static_cast<unsigned char>(yaml[*bad]))));
+  }
   try {
     FlowEscapes escapes(yaml);
     YAML::Node root = YAML::Load(escapes.Hide(yaml));
-    Loader loader(file, escapes);
+    Loader loader(file, escapes, limits);
     return loader.Load(root);
+  } catch (const YAML::DeepRecursion& error) {
+    SourceLocation location{file, 0, 0};
+    if (!error.mark.is_null() && error.mark.line >= 0) {
+      location.line = error.mark.line + 1;
+      location.column = error.mark.column + 1;
+    }
+    return MakeError(ErrorCode::kLimitExceeded,
+                     fmt::format("{}: the YAML nests deeper than {} levels (yaml-cpp's limit)",
+                                 location.ToString(), error.depth() - 1));
   } catch (const YAML::Exception& error) {
     SourceLocation location{file, 0, 0};
     if (!error.mark.is_null() && error.mark.line >= 0) {

@@ -8,6 +8,7 @@
 
 #include "model/action_library.h"
 #include "model/error.h"
+#include "model/library_limits.h"
 
 namespace selfassess::internal {
 
@@ -20,8 +21,12 @@ namespace selfassess::internal {
 // (a duplicate action, a step naming no action, an undeclared variable or type, a
 // constant that is not a member of its argument's type, an action that calls itself);
 // kInternal when yaml-cpp or the allocator fails unexpectedly.
+// `limits` bound the text's size, its steps (aliases counted each time), names, texts
+// and script depth: kLimitExceeded. Text that is not UTF-8 or holds a NUL byte is
+// kParse at its line and column.
 [[nodiscard]] Result<ActionLibrary::Parts> LoadLibraryParts(std::string_view yaml,
-                                                            std::string_view source_name);
+                                                            std::string_view source_name,
+                                                            const LibraryLimits& limits);
 
 }  // namespace selfassess::internal
 

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "model/action_library_syntax.h"
+#include "model/script_index.h"
 
 namespace selfassess::internal {
 namespace {
@@ -33,14 +34,6 @@ std::string MembersOf(const std::vector<Term>& members) {
 
 }  // namespace
 
-const ActionScript* FindScript(const std::vector<ActionScript>& scripts,
-                               std::string_view name, std::size_t arity) {
-  for (const ActionScript& script : scripts) {
-    if (script.name == name && script.arity() == arity) return &script;
-  }
-  return nullptr;
-}
-
 Result<void> CheckVariables(const SourceLocation& location, const std::string& path,
                             std::string_view what, const std::vector<std::string>& used,
                             const ActionScript& script) {
@@ -62,30 +55,25 @@ Result<void> CheckVariables(const SourceLocation& location, const std::string& p
   return Ok();
 }
 
-Result<void> CheckDuplicates(const std::vector<ActionScript>& scripts) {
-  for (std::size_t i = 0; i < scripts.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (scripts[j].name != scripts[i].name ||
-          scripts[j].arity() != scripts[i].arity()) {
-        continue;
-      }
-      return FailAt(
-          scripts[i].location, fmt::format("actions[{}]", i),
-          fmt::format("duplicate action '{}': already defined at {} (actions[{}])",
-                      ActionSignature(scripts[i].name, scripts[i].arity()),
-                      scripts[j].location.ToString(), j),
-          ErrorCode::kInvalidArgument);
-    }
-  }
-  return Ok();
+Result<void> CheckDuplicates(const std::vector<ActionScript>& scripts,
+                             const ScriptIndex& index) {
+  if (!index.first_duplicate()) return Ok();
+  const auto [i, j] = *index.first_duplicate();
+  return FailAt(scripts[i].location, fmt::format("actions[{}]", i),
+                fmt::format("duplicate action '{}': already defined at {} (actions[{}])",
+                            ActionSignature(scripts[i].name, scripts[i].arity()),
+                            scripts[j].location.ToString(), j),
+                ErrorCode::kInvalidArgument);
 }
 
 Result<void> CheckReferences(const std::vector<ActionScript>& scripts,
+                             const ScriptIndex& index,
                              const std::vector<StepReference>& references,
                              const std::map<std::string, std::vector<Term>>& types) {
   for (const StepReference& reference : references) {
     const Term& action = reference.action;
-    const ActionScript* target = FindScript(scripts, action.name(), action.arity());
+    const auto position = index.Find(action.name(), action.arity());
+    const ActionScript* target = position ? &scripts[*position] : nullptr;
     if (target == nullptr) {
       return FailAt(reference.location, reference.path,
                     fmt::format("step '{}' names no action of the library (known: {})",
@@ -109,47 +97,88 @@ Result<void> CheckReferences(const std::vector<ActionScript>& scripts,
 }
 
 Result<void> CheckRecursion(const std::vector<ActionScript>& scripts,
-                            const std::vector<StepReference>& references) {
-  // callees[i]: (index of the called script, index of the reference) for script i.
+                            const ScriptIndex& index,
+                            const std::vector<StepReference>& references, int max_depth) {
+  // callees[i]: (position of the called script, index of the reference) for script i.
   std::vector<std::vector<std::pair<std::size_t, std::size_t>>> callees(scripts.size());
   for (std::size_t r = 0; r < references.size(); ++r) {
     const Term& action = references[r].action;
-    const ActionScript* target = FindScript(scripts, action.name(), action.arity());
-    callees[references[r].caller].emplace_back(
-        static_cast<std::size_t>(target - scripts.data()), r);
+    callees[references[r].caller].emplace_back(*index.Find(action.name(), action.arity()), r);
   }
+  const auto signature = [&](std::size_t i) {
+    return ActionSignature(scripts[i].name, scripts[i].arity());
+  };
+  // Depth-first, without recursion (a chain of 20000 scripts would overflow the stack):
+  // `path` holds the scripts being visited with the next callee to look at. height[i]
+  // is the longest chain of calls below script i; deepest[i] the callee on it.
   enum class Visit { kUnvisited, kOnPath, kDone };
   std::vector<Visit> marks(scripts.size(), Visit::kUnvisited);
-  std::vector<std::size_t> path;
-  std::optional<std::size_t> cycle_reference;
-  std::function<bool(std::size_t)> visit = [&](std::size_t index) {
-    marks[index] = Visit::kOnPath;
-    path.push_back(index);
-    for (auto [callee, reference] : callees[index]) {
-      if (marks[callee] == Visit::kOnPath) {
-        path.push_back(callee);
-        cycle_reference = reference;
-        return false;
-      }
-      if (marks[callee] == Visit::kUnvisited && !visit(callee)) return false;
-    }
-    path.pop_back();
-    marks[index] = Visit::kDone;
-    return true;
+  std::vector<int> height(scripts.size(), 0);
+  std::vector<std::size_t> deepest(scripts.size(), scripts.size());
+  struct Frame {
+    std::size_t script;
+    std::size_t next = 0;
   };
-  for (std::size_t i = 0; i < scripts.size(); ++i) {
-    if (marks[i] != Visit::kUnvisited || visit(i)) continue;
-    std::size_t start = static_cast<std::size_t>(
-        std::find(path.begin(), path.end(), path.back()) - path.begin());
-    std::vector<std::string> chain;
-    for (std::size_t k = start; k < path.size(); ++k) {
-      chain.push_back(ActionSignature(scripts[path[k]].name, scripts[path[k]].arity()));
+  std::vector<Frame> path;
+  for (std::size_t root = 0; root < scripts.size(); ++root) {
+    if (marks[root] != Visit::kUnvisited) continue;
+    path.push_back({root});
+    marks[root] = Visit::kOnPath;
+    while (!path.empty()) {
+      Frame& frame = path.back();
+      if (frame.next == callees[frame.script].size()) {
+        marks[frame.script] = Visit::kDone;
+        const std::size_t done = frame.script;
+        path.pop_back();
+        if (!path.empty() && height[done] + 1 > height[path.back().script]) {
+          height[path.back().script] = height[done] + 1;
+          deepest[path.back().script] = done;
+        }
+        continue;
+      }
+      const auto [callee, reference] = callees[frame.script][frame.next++];
+      if (marks[callee] == Visit::kOnPath) {
+        std::vector<std::string> chain;
+        auto start = std::find_if(path.begin(), path.end(),
+                                  [&](const Frame& f) { return f.script == callee; });
+        for (auto it = start; it != path.end(); ++it) chain.push_back(signature(it->script));
+        chain.push_back(signature(callee));
+        const StepReference& closing = references[reference];
+        return FailAt(closing.location, closing.path,
+                      fmt::format("step '{}' makes an action run itself ({})",
+                                  closing.action.ToString(), Join(chain, " -> ")),
+                      ErrorCode::kInvalidArgument);
+      }
+      if (marks[callee] == Visit::kDone) {
+        if (height[callee] + 1 > height[frame.script]) {
+          height[frame.script] = height[callee] + 1;
+          deepest[frame.script] = callee;
+        }
+        continue;
+      }
+      marks[callee] = Visit::kOnPath;
+      path.push_back({callee});
     }
-    const StepReference& reference = references[*cycle_reference];
-    return FailAt(reference.location, reference.path,
-                  fmt::format("step '{}' makes an action run itself ({})",
-                              reference.action.ToString(), Join(chain, " -> ")),
-                  ErrorCode::kInvalidArgument);
+  }
+  for (std::size_t i = 0; i < scripts.size(); ++i) {
+    if (height[i] <= max_depth) continue;
+    // Spell the chain: its first scripts, then its last one.
+    std::vector<std::string> chain;
+    std::size_t at = i;
+    std::size_t last = i;
+    for (; at < scripts.size(); at = deepest[at]) {
+      last = at;
+      if (chain.size() < 5) chain.push_back(signature(at));
+    }
+    if (static_cast<std::size_t>(height[i]) + 1 > chain.size()) {
+      chain.push_back("...");
+      chain.push_back(signature(last));
+    }
+    return FailAt(scripts[i].location, fmt::format("actions[{}]", i),
+                  fmt::format("'{}' runs scripts {} deep ({}), deeper than {} {}",
+                              signature(i), height[i], Join(chain, " -> "), max_depth,
+                              "(limit script_depth; the plan builder expands no deeper)"),
+                  ErrorCode::kLimitExceeded);
   }
   return Ok();
 }

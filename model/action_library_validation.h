@@ -12,6 +12,7 @@
 
 #include "model/action_script.h"
 #include "model/error.h"
+#include "model/script_index.h"
 #include "model/term.h"
 
 namespace selfassess::internal {
@@ -25,11 +26,6 @@ struct StepReference {
   std::size_t caller = 0;  // index of the script whose steps hold it
 };
 
-// The first script in `scripts` named `name` with `arity` arguments, or nullptr.
-// Also backs ActionLibrary::FindByName.
-const ActionScript* FindScript(const std::vector<ActionScript>& scripts,
-                               std::string_view name, std::size_t arity);
-
 // Every variable in `used` must be an argument of `script` or ?actor. `what` names the
 // user ("step 'raise(?part)'", "say '...'"); `location` and `path` are where it was
 // written. Error: kInvalidArgument listing the script's variables.
@@ -39,21 +35,26 @@ const ActionScript* FindScript(const std::vector<ActionScript>& scripts,
                                           const ActionScript& script);
 
 // No two scripts share a name and arity. The error is at the later one (actions[i]).
-[[nodiscard]] Result<void> CheckDuplicates(const std::vector<ActionScript>& scripts);
+[[nodiscard]] Result<void> CheckDuplicates(const std::vector<ActionScript>& scripts,
+                                           const ScriptIndex& index);
 
 // Every reference names an action of `scripts`, with ground arguments that are members of
 // the target's argument types (`types`: the closed types and their members).
 [[nodiscard]] Result<void> CheckReferences(
-    const std::vector<ActionScript>& scripts,
+    const std::vector<ActionScript>& scripts, const ScriptIndex& index,
     const std::vector<StepReference>& references,
     const std::map<std::string, std::vector<Term>>& types);
 
 // No action may run itself through its steps: a plan must expand to a finite tree. The
 // error is at the step that closes the cycle and spells the chain (a/0 -> b/0 -> a/0).
-// REQUIRES: CheckReferences(scripts, references, ...) succeeded, and every reference's
-// caller indexes `scripts`.
+// Nor may a chain of scripts run one another more than `max_depth` calls deep
+// (kLimitExceeded at the first script that starts one). Linear in scripts and steps.
+// REQUIRES: CheckReferences(scripts, index, references, ...) succeeded, and every
+// reference's caller indexes `scripts`.
 [[nodiscard]] Result<void> CheckRecursion(const std::vector<ActionScript>& scripts,
-                                          const std::vector<StepReference>& references);
+                                          const ScriptIndex& index,
+                                          const std::vector<StepReference>& references,
+                                          int max_depth);
 
 }  // namespace selfassess::internal
 

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "model/action_library_syntax.h"
+#include "model/library_limits.h"
 
 namespace selfassess::internal {
 namespace {
@@ -17,8 +18,8 @@ constexpr int kMaxStepNesting = 64;
 class StepReader {
  public:
   StepReader(const FieldReader& reader, std::size_t caller,
-             std::vector<StepReference>* references)
-      : reader_(reader), caller_(caller), references_(references) {}
+             std::vector<StepReference>* references, StepBudget* budget)
+      : reader_(reader), caller_(caller), references_(references), budget_(budget) {}
 
   Result<std::vector<Step>> ReadStepList(const Field& field, const ActionScript& script,
                                          int depth, bool allow_empty);
@@ -36,6 +37,7 @@ class StepReader {
   const FieldReader& reader_;
   std::size_t caller_;                      // index of the script being read
   std::vector<StepReference>* references_;  // not owned
+  StepBudget* budget_;                      // not owned
 };
 
 Result<std::vector<Step>> StepReader::ReadStepList(const Field& field,
@@ -75,6 +77,11 @@ Result<std::vector<Step>> StepReader::ReadBody(const Field& field,
 
 Result<Step> StepReader::ReadStep(const Field& field, const ActionScript& script,
                                   int depth) {
+  if (++budget_->read > budget_->max) {
+    return reader_.Fail(field, fmt::format("the library has more than {} steps {}",
+                                           budget_->max, LimitHint("steps", budget_->max)),
+                        ErrorCode::kLimitExceeded);
+  }
   if (depth > kMaxStepNesting) {
     return reader_.Fail(field, fmt::format("control steps nested deeper than {} levels",
                                            kMaxStepNesting));
@@ -246,8 +253,9 @@ Result<Step> StepReader::ReadRepeat(const Field& field, const ActionScript& scri
 
 Result<std::vector<Step>> ReadSteps(const FieldReader& reader, const Field& field,
                                     const ActionScript& script, std::size_t caller,
-                                    std::vector<StepReference>* references) {
-  return StepReader(reader, caller, references)
+                                    std::vector<StepReference>* references,
+                                    StepBudget* budget) {
+  return StepReader(reader, caller, references, budget)
       .ReadStepList(field, script, 0, /*allow_empty=*/true);
 }
 

@@ -26,12 +26,22 @@ inline constexpr int kMaxRepeatTimes = 10000;
 // checks can resolve it later. Error: kParse for a malformed step, nesting deeper
 // than 64, or attempts / times above kMaxRetryAttempts / kMaxRepeatTimes, kInvalidArgument for an undeclared variable. On error, `references` may hold
 // some of the script's steps.
-// REQUIRES: references != nullptr.
+// kLimitExceeded once `budget` is used up (an alias bomb stops there, not after 10^9
+// steps).
+// REQUIRES: references != nullptr, budget != nullptr.
+// The steps read so far in the whole library, each occurrence of a YAML alias counted
+// again, and how many may be (LibraryLimits::max_steps).
+struct StepBudget {
+  std::size_t read = 0;
+  std::size_t max = 0;
+};
+
 [[nodiscard]] Result<std::vector<Step>> ReadSteps(const FieldReader& reader,
                                                   const Field& field,
                                                   const ActionScript& script,
                                                   std::size_t caller,
-                                                  std::vector<StepReference>* references);
+                                                  std::vector<StepReference>* references,
+                                                  StepBudget* budget);
 
 }  // namespace selfassess::internal
 

@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "model/text.h"
+
 namespace selfassess {
 namespace {
 
@@ -28,7 +30,7 @@ class Parser {
     auto term = ParseTerm(0);
     if (!term) return term;
     SkipSpace();
-    if (!AtEnd()) return Fail(fmt::format("unexpected '{}' after the term", text_[pos_]));
+    if (!AtEnd()) return Fail(fmt::format("unexpected '{}' after the term", Here()));
     return term;
   }
 
@@ -40,9 +42,13 @@ class Parser {
   void SkipSpace() {
     while (!AtEnd() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
   }
+  // The whole character at the position (never half of a UTF-8 one), shown as in an
+  // excerpt. REQUIRES: !AtEnd().
+  std::string Here() const { return Excerpt(CharacterAt(text_, pos_)); }
+  // "column C: what in 'text'"; a long text is shown as an excerpt of its start.
   std::unexpected<Error> Fail(std::string what) const {
     return MakeError(ErrorCode::kParse,
-                     fmt::format("column {}: {} in '{}'", pos_ + 1, what, text_));
+                     fmt::format("column {}: {} in '{}'", pos_ + 1, what, Excerpt(text_)));
   }
 
   std::string ParseName() {
@@ -65,7 +71,7 @@ class Parser {
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.') {
       return ParseNumber();
     }
-    if (!IsNameStart(c)) return Fail(fmt::format("unexpected '{}', expected a term", c));
+    if (!IsNameStart(c)) return Fail(fmt::format("unexpected '{}', expected a term", Here()));
     std::string name = ParseName();
     SkipSpace();
     if (Peek() != '(') return Term::Constant(std::move(name));
@@ -90,7 +96,7 @@ class Parser {
         break;
       }
       if (AtEnd()) return Fail("expected ')' or ',', found the end of the text");
-      return Fail(fmt::format("expected ')' or ',', found '{}'", Peek()));
+      return Fail(fmt::format("expected ')' or ',', found '{}'", Here()));
     }
     return Term::Compound(std::move(name), std::move(args));
   }

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "model/action_library_syntax.h"
+#include "model/text.h"
 
 namespace selfassess::internal {
 
@@ -32,8 +33,37 @@ const Field* Mapping::Find(std::string_view key) const {
   return it == fields.end() ? nullptr : &it->second;
 }
 
-FieldReader::FieldReader(std::string file, FlowEscapes escapes)
-    : file_(std::move(file)), escapes_(std::move(escapes)) {}
+FieldReader::FieldReader(std::string file, FlowEscapes escapes, LibraryLimits limits)
+    : file_(std::move(file)), escapes_(std::move(escapes)), limits_(limits) {}
+
+Result<std::string> FieldReader::ScalarText(const Field& field) const {
+  const std::size_t size = field.node.Scalar().size();
+  if (size > limits_.max_text_bytes) {
+    return Fail(field,
+                fmt::format("a text of {} bytes is longer than {} bytes {}", size,
+                            limits_.max_text_bytes,
+                            LimitHint("text_bytes", limits_.max_text_bytes)),
+                ErrorCode::kLimitExceeded);
+  }
+  std::string text = escapes_.Restore(field.node.Scalar());
+  // The file itself is checked to be UTF-8 without NUL; a double-quoted "\0" still
+  // makes one.
+  if (text.find('\0') != std::string::npos) {
+    return Fail(field, "a text holds a NUL byte");
+  }
+  return text;
+}
+
+Result<std::string> FieldReader::CheckNameLength(const Field& field, std::string text) const {
+  if (text.size() > limits_.max_name_bytes) {
+    return Fail(field,
+                fmt::format("a name of {} bytes is longer than {} bytes {}", text.size(),
+                            limits_.max_name_bytes,
+                            LimitHint("name_bytes", limits_.max_name_bytes)),
+                ErrorCode::kLimitExceeded);
+  }
+  return text;
+}
 
 // ---- errors
 
@@ -54,7 +84,7 @@ std::unexpected<Error> FieldReader::Fail(const Field& field, std::string what,
 std::string FieldReader::Describe(const YAML::Node& node) const {
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
-      return fmt::format("'{}'", escapes_.Restore(node.Scalar()));
+      return fmt::format("'{}'", Excerpt(escapes_.Restore(node.Scalar())));
     case YAML::NodeType::Sequence:
       return "a list";
     case YAML::NodeType::Map:
@@ -83,7 +113,9 @@ Result<Mapping> FieldReader::ReadMapping(
     if (!key.node.IsScalar()) {
       return Fail(key, fmt::format("expected a plain key, got {}", Describe(key.node)));
     }
-    std::string name = escapes_.Restore(key.node.Scalar());
+    auto key_text = ScalarText(key);
+    if (!key_text) return std::unexpected(key_text.error());
+    std::string name = Excerpt(*key_text);
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
       std::vector<std::string> known(allowed.begin(), allowed.end());
       return Fail(key, fmt::format("unknown key '{}' (expected one of: {})", name,
@@ -116,7 +148,7 @@ Result<std::string> FieldReader::ReadString(const Field& field) const {
   if (!field.node.IsScalar()) {
     return Fail(field, fmt::format("expected a string, got {}", Describe(field.node)));
   }
-  return escapes_.Restore(field.node.Scalar());
+  return ScalarText(field);
 }
 
 Result<std::string> FieldReader::ReadName(const Field& field) const {
@@ -126,34 +158,36 @@ Result<std::string> FieldReader::ReadName(const Field& field) const {
     return Fail(field,
                 fmt::format("expected a name (a letter, then letters, digits, '_' or "
                             "'-'), got '{}'",
-                            *text));
+                            Excerpt(*text)));
   }
-  return text;
+  return CheckNameLength(field, std::move(*text));
 }
 
 Result<double> FieldReader::ReadNumber(const Field& field) const {
   if (!field.node.IsScalar()) {
     return Fail(field, fmt::format("expected a number, got {}", Describe(field.node)));
   }
-  std::string text = escapes_.Restore(field.node.Scalar());
+  auto scalar = ScalarText(field);
+  if (!scalar) return std::unexpected(scalar.error());
+  const std::string text = std::move(*scalar);
   if (field.node.Tag() == "!") {
-    return Fail(field, fmt::format("expected a number, got the string \"{}\"", text));
+    return Fail(field, fmt::format("expected a number, got the string \"{}\"", Excerpt(text)));
   }
   std::string lower = text;
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (lower.find("inf") != std::string::npos || lower.find("nan") != std::string::npos) {
-    return Fail(field, fmt::format("expected a finite number, got {}", text));
+    return Fail(field, fmt::format("expected a finite number, got {}", Excerpt(text)));
   }
   std::string_view digits = text;
   if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
   double value = 0.0;
   auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
   if (ec == std::errc::result_out_of_range) {
-    return Fail(field, fmt::format("expected a finite number, got {}", text));
+    return Fail(field, fmt::format("expected a finite number, got {}", Excerpt(text)));
   }
   if (ec != std::errc() || end != digits.data() + digits.size() || digits.empty()) {
-    return Fail(field, fmt::format("expected a number, got '{}'", text));
+    return Fail(field, fmt::format("expected a number, got '{}'", Excerpt(text)));
   }
   return value;
 }
@@ -165,9 +199,11 @@ Result<int> FieldReader::ReadInteger(const Field& field, int minimum, int maximu
   if (!field.node.IsScalar()) {
     return Fail(field, fmt::format("{}, got {}", expected, Describe(field.node)));
   }
-  std::string text = escapes_.Restore(field.node.Scalar());
+  auto scalar = ScalarText(field);
+  if (!scalar) return std::unexpected(scalar.error());
+  const std::string text = std::move(*scalar);
   if (field.node.Tag() == "!") {
-    return Fail(field, fmt::format("{}, got the string \"{}\"", expected, text));
+    return Fail(field, fmt::format("{}, got the string \"{}\"", expected, Excerpt(text)));
   }
   std::string_view digits = text;
   if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
@@ -175,7 +211,7 @@ Result<int> FieldReader::ReadInteger(const Field& field, int minimum, int maximu
   auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
   if (ec != std::errc() || end != digits.data() + digits.size() || digits.empty() ||
       value > INT_MAX) {
-    return Fail(field, fmt::format("{}, got '{}'", expected, text));
+    return Fail(field, fmt::format("{}, got '{}'", expected, Excerpt(text)));
   }
   if (value < minimum || value > maximum) {
     return Fail(field, fmt::format("{}, got {}", expected, value));
@@ -196,7 +232,9 @@ Result<Term> FieldReader::ReadTerm(const Field& field) const {
   if (!field.node.IsScalar()) {
     return Fail(field, fmt::format("expected a term, got {}", Describe(field.node)));
   }
-  auto term = Term::Parse(escapes_.Restore(field.node.Scalar()));
+  auto text = ScalarText(field);
+  if (!text) return std::unexpected(text.error());
+  auto term = Term::Parse(*text);
   if (!term) return Fail(field, term.error().message);
   return term;
 }

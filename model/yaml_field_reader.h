@@ -18,6 +18,7 @@
 
 #include "model/action_script.h"
 #include "model/error.h"
+#include "model/library_limits.h"
 #include "model/term.h"
 #include "model/yaml_flow_escape.h"
 
@@ -54,7 +55,9 @@ struct Mapping {
 // or a malformed value. Holds no node; const methods only, so one reader may be shared.
 class FieldReader {
  public:
-  FieldReader(std::string file, FlowEscapes escapes);
+  FieldReader(std::string file, FlowEscapes escapes, LibraryLimits limits = {});
+
+  const LibraryLimits& limits() const { return limits_; }
 
   // ---- errors and locations
   // Where `field` was written in the file (line and column 0 when unknown).
@@ -74,7 +77,7 @@ class FieldReader {
   // The items of a list; an empty node is an empty list.
   Result<std::vector<Field>> ReadSequence(const Field& field) const;
   Result<std::string> ReadString(const Field& field) const;
-  // A name: a letter, then letters, digits, '_' or '-'.
+  // A name: a letter, then letters, digits, '_' or '-', at most max_name_bytes.
   Result<std::string> ReadName(const Field& field) const;
   // A finite number; a quoted scalar ("1.5") is a string, not a number.
   Result<double> ReadNumber(const Field& field) const;
@@ -88,8 +91,14 @@ class FieldReader {
   Result<std::vector<Term>> ReadConditions(const Field& field, bool allow_single) const;
 
  private:
+  // A scalar's text, restored; kLimitExceeded past limits_.max_text_bytes.
+  Result<std::string> ScalarText(const Field& field) const;
+  // `text` itself; kLimitExceeded past limits_.max_name_bytes.
+  Result<std::string> CheckNameLength(const Field& field, std::string text) const;
+
   std::string file_;
   FlowEscapes escapes_;
+  LibraryLimits limits_;
 };
 
 }  // namespace selfassess::internal

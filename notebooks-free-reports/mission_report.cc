@@ -293,6 +293,24 @@ Result<void> WriteFileAtomically(const std::filesystem::path& target, std::strin
 
 }  // namespace
 
+Result<void> CreateReportDirectory(const std::string& directory) {
+  namespace fs = std::filesystem;
+  if (directory.empty()) {
+    return MakeError(ErrorCode::kInvalidArgument, "report directory: the path is empty");
+  }
+  const fs::path directory_path(directory);
+  std::error_code error;
+  fs::create_directories(directory_path, error);
+  if (!error && !fs::is_directory(directory_path, error) && !error) {
+    error = std::make_error_code(std::errc::not_a_directory);
+  }
+  if (error) {
+    return MakeError(ErrorCode::kIo, fmt::format("cannot create report directory '{}': {}",
+                                                 directory, error.message()));
+  }
+  return Ok();
+}
+
 Result<std::string> WriteMissionReport(ExperienceStore& store, int64_t mission_id,
                                        const std::string& directory, std::string_view format) {
   namespace fs = std::filesystem;
@@ -307,16 +325,8 @@ Result<std::string> WriteMissionReport(ExperienceStore& store, int64_t mission_i
   if (!report) return std::unexpected(report.error());
   const std::string content = format == "md" ? RenderMarkdown(*report) : RenderJson(*report);
 
+  if (auto made = CreateReportDirectory(directory); !made) return std::unexpected(made.error());
   const fs::path directory_path(directory);
-  std::error_code error;
-  fs::create_directories(directory_path, error);
-  if (!error && !fs::is_directory(directory_path, error) && !error) {
-    error = std::make_error_code(std::errc::not_a_directory);
-  }
-  if (error) {
-    return MakeError(ErrorCode::kIo, fmt::format("cannot create report directory '{}': {}",
-                                                 directory, error.message()));
-  }
   const fs::path target = directory_path / fmt::format("mission-{}.{}", mission_id, format);
   if (auto written = WriteFileAtomically(target, content); !written) {
     return std::unexpected(written.error());

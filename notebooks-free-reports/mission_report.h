@@ -119,6 +119,11 @@ std::string RenderMarkdown(const MissionReport& report);
 // (full double precision), absent values are null.
 std::string RenderJson(const MissionReport& report);
 
+// Creates `directory` with its parents when missing. Errors: kInvalidArgument for an
+// empty path, kIo when it cannot be made or is not a directory ("cannot create report
+// directory 'x': Not a directory").
+[[nodiscard]] Result<void> CreateReportDirectory(const std::string& directory);
+
 // Builds the report of mission `mission_id` and writes it as `mission-N.md`
 // (format "md") or `mission-N.json` (format "json") in `directory`, creating the
 // directory and its parents when missing. The file is written atomically: to a

@@ -16,6 +16,7 @@ namespace selfassess {
 namespace {
 
 using testing::HasSubstr;
+using testing::Not;
 using testing_support::CommandResult;
 using testing_support::ReadFile;
 using testing_support::RunCommand;
@@ -214,6 +215,149 @@ TEST_F(CliTest, RejectedMissionsLeaveNoMission) {
   ExpectOneLineError(chat);
   EXPECT_EQ(MissionCount(), 0);
   EXPECT_FALSE(std::filesystem::exists(dir_ / "experience-reports"));
+}
+
+// Issue 12: a chat script that could only fail, a script that is a directory and a
+// report directory that cannot be made are refused before the mission is written (they
+// used to leave a mission and 8 executions, an empty mission, or a mission without its
+// report); @after with no goal running is bad input, exit 2 (it was 1).
+TEST_F(CliTest, AChatThatCannotRunWritesNothing) {
+  std::string fly = dir_ / "fly.script";
+  WriteFile(fly, "Human: Please dance.\n@after fly(moon)\n");
+  CommandResult unknown_step = Run("chat --script " + ShellQuote(fly));
+  EXPECT_EQ(unknown_step.exit_code, 2);
+  ExpectOneLineError(unknown_step);
+  EXPECT_THAT(unknown_step.err,
+              HasSubstr("fly.script:2: @after fly(moon): no action of the library is fly(moon)"));
+
+  CommandResult directory = Run("chat --script " + ShellQuote(dir_.path().string()));
+  EXPECT_EQ(directory.exit_code, 2);
+  EXPECT_THAT(directory.err, HasSubstr("is a directory, not a chat script"));
+
+  std::string one = dir_ / "one.script";
+  WriteFile(one, "Human: Please dance.\n@wait done\n");
+  std::string file = dir_ / "a-file";
+  WriteFile(file, "not a directory");
+  CommandResult report_dir = Run("chat --script " + ShellQuote(one) + " --report-dir " +
+                                 ShellQuote(file + "/reports"));
+  EXPECT_EQ(report_dir.exit_code, 1);
+  ExpectOneLineError(report_dir);
+  EXPECT_THAT(report_dir.err, HasSubstr("cannot create report directory"));
+  EXPECT_EQ(MissionCount(), 0);
+  EXPECT_EQ(ExecutionCount(), 0);
+
+  std::string no_goal = dir_ / "no-goal.script";
+  WriteFile(no_goal, "@after raise(arms)\n");
+  CommandResult after = Run("chat --script " + ShellQuote(no_goal));
+  EXPECT_EQ(after.exit_code, 2);
+  EXPECT_THAT(after.err, HasSubstr("no goal is running"));
+}
+
+// Issue 12: CLI11 alone stored --seed -1 as 2^64 - 1 and '' as 0, ran --missions 0x10 as
+// 16, ignored --threshold '' and read --level '' as 0. Only plain decimals pass now.
+TEST_F(CliTest, NumbersOnTheCommandLineArePlainDecimals) {
+  for (const char* arguments :
+       {"simulate --missions 1 --seed -1", "simulate --missions 1 --seed 1e23",
+        "simulate --missions 1 --seed ''", "simulate --missions 0x10",
+        "simulate --missions ''", "query dance --threshold ''", "query dance --level ''",
+        "query dance --level 0x1p-1", "query dance --within ''", "query dance --samples 1e3",
+        "report --mission 0x1"}) {
+    CommandResult result = Run(arguments);
+    EXPECT_EQ(result.exit_code, 2) << arguments;
+    ExpectOneLineError(result);
+    EXPECT_THAT(result.err, HasSubstr("expected a")) << arguments;
+  }
+  EXPECT_EQ(MissionCount(), 0);
+  CommandResult fine = Run("simulate --missions 1 --seed 18446744073709551615");
+  EXPECT_EQ(fine.exit_code, 0) << fine.err;
+}
+
+// Issue 12: a recorded duration of 1e308 s was accepted and made every later median
+// NaN.
+TEST_F(CliTest, ARecordedDurationOutsideItsRangeIsRefused) {
+  CommandResult huge = Run("record dance --outcome success --duration 1e308");
+  EXPECT_EQ(huge.exit_code, 2);
+  ExpectOneLineError(huge);
+  EXPECT_THAT(huge.err, HasSubstr("--duration 1e308: outside the range from 1e-06 s to "
+                                  "10000000 s"));
+  EXPECT_EQ(ExecutionCount(), 0);
+  ASSERT_EQ(Run("record dance --outcome success --duration 1e7").exit_code, 0);
+  CommandResult query = Run("query dance --json");
+  ASSERT_EQ(query.exit_code, 0) << query.err;
+  EXPECT_THAT(query.out, Not(HasSubstr("null")));
+}
+
+// Issue 12: a bad term echoed the whole 128 KB input twice in a 240 KB line, and cut a
+// UTF-8 character in half.
+TEST_F(CliTest, ABadTermIsEchoedShortAndWhole) {
+  std::string long_term(100000, '(');
+  CommandResult parens = Run("query " + ShellQuote(long_term));
+  EXPECT_EQ(parens.exit_code, 2);
+  ExpectOneLineError(parens);
+  EXPECT_LT(parens.err.size(), 400u);
+  EXPECT_THAT(parens.err, HasSubstr("... (100000 bytes)"));
+  std::string accents;
+  for (int i = 0; i < 300; ++i) accents += "\xc3\xa9";  // é
+  CommandResult utf8 = Run("query " + ShellQuote(accents));
+  EXPECT_EQ(utf8.exit_code, 2);
+  EXPECT_THAT(utf8.err, HasSubstr("unexpected '\xc3\xa9'"));
+}
+
+// Issue 12: a chain of 20000 scripts took > 120 s and left a mission open; a YAML alias
+// bomb of 10^9 steps ran 80 s to bad_alloc; a 50 MB robot name took 9 s. Each is now
+// refused at load, naming its limit, in well under a second.
+TEST_F(CliTest, AHostileLibraryIsRefusedQuicklyNamingItsLimit) {
+  std::string chain = "robot: {name: R}\nactions:\n";
+  for (int i = 0; i < 20000; ++i) {
+    chain += "  - {name: a" + std::to_string(i) + ", steps: [a" + std::to_string(i + 1) +
+             "]}\n";
+  }
+  chain += "  - {name: a20000, primitive: true}\n";
+  std::string bomb = "robot: {name: R}\nactions:\n  - {name: p, primitive: true}\n"
+                     "  - name: b0\n    steps: &a0 [p, p, p, p, p, p, p, p, p, p]\n";
+  for (int i = 1; i < 9; ++i) {
+    bomb += "  - name: b" + std::to_string(i) + "\n    steps: &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) {
+      bomb += std::string(k ? ", " : "") + "{repeat: *a" + std::to_string(i - 1) + ", times: 1}";
+    }
+    bomb += "]\n";
+  }
+  struct Case {
+    std::string name;
+    std::string yaml;
+    std::string expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"chain.yaml", chain,
+            "'a0/0' runs scripts 20000 deep (a0/0 -> a1/0 -> a2/0 -> a3/0 -> a4/0 -> ... -> "
+            "a20000/0), deeper than 32"},
+           {"bomb.yaml", bomb,
+            "the library has more than 100000 steps (limit steps = 100000; --library-limit "
+            "steps=N)"},
+           {"name.yaml",
+            "robot: {name: " + std::string(300, 'x') + "}\nactions:\n  - {name: p, primitive: true}\n",
+            "robot.name: a robot name of 300 bytes is longer than 256 bytes (limit "
+            "name_bytes = 256; --library-limit name_bytes=N)"},
+           {"big.yaml", "robot: {name: R}\n#" + std::string(17 << 20, 'x') + "\n",
+            "the library has 17825811 bytes, more than 16777216 (limit file_bytes"}}) {
+    std::string path = dir_ / c.name;
+    WriteFile(path, c.yaml);
+    for (const char* command : {"query a0", "simulate --missions 1 --goal a0"}) {
+      CommandResult result = Run("--library " + ShellQuote(path) + " " + command);
+      EXPECT_EQ(result.exit_code, 2) << c.name << ": " << command;
+      ExpectOneLineError(result);
+      EXPECT_THAT(result.err, HasSubstr(c.expected)) << c.name;
+    }
+  }
+  EXPECT_EQ(MissionCount(), 0);
+  // The limit is the user's to raise.
+  std::string name_yaml = dir_ / "name.yaml";
+  CommandResult raised =
+      Run("--library " + ShellQuote(name_yaml) + " --library-limit name_bytes=300 query p");
+  EXPECT_EQ(raised.exit_code, 0) << raised.err;
+  CommandResult bad_limit = Run("--library-limit steps=0x10 query dance");
+  EXPECT_EQ(bad_limit.exit_code, 2);
+  EXPECT_THAT(bad_limit.err, HasSubstr("--library-limit 'steps=0x10'"));
 }
 
 TEST_F(CliTest, UsageMistakesAreNamed) {

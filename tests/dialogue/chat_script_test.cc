@@ -169,7 +169,8 @@ TEST_F(ScriptPlayerTest, TranscriptAlternatesHumanAndRobot) {
 TEST_F(ScriptPlayerTest, AfterWithoutARunningGoalNamesTheLine) {
   auto transcript = Play("Human: Hello.\n@after look(left)\n");
   ASSERT_FALSE(transcript);
-  EXPECT_EQ(transcript.error().code, ErrorCode::kFailedPrecondition);
+  // Bad input (exit 2), not a failure of the program: it used to be kFailedPrecondition.
+  EXPECT_EQ(transcript.error().code, ErrorCode::kInvalidArgument);
   EXPECT_EQ(transcript.error().message.rfind("test.script:2: @after look(left): ", 0), 0u)
       << transcript.error().message;
 }

@@ -8,6 +8,7 @@ selfassess_test(model_test
     number_format_test.cc
     performance_model_test.cc
     term_test.cc
+    text_test.cc
   LIBS selfassess::model
 )
 selfassess_test(model_library_test

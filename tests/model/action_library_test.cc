@@ -581,6 +581,110 @@ TEST(ActionLibrary, RejectsZeroDurationMedian) {
               HasSubstr("lib.yaml:6:32: actions[0].duration_prior.median_s:"));
 }
 
+// ---------------------------------------------------------------------------- limits
+// Issue 12: every hostile library is refused quickly, naming the limit it hit.
+
+// A chain a0 -> a1 -> ... -> a<calls> of scripts, a<calls> primitive.
+std::string Chain(int calls) {
+  std::string yaml = "robot: {name: R}\nactions:\n";
+  for (int i = 0; i < calls; ++i) {
+    yaml += "  - {name: a" + std::to_string(i) + ", steps: [a" + std::to_string(i + 1) + "]}\n";
+  }
+  return yaml + "  - {name: a" + std::to_string(calls) + ", primitive: true}\n";
+}
+
+TEST(LibraryLimits, AChainOfScriptsMayBeAsDeepAsThePlanBuilderExpands) {
+  EXPECT_TRUE(ActionLibrary::LoadString(Chain(kMaxScriptDepth), "chain.yaml"));
+  Error error = LoadError(Chain(kMaxScriptDepth + 1));
+  EXPECT_EQ(error.code, ErrorCode::kLimitExceeded);
+  EXPECT_THAT(error.message, HasSubstr("lib.yaml:3:5: actions[0]: 'a0/0' runs scripts 33 "
+                                       "deep (a0/0 -> a1/0 -> a2/0 -> a3/0 -> a4/0 -> ... -> "
+                                       "a33/0), deeper than 32"));
+}
+
+// The checks are linear: 20000 chained scripts (> 120 s before, through the recursive
+// composition) and 100,000 primitives (41 s before: quadratic duplicate and reference
+// checks) load or fail within the test's default timeout with room to spare.
+TEST(LibraryLimits, LargeLibrariesLoadInLinearTime) {
+  EXPECT_EQ(LoadError(Chain(20000)).code, ErrorCode::kLimitExceeded);
+  std::string many = "robot: {name: R}\nactions:\n";
+  for (int i = 0; i < 100000; ++i) many += "  - {name: p" + std::to_string(i) + ", primitive: true}\n";
+  many += "  - {name: all, steps: [p0, p99999, p5000]}\n";
+  auto library = ActionLibrary::LoadString(many, "many.yaml");
+  ASSERT_TRUE(library) << library.error().message;
+  EXPECT_NE(library->FindByName("p99999", 0), nullptr);
+  EXPECT_EQ(library->FindByName("p100000", 0), nullptr);
+  EXPECT_TRUE(library->HasActionNamed("all"));
+  // A duplicate among them is still found, at the later one.
+  Error duplicate = LoadError(many + "  - {name: p7, primitive: true}\n");
+  EXPECT_THAT(duplicate.message, HasSubstr("duplicate action 'p7/0': already defined at "
+                                           "lib.yaml:10:5 (actions[7])"));
+}
+
+TEST(LibraryLimits, AnAliasBombStopsAtTheStepBudget) {
+  std::string bomb = "robot: {name: R}\nactions:\n  - {name: p, primitive: true}\n"
+                     "  - name: b0\n    steps: &a0 [p, p, p, p, p, p, p, p, p, p]\n";
+  for (int i = 1; i < 9; ++i) {
+    bomb += "  - name: b" + std::to_string(i) + "\n    steps: &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) {
+      bomb += std::string(k ? ", " : "") + "{retry: *a" + std::to_string(i - 1) + ", attempts: 2}";
+    }
+    bomb += "]\n";
+  }
+  Error error = LoadError(bomb);
+  EXPECT_EQ(error.code, ErrorCode::kLimitExceeded);
+  EXPECT_THAT(error.message, HasSubstr("the library has more than 100000 steps (limit steps "
+                                       "= 100000; --library-limit steps=N)"));
+  LibraryLimits small;
+  small.max_steps = 5;
+  auto tight = ActionLibrary::LoadString(Library("  - name: a\n    steps: [look(x), look(x), "
+                                                 "look(x), look(x), look(x), look(x)]\n"),
+                                         "lib.yaml", small);
+  ASSERT_FALSE(tight);
+  EXPECT_THAT(tight.error().message, HasSubstr("lib.yaml:5:58: actions[0].steps[5]: the "
+                                               "library has more than 5 steps"));
+}
+
+TEST(LibraryLimits, SizesOfTheFileNamesAndTextsAreBounded) {
+  LibraryLimits limits;
+  limits.max_file_bytes = 100;
+  auto big = ActionLibrary::LoadString(Library("  - name: a\n    steps: [look(x)]\n"),
+                                       "lib.yaml", limits);
+  ASSERT_FALSE(big);
+  EXPECT_EQ(big.error().code, ErrorCode::kLimitExceeded);
+  EXPECT_THAT(big.error().message, HasSubstr("lib.yaml: the library has "));
+  EXPECT_THAT(big.error().message, HasSubstr("more than 100 (limit file_bytes = 100"));
+
+  Error name = LoadError(Library("  - name: " + std::string(257, 'a') + "\n    steps: [look(x)]\n"));
+  EXPECT_EQ(name.code, ErrorCode::kLimitExceeded);
+  EXPECT_THAT(name.message, HasSubstr("actions[0].name: a name of 257 bytes is longer than 256 "
+                                      "bytes (limit name_bytes = 256"));
+  Error text = LoadError(Library("  - name: a\n    steps: [look(x)]\n    say: " +
+                                 std::string(5000, 'w') + "\n"));
+  EXPECT_EQ(text.code, ErrorCode::kLimitExceeded);
+  EXPECT_THAT(text.message, HasSubstr("actions[0].say: a text of 5000 bytes is longer than "
+                                      "4096 bytes"));
+  LibraryLimits zero;
+  zero.max_steps = 0;
+  EXPECT_FALSE(ActionLibrary::LoadString(Library(""), "lib.yaml", zero));
+}
+
+// Issue 12: a robot name in invalid UTF-8 was accepted and spoken raw; a NUL byte gave
+// mojibake; yaml-cpp's depth guard read "YAML syntax error: bad file".
+TEST(LibraryLimits, TextThatIsNotUtf8OrTooDeepIsRefusedAtItsPlace) {
+  Error invalid = LoadError("robot:\n  name: \"\xff\xfe\"\nactions: []\n");
+  EXPECT_EQ(invalid.code, ErrorCode::kParse);
+  EXPECT_THAT(invalid.message, HasSubstr("lib.yaml:2:10: byte \\xff is not UTF-8"));
+  Error raw_nul = LoadError(std::string("robot:\n  name: R\0x\nactions: []\n", 30));
+  EXPECT_THAT(raw_nul.message, HasSubstr("lib.yaml:2:10: a NUL byte"));
+  Error escaped_nul = LoadError("robot:\n  name: \"R\\0x\"\nactions:\n  - {name: p, primitive: true}\n");
+  EXPECT_THAT(escaped_nul.message, HasSubstr("robot.name: a text holds a NUL byte"));
+  Error deep = LoadError("robot: {name: R}\nactions: " + std::string(20000, '[') +
+                         std::string(20000, ']') + "\n");
+  EXPECT_EQ(deep.code, ErrorCode::kLimitExceeded);
+  EXPECT_THAT(deep.message, HasSubstr("the YAML nests deeper than"));
+}
+
 TEST(ActionLibrary, RejectsStepNamingUnknownAction) {
   Error error = LoadError(Library("  - name: a\n    steps: [look(x), fly(away)]\n"));
   EXPECT_EQ(error.code, ErrorCode::kInvalidArgument);
