@@ -40,7 +40,8 @@
 // Cost. A sequence of 10,000 leaves takes ~0.1-0.2 ms (bench/bench_plan_exact.cc).
 // Every polynomial operation has a fixed cost of a few thousand instructions, so each
 // retry or uncertain if costs ~1 us (10,000 nodes with one control step in ten:
-// ~0.9 ms); factors that share variables cost up to terms^2 (their square, for E[S^2]).
+// ~0.9 ms); factors that share variables cost up to terms^2 (their pairs, for E[S^2],
+// summed without forming the square: max_terms bounds the factors, max_work the pairs).
 #ifndef SELFASSESS_PLANS_PLAN_EXACT_H_
 #define SELFASSESS_PLANS_PLAN_EXACT_H_
 
@@ -54,7 +55,7 @@
 namespace selfassess {
 
 struct ExactOptions {
-  // Most monomials one polynomial (a factor, its square, an intermediate) may hold, and
+  // Most monomials one polynomial (a factor, an intermediate) may hold, and
   // (times 64) most exponents stored for it. Default 20000. Past it the engine gives
   // up without error (ExactSuccess::exact = false) and the caller falls back to Monte
   // Carlo. Larger allows more shared structure at quadratic cost in time.

@@ -495,7 +495,7 @@ bool PolyMoments::PlainSquareExpectation(const Poly& poly, double& second) const
 }
 
 bool PolyMoments::Pairwise(const Poly& poly) {
-  return poly.terms() <= 64 && !(poly.vars.size() == 1 && Canonical(poly));
+  return !(poly.vars.size() == 1 && Canonical(poly));
 }
 
 std::size_t PolyMoments::Pairs(const Poly& poly) {
@@ -516,7 +516,12 @@ bool PolyMoments::MultiplySmallMoment(double& x, int var, Exponent up,
   return true;
 }
 
-// log E[poly^2]: small polynomials pair by pair, without forming the square.
+// log E[poly^2]: pair by pair, without forming the square, but for a canonical
+// polynomial in one variable (a convolution). The square of a polynomial in several
+// variables is not canonical: p^i (1 - p)^j times p^k (1 - p)^l of other degrees gives
+// (i + k, j + l) pairs that denote the same function in many ways and do not merge, so
+// the square of a 648-term factor passed 20000 terms while the pairs cost 210,000
+// moment products and no memory.
 bool PolyMoments::LogSquareExpectation(const Poly& poly, PolyArithmetic& arithmetic,
                                        double& log_second) {
   if (!Pairwise(poly)) {

@@ -194,8 +194,9 @@ class PolyMoments {
   double LonePowerLog(int var, Exponent up, Exponent down) const;
   // log E[poly] (-infinity for zero).
   double LogExpectation(const Poly& poly);
-  // log E[poly^2] into `log_second`, charging `arithmetic`'s budget (small polynomials
-  // pair by pair, without forming the square). False when `arithmetic` gives up.
+  // log E[poly^2] into `log_second`, charging `arithmetic`'s budget (pair by pair,
+  // without forming the square, unless Pairwise(poly) is false). False when
+  // `arithmetic` gives up.
   bool LogSquareExpectation(const Poly& poly, PolyArithmetic& arithmetic,
                             double& log_second);
   // E[poly] and E[poly^2] in plain doubles, the fast path of the two above: false when
@@ -205,8 +206,10 @@ class PolyMoments {
   // work.
   bool PlainExpectation(const Poly& poly, double& mean) const;
   bool PlainSquareExpectation(const Poly& poly, double& second) const;
-  // True when E[poly^2] is summed pair by pair (at most 64 terms, and not a canonical
-  // one-variable polynomial, whose square is a cheaper convolution); its pair count.
+  // True when E[poly^2] is summed pair by pair: every polynomial but a canonical
+  // one-variable one, whose square is a cheaper convolution. Its square is never
+  // formed, so max_terms bounds the factors themselves, not their squares (which the
+  // redundant basis inflates), and the work budget bounds the pairs. Its pair count.
   static bool Pairwise(const Poly& poly);
   static std::size_t Pairs(const Poly& poly);
 

@@ -477,6 +477,38 @@ TEST(PlanExactLimits, ExplodingRetriesFallBackWithAReason) {
   EXPECT_FALSE(defaults->reason.empty());
 }
 
+// Issue 12: a retry of two uncertain ifs on one condition and a repeat fell back to
+// Monte Carlo ("a factor would exceed 20000 terms") although S has 99 terms in the
+// powers of the p's and 648 in the engine's basis: only the square formed for E[S^2]
+// grew past the cap. The library action `retry: [{if: [c2(w)], p: 0.75, then: [pb],
+// else: [pa, pa]}, {if: [c2(w)], p: 0.75, then: [pb]}, {repeat: [pd, pc, pf], times:
+// 2}], attempts: 3` with one success and one failure per primitive (Beta(2, 2) on the
+// uniform default) and the condition's prior Beta(1.5, 0.5) (mean 0.75, strength 2).
+// The reference is exact rational arithmetic, independent of the engine: S = 1 - (1 -
+// B)^3, B = (q pb + (1 - q) pa^2) (q pb + 1 - q) (pd pc pf)^2, expanded in powers of
+// the p's by sympy, each monomial's moment the product of E[p^k] = prod_{j<k} (a + j) /
+// (a + b + j):
+//   E[S]   = 1509068800697 / 63727534080000          = 0.023680012454312118898
+//   E[S^2] = 24649180451197407689 / 8613626724420157440000 = 0.0028616494816655424374
+//   sd     = 0.047967765132734351485.
+TEST(PlanExact, RetriedIfsOnOneConditionStayExact) {
+  PlanMaker maker;
+  const int q = maker.Var(1.5, 0.5, PlanVariable::Kind::kCondition);
+  const int pa = maker.Var(2, 2), pb = maker.Var(2, 2), pc = maker.Var(2, 2);
+  const int pd = maker.Var(2, 2), pf = maker.Var(2, 2);
+  const PlanNodeId first = maker.If(q, maker.Seq({maker.Leaf(pb)}),
+                                    maker.Seq({maker.Leaf(pa), maker.Leaf(pa)}));
+  const PlanNodeId second = maker.If(q, maker.Seq({maker.Leaf(pb)}), maker.Seq({}));
+  const PlanNodeId repeat =
+      maker.Repeat(2, maker.Seq({maker.Leaf(pd), maker.Leaf(pc), maker.Leaf(pf)}));
+  const Plan& plan = maker.Root(maker.Retry(3, maker.Seq({first, second, repeat})));
+  const ExactSuccess success = ExactOrDie(plan);
+  // Sums of positive terms, a few dozen roundings each: 1e-13 relative is ample.
+  EXPECT_NEAR(success.mean, 0.023680012454312118898, 1e-13 * 0.0237);
+  EXPECT_NEAR(success.second_moment, 0.0028616494816655424374, 1e-13 * 0.00286);
+  EXPECT_NEAR(std::sqrt(success.variance()), 0.047967765132734351485, 1e-12);
+}
+
 TEST(PlanExactLimits, WorkBudgetFallsBack) {
   PlanMaker maker;
   const PlanNodeId body =
