@@ -291,16 +291,25 @@ struct MinimizerRun {
   std::string message;  // empty when converged
 };
 
+// Convergence is declared on the gradient: |d cost / d x| <= kGradientTolerance (max
+// norm) puts x within 1e-8 * Var(x) of the mode (the cost is at least 1/σ²-convex near
+// it), far inside the Laplace sd. Ceres' line search alone may stop short of it, on
+// its function tolerance (a relative change of the cost below 1e-15 is a gradient of
+// ~1e-7 on a cost of ~1e3 nats) or its parameter tolerance; PolishConcentration and
+// PolishJoint then finish with Newton steps.
+constexpr double kGradientTolerance = 1e-8;
+// Newton steps allowed after Ceres; from a point that close two or three suffice.
+constexpr int kNewtonPolishIterations = 20;
+
 // LBFGS from `x` (updated in place). Takes ownership of `function`.
 MinimizerRun Minimize(ceres::FirstOrderFunction* function, double* x,
                       int max_iterations) {
   ceres::GradientProblem problem(function);
-  // Convergence is declared on the gradient: |d cost / d x| <= 1e-8 puts x within
-  // 1e-8 * Var(x) of the mode (the cost is at least 1/σ²-convex near it), far inside
-  // the Laplace sd. The function and parameter tolerances are set below the rounding
-  // floor so that they do not stop the search early on a cost of ~1e4 nats.
+  // The function and parameter tolerances are set below the rounding floor so that
+  // they stop the search as late as they can; the Newton polish does the rest.
   const ceres::GradientProblemSolver::Options options = internal::SilentGradientSolver(
-      max_iterations, {.function = 1e-15, .gradient = 1e-8, .parameter = 1e-14});
+      max_iterations,
+      {.function = 1e-15, .gradient = kGradientTolerance, .parameter = 1e-14});
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(options, problem, x, &summary);
   MinimizerRun run;
@@ -390,6 +399,84 @@ std::array<std::array<double, 2>, 2> JointNegativeHessian(
     }
   }
   return hessian;
+}
+
+// The second derivative of ConcentrationObjective in θ, by central differences of
+// the analytic gradient (NaN when an evaluation is not finite).
+double ConcentrationSecondDerivative(const std::vector<GroupedCell>& groups, double mean,
+                                     double theta, const EmpiricalBayesOptions& options) {
+  double gradient_up = kNaN;
+  double gradient_down = kNaN;
+  ConcentrationObjective(groups, mean, theta + kCurvatureStep, options, &gradient_up);
+  ConcentrationObjective(groups, mean, theta - kCurvatureStep, options, &gradient_down);
+  return (gradient_up - gradient_down) / (2.0 * kCurvatureStep);
+}
+
+// Newton steps on θ from Ceres' optimum (updated in place) until |dℓ/dθ| <=
+// kGradientTolerance. A step is taken only where the objective is concave and is
+// halved until the gradient shrinks; θ stays where it was when no step helps. Returns
+// the final |dℓ/dθ| (NaN when the objective is not finite at θ).
+double PolishConcentration(const std::vector<GroupedCell>& groups, double mean,
+                           const EmpiricalBayesOptions& options, double& theta) {
+  double gradient = kNaN;
+  ConcentrationObjective(groups, mean, theta, options, &gradient);
+  for (int iteration = 0;
+       iteration < kNewtonPolishIterations && std::abs(gradient) > kGradientTolerance;
+       ++iteration) {
+    const double second = ConcentrationSecondDerivative(groups, mean, theta, options);
+    if (!(second < 0.0)) break;
+    const double step = -gradient / second;
+    bool improved = false;
+    for (double t = 1.0; t > 1e-6 && !improved; t *= 0.5) {
+      double next_gradient = kNaN;
+      const double value =
+          ConcentrationObjective(groups, mean, theta + t * step, options, &next_gradient);
+      if (std::isfinite(value) && std::abs(next_gradient) < std::abs(gradient)) {
+        theta += t * step;
+        gradient = next_gradient;
+        improved = true;
+      }
+    }
+    if (!improved) break;
+  }
+  return std::abs(gradient);
+}
+
+// As PolishConcentration for the joint fit over x = (η, θ), with the Hessian of
+// JointNegativeHessian (symmetrized) and the max norm of the gradient.
+double PolishJoint(const std::vector<GroupedCell>& groups, double prior_alpha,
+                   double prior_beta, const EmpiricalBayesOptions& options, double* x) {
+  double gradient[2] = {kNaN, kNaN};
+  JointObjective(groups, prior_alpha, prior_beta, x[0], x[1], options, gradient);
+  auto norm = [](const double* g) { return std::max(std::abs(g[0]), std::abs(g[1])); };
+  for (int iteration = 0;
+       iteration < kNewtonPolishIterations && norm(gradient) > kGradientTolerance;
+       ++iteration) {
+    const std::array<std::array<double, 2>, 2> h =
+        JointNegativeHessian(groups, prior_alpha, prior_beta, x, options);
+    const double off_diagonal = 0.5 * (h[0][1] + h[1][0]);
+    const double determinant = h[0][0] * h[1][1] - off_diagonal * off_diagonal;
+    if (!(h[0][0] > 0.0 && determinant > 0.0)) break;
+    const double step[2] = {
+        (h[1][1] * gradient[0] - off_diagonal * gradient[1]) / determinant,
+        (h[0][0] * gradient[1] - off_diagonal * gradient[0]) / determinant};
+    bool improved = false;
+    for (double t = 1.0; t > 1e-6 && !improved; t *= 0.5) {
+      double next_gradient[2] = {kNaN, kNaN};
+      const double value =
+          JointObjective(groups, prior_alpha, prior_beta, x[0] + t * step[0],
+                         x[1] + t * step[1], options, next_gradient);
+      if (std::isfinite(value) && norm(next_gradient) < norm(gradient)) {
+        x[0] += t * step[0];
+        x[1] += t * step[1];
+        gradient[0] = next_gradient[0];
+        gradient[1] = next_gradient[1];
+        improved = true;
+      }
+    }
+    if (!improved) break;
+  }
+  return norm(gradient);
 }
 
 }  // namespace
@@ -496,6 +583,12 @@ Result<ConcentrationFit> FitConcentration(std::span<const BinomialCounts> cells,
   fit.converged = run.converged;
   fit.iterations = run.iterations;
   fit.message = run.message;
+  if (run.converged && std::isfinite(theta) &&
+      !(PolishConcentration(table.groups, mean, options, theta) <= kGradientTolerance)) {
+    fit.converged = false;
+    fit.message =
+        fmt::format("the gradient stays above {} at the optimum", kGradientTolerance);
+  }
   if (!std::isfinite(theta)) {
     theta = start;
     fit.converged = false;
@@ -566,6 +659,13 @@ Result<BetaBinomialFit> FitMeanAndConcentration(std::span<const BinomialCounts> 
   fit.converged = run.converged;
   fit.iterations = run.iterations;
   fit.message = run.message;
+  if (run.converged && std::isfinite(x[0]) && std::isfinite(x[1]) &&
+      !(PolishJoint(table.groups, prior_alpha, prior_beta, options, x) <=
+        kGradientTolerance)) {
+    fit.converged = false;
+    fit.message =
+        fmt::format("the gradient stays above {} at the optimum", kGradientTolerance);
+  }
   ClampJointOptimum(start, log_min, log_max, options, x, fit);
   fit.mean = std::exp(-Softplus(-x[0]));
   fit.concentration = std::exp(x[1]);

@@ -82,8 +82,9 @@ struct ConcentrationFit {
 
 // κ by MAP-II with the mean fixed at the parent's mean μ (0 < μ < 1): maximizes
 //   Σ_c log BetaBinomial(s_c | n_c, μκ, (1-μ)κ) + log Normal(log κ | m, σ)
-// over θ = log κ with Ceres (LBFGS, analytic gradient above). Cells with n_c = 0 carry no
-// information and are skipped; identical cells are evaluated once.
+// over θ = log κ with Ceres (LBFGS, analytic gradient above), then Newton steps until
+// |d/dθ| <= 1e-8 (converged = false, with a message, when they cannot get there). Cells
+// with n_c = 0 carry no information and are skipped; identical cells are evaluated once.
 // Never an error for data that cannot be fitted: with fewer than 2 cells with data it
 // returns converged = false, κ = exp(m) clamped and the hyperprior's sd ("nothing to
 // pool"); when Ceres fails or the optimum lies outside [min, max] the result is clamped,
@@ -114,9 +115,10 @@ struct BetaBinomialFit {
 // (`mean_prior`, e.g. the parent's prior; Beta(1, 1) when absent). The Jacobian of the
 // logit adds one pseudo-success and one pseudo-failure to the hyperprior on μ, which
 // keeps μ̂ inside (0, 1) even when every cell is all successes. For levels without an
-// informative parent. Fewer than 2 cells with data: converged = false, μ = the mean of
-// the hyperprior updated with the pooled counts, κ = exp(m) clamped. Failure handling,
-// errors and thread-safety as FitConcentration.
+// informative parent. Converged means the max norm of the gradient in (η, θ) is at most
+// 1e-8 (Ceres, then Newton steps). Fewer than 2 cells with data: converged = false,
+// μ = the mean of the hyperprior updated with the pooled counts, κ = exp(m) clamped.
+// Failure handling, errors and thread-safety as FitConcentration.
 [[nodiscard]] Result<BetaBinomialFit> FitMeanAndConcentration(
     std::span<const BinomialCounts> cells, std::optional<BetaBernoulli> mean_prior,
     const EmpiricalBayesOptions& options = {});

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -320,6 +321,53 @@ TEST(EmpiricalBayes, JointFitRecoversMeanAndConcentration) {
   EXPECT_LT(std::abs(std::log(fit->concentration) - std::log(5.0)),
             3.0 * fit->log_concentration_sd)
       << "κ̂ = " << fit->concentration;
+}
+
+// Issue 12: Ceres' line search stopped on its function tolerance at a gradient of up
+// to 1e-6 although the stated tolerance is 1e-8 (κ off by 5e-8 relative here). Fifty
+// fixed cells (n = 5 + (7c + 5) mod 23 trials, s = (13c² + 25) mod (n + 1)
+// successes). The references maximize the same log posterior in 40-digit arithmetic
+// (mpmath: loggamma, the gradient by mpmath.diff, its root by mpmath.findroot from
+// (logit μ, log κ) = (0, log 10)), independently of this code:
+//   joint, Beta(1, 1) on μ: α = 0.89849080140657337963, β = 0.84438812446395897156
+//   μ fixed at 0.4:         α = 0.67296804366507660816 (κ = 1.6824201091626915204).
+std::vector<BinomialCounts> FiftyFixedCells() {
+  std::vector<BinomialCounts> cells;
+  for (int c = 0; c < 50; ++c) {
+    const int trials = 5 + (7 * c + 5) % 23;
+    const int successes = (13 * c * c + 25) % (trials + 1);
+    cells.push_back(
+        {static_cast<double>(successes), static_cast<double>(trials - successes)});
+  }
+  return cells;
+}
+
+TEST(EmpiricalBayes, JointFitConvergesToTheStatedGradientTolerance) {
+  const std::vector<BinomialCounts> cells = FiftyFixedCells();
+  auto fit = FitMeanAndConcentration(cells, std::nullopt);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->converged) << fit->message;
+  const double alpha = fit->mean * fit->concentration;
+  const double beta = (1.0 - fit->mean) * fit->concentration;
+  EXPECT_NEAR(alpha, 0.89849080140657337963, 1e-8 * 0.8985);
+  EXPECT_NEAR(beta, 0.84438812446395897156, 1e-8 * 0.8444);
+  double gradient[2] = {0.0, 0.0};
+  MeanConcentrationLogPosterior(
+      cells, BetaBernoulli(), std::log(fit->mean) - std::log1p(-fit->mean),
+      std::log(fit->concentration), EmpiricalBayesOptions{}, gradient);
+  EXPECT_LE(std::max(std::abs(gradient[0]), std::abs(gradient[1])), 1e-8);
+}
+
+TEST(EmpiricalBayes, ConcentrationFitConvergesToTheStatedGradientTolerance) {
+  const std::vector<BinomialCounts> cells = FiftyFixedCells();
+  auto fit = FitConcentration(cells, 0.4);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->converged) << fit->message;
+  EXPECT_NEAR(0.4 * fit->concentration, 0.67296804366507660816, 1e-8 * 0.673);
+  double gradient = 0.0;
+  ConcentrationLogPosterior(cells, 0.4, std::log(fit->concentration),
+                            EmpiricalBayesOptions{}, &gradient);
+  EXPECT_LE(std::abs(gradient), 1e-8);
 }
 
 TEST(EmpiricalBayes, JointFitWithOnlySuccessesStaysInsideTheUnitInterval) {
