@@ -21,7 +21,10 @@ constexpr double kAsymptoticZ = 30.0;
 // The MAP is accepted when the Newton decrement g' P^-1 g falls below this.
 constexpr double kNewtonDecrementTolerance = 1e-10;
 constexpr int kNewtonPolishIterations = 20;
-// Cells whose weight is below this fraction of the largest are dropped (log of 1e-16).
+// Cells whose weight is below this fraction of the largest are dropped from the
+// predictive mixture and the draws (log of 1e-16). The moments keep every cell: where
+// the sigma^2 tail is heavy (the weak default, shape 1.25, with only censored runs),
+// the cells beyond that ratio still carry ~1e-3 of E[sigma^2] and Var[mu].
 constexpr double kPruneLogRatio = -36.84;
 // The grid's tau range is searched in steps of half a Laplace sd, at most this many.
 constexpr int kMaxRangeSteps = 400;
@@ -432,10 +435,39 @@ Result<CensoredDurationPosterior> CensoredDurationPosterior::Fit(
   const auto total = posterior.KeepWeightiestCells(cells, log_weights);
   if (!total) return std::unexpected(total.error());
   summary.grid_cells = static_cast<int>(posterior.cells_.size());
+  posterior.IntegrateMoments(cells, log_weights);
   if (auto normalised = posterior.Normalise(*total); !normalised) {
     return std::unexpected(normalised.error());
   }
   return posterior;
+}
+
+void CensoredDurationPosterior::IntegrateMoments(const std::vector<Cell>& cells,
+                                                 const std::vector<double>& log_weights) {
+  double max_log_weight = -std::numeric_limits<double>::infinity();
+  for (double w : log_weights) {
+    if (std::isfinite(w)) max_log_weight = std::max(max_log_weight, w);
+  }
+  // Sums of positive weights relative to the largest (exp underflows harmlessly to 0);
+  // the variance from deviations about the mean, in a second pass.
+  double total = 0.0, mean_mu = 0.0, mean_sigma_squared = 0.0;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    if (!std::isfinite(log_weights[k])) continue;
+    const double weight = std::exp(log_weights[k] - max_log_weight);
+    total += weight;
+    mean_mu += weight * cells[k].mu;
+    mean_sigma_squared += weight * cells[k].sigma * cells[k].sigma;
+  }
+  mean_mu /= total;
+  double variance_mu = 0.0;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    if (!std::isfinite(log_weights[k])) continue;
+    const double deviation = cells[k].mu - mean_mu;
+    variance_mu += std::exp(log_weights[k] - max_log_weight) * deviation * deviation;
+  }
+  mean_mu_ = mean_mu;
+  variance_mu_ = variance_mu / total;
+  mean_sigma_squared_ = mean_sigma_squared / total;
 }
 
 Result<double> CensoredDurationPosterior::KeepWeightiestCells(
@@ -460,8 +492,8 @@ Result<double> CensoredDurationPosterior::KeepWeightiestCells(
 }
 
 Result<void> CensoredDurationPosterior::Normalise(double total) {
-  // Normalise; moments; brackets for the predictive quantile search.
-  double mean_mu = 0.0, mean_sigma_squared = 0.0, running = 0.0;
+  // Normalise; brackets for the predictive quantile search.
+  double running = 0.0;
   min_mu_ = std::numeric_limits<double>::infinity();
   max_mu_ = -std::numeric_limits<double>::infinity();
   max_sigma_ = 0.0;
@@ -472,22 +504,12 @@ Result<void> CensoredDurationPosterior::Normalise(double total) {
     weight /= total;
     running += weight;
     cumulative_.push_back(running);
-    mean_mu += weight * cell.mu;
-    mean_sigma_squared += weight * cell.sigma * cell.sigma;
     min_mu_ = std::min(min_mu_, cell.mu);
     max_mu_ = std::max(max_mu_, cell.mu);
     max_sigma_ = std::max(max_sigma_, cell.sigma);
   }
-  double variance_mu = 0.0;
-  for (std::size_t k = 0; k < cells_.size(); ++k) {
-    const double deviation = cells_[k].mu - mean_mu;
-    variance_mu += weights_[k] * deviation * deviation;
-  }
-  mean_mu_ = mean_mu;
-  variance_mu_ = variance_mu;
-  mean_sigma_squared_ = mean_sigma_squared;
-  if (!std::isfinite(mean_mu) || !std::isfinite(variance_mu) ||
-      !std::isfinite(mean_sigma_squared) || !std::isfinite(max_sigma_)) {
+  if (!std::isfinite(mean_mu_) || !std::isfinite(variance_mu_) ||
+      !std::isfinite(mean_sigma_squared_) || !std::isfinite(max_sigma_)) {
     return MakeError(
         ErrorCode::kInternal,
         fmt::format("censored duration fit: non-finite posterior moments on the grid "

@@ -52,8 +52,9 @@ struct CensoredFitOptions {
   // censoring, 48 x 40 reproduces the closed form to 1e-11 in log predictive quantiles,
   // E[sigma^2] and mean_s (n = 1 to 30; the library prior also at n = 0); the worst
   // case is the weak default with no data at all, whose sigma^2 tail decays like
-  // s^-2.25: 2e-6 in quantiles, 6e-4 in E[sigma^2], 2e-3 in mean_s. 32 x 24 is ten
-  // times worse in that case.
+  // s^-2.25: 2e-6 in quantiles, 1e-6 in E[sigma^2], 3e-6 in mean_s. With every run
+  // censored (the weak default and one time-out at 10 s, a sigma^2 tail like s^-1.25)
+  // the moments are within 1e-6 of an accurate integration and mean_s within 1e-5.
   int log_sigma_points = 48;
   // Default 40. Grid columns along mu within each row.
   int mu_points = 40;
@@ -142,11 +143,15 @@ class CensoredDurationPosterior {
   // Fit's last steps, on a posterior being built. KeepWeightiestCells appends to cells_
   // and weights_ the grid cells whose log weight lies within log(1e-16) of the largest
   // finite one, weighted relative to it, and returns the sum of those weights; error
-  // (kInternal) when no weight is finite. Normalise divides the weights by that sum
-  // and sets cumulative_, the moments and the brackets from them; error (kInternal)
-  // when a moment is not finite.
+  // (kInternal) when no weight is finite. IntegrateMoments sets the moments from every
+  // grid cell with a finite weight (the pruned ones too: they carry the sigma^2 tail).
+  // REQUIRES: KeepWeightiestCells succeeded. Normalise divides the weights by that sum
+  // and sets cumulative_ and the brackets from them; error (kInternal) when a moment is
+  // not finite.
   Result<double> KeepWeightiestCells(const std::vector<Cell>& cells,
                                      const std::vector<double>& log_weights);
+  void IntegrateMoments(const std::vector<Cell>& cells,
+                        const std::vector<double>& log_weights);
   Result<void> Normalise(double total);
 
   CensoredFitSummary summary_;

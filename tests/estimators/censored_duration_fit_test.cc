@@ -277,6 +277,32 @@ TEST(DurationEstimate, AllCensoredAtOneValueNeverGivesNaNAndSaysWhatItDid) {
   }
 }
 
+TEST(DurationEstimate, OneTimeOutOnTheWeakDefaultIntegratesTheSigmaTail) {
+  // Issue 12: the weak default (m = 0, κ = 0.1, a = 1.25, b = 0.125) and one time-out
+  // at 10 s gave mean_s 424,833 s for 429,396 s. The reference integrates out mu in
+  // closed form: given s = σ², mu ~ N(0, s/κ) and X = mu + σ ε, the censoring weight is
+  // P(X > c) = Q(z), z = c / sqrt(s/κ + s), and mu | s, X > c has mean (s/κ) λ(z) /
+  // sqrt(s/κ + s) and variance (s/κ)(1 - λ(λ - z) / (1 + κ)), λ = φ(z)/Q(z); the
+  // remaining integrals over log σ (density s^-a e^(-b/s) Q(z)) by mpmath.quad at 40
+  // digits, split at log σ = -8, -3, ..., 128, 200, 300 (moving the splits changes no
+  // digit shown). The σ² tail decays only like s^-1.25 here, so E[σ²] and Var[mu] need
+  // it far out.
+  const std::vector<double> censored = {std::log(10.0)};
+  auto fit =
+      CensoredDurationPosterior::Fit(LogNormalDurationModel::WeakDefault(), {}, censored);
+  ASSERT_TRUE(fit) << fit.error().message;
+  // The header's bounds for this case: 1e-6 on the moments (mu in log seconds: 1e-6
+  // absolute), 1e-5 relative on mean_s = exp(E[mu] + (E[σ²] + Var[mu]) / 2).
+  EXPECT_NEAR(fit->PosteriorMeanMu(), 3.8505649297537162328, 1e-6);
+  ExpectRelativelyNear(fit->PosteriorVarianceMu(), 15.965886905333512348, 1e-6, "Var mu");
+  ExpectRelativelyNear(fit->PosteriorMeanSigmaSquared(), 2.2732506813713143357, 1e-6,
+                       "E[sigma^2]");
+  auto estimate = EstimateDuration(LogNormalDurationModel::WeakDefault(), {}, censored,
+                                   kDefaultDurationQuantiles, std::nullopt);
+  ASSERT_TRUE(estimate) << estimate.error().message;
+  ExpectRelativelyNear(estimate->mean_s, 429395.51652030328175, 1e-5, "mean_s");
+}
+
 TEST(DurationEstimate, FallsBackToTheClosedFormWhenTheFitFails) {
   // One Ceres iteration from a start far from the mode (fifty time-outs at 60 s
   // against runs of about 1 s) cannot converge: the estimate is the closed form
