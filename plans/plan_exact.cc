@@ -436,13 +436,11 @@ bool Engine::Evaluate(ExactSuccess& result) {
   for (const Poly& factor : root.factors) {
     result.terms += factor.terms();
     double mean = 0.0, second = 0.0;
-    // A pass over the pairs is charged before it is made (a large factor has many);
-    // when it cannot stay in plain doubles, LogSquareExpectation's second pass in the
-    // scaled domain is charged again.
-    const bool pairwise = PolyMoments::Pairwise(factor);
-    if (pairwise && !arithmetic_.Spend(PolyMoments::Pairs(factor))) return false;
-    if (pairwise && moments_.PlainSquareExpectation(factor, second) &&
+    // The square first: it refuses a factor not summed pair by pair, or too large for
+    // plain doubles, without a pass.
+    if (moments_.PlainSquareExpectation(factor, second) &&
         moments_.PlainExpectation(factor, mean)) {
+      if (!arithmetic_.Spend(PolyMoments::Pairs(factor))) return false;
       mean_product.Multiply(mean);
       second_product.Multiply(second);
       continue;

@@ -480,7 +480,7 @@ bool PolyMoments::PlainExpectation(const Poly& poly, double& mean) const {
 }
 
 bool PolyMoments::PlainSquareExpectation(const Poly& poly, double& second) const {
-  if (!Pairwise(poly)) return false;
+  if (!Pairwise(poly) || poly.terms() > kPlainPairwiseTerms) return false;
   double sum = 0.0;
   for (std::size_t i = 0; i < poly.terms(); ++i) {
     for (std::size_t j = i; j < poly.terms(); ++j) {
@@ -535,6 +535,7 @@ bool PolyMoments::LogSquareExpectation(const Poly& poly, PolyArithmetic& arithme
     log_second = std::log(sum);
     return true;
   }
+  if (TabledLogSquare(poly, log_second)) return true;
   scaled_.clear();
   for (std::size_t i = 0; i < poly.terms(); ++i) {
     for (std::size_t j = i; j < poly.terms(); ++j) {
@@ -548,6 +549,79 @@ bool PolyMoments::LogSquareExpectation(const Poly& poly, PolyArithmetic& arithme
     }
   }
   log_second = LogSum();
+  return true;
+}
+
+// log E[poly^2] pair by pair from tables of log E[p_v^u (1 - p_v)^d] over the
+// exponents a pair can reach, filled by the ratio recurrences (one rounding per step).
+// Each pair's term c_i c_j E[m_i m_j] is at most sqrt(T_ii T_jj) <= max_i T_ii
+// (Cauchy-Schwarz, T_ii = c_i^2 E[m_i^2]), so the terms are summed as exp(log term -
+// that maximum) without overflow; one that underflows changes the sum by less than
+// 1e-300 relatively. False (nothing computed) when the tables would pass
+// kMaxTableEntries.
+bool PolyMoments::TabledLogSquare(const Poly& poly, double& log_second) {
+  const std::size_t count = poly.vars.size(), width = poly.width();
+  std::vector<Exponent> max_up(count, 0), max_down(count, 0);
+  for (std::size_t t = 0; t < poly.terms(); ++t) {
+    for (std::size_t l = 0; l < count; ++l) {
+      max_up[l] = std::max(max_up[l], poly.row(t)[2 * l]);
+      max_down[l] = std::max(max_down[l], poly.row(t)[2 * l + 1]);
+    }
+  }
+  std::vector<std::size_t> offset(count + 1, 0), stride(count, 0);
+  for (std::size_t l = 0; l < count; ++l) {
+    stride[l] = 2 * static_cast<std::size_t>(max_down[l]) + 1;
+    offset[l + 1] = offset[l] + (2 * static_cast<std::size_t>(max_up[l]) + 1) * stride[l];
+    if (offset[l + 1] > kMaxTableEntries) return false;
+  }
+  table_.resize(offset[count]);
+  for (std::size_t l = 0; l < count; ++l) {
+    const int var = poly.vars[l];
+    double* entry = table_.data() + offset[l];
+    const Exponent ups = 2 * max_up[l], downs = 2 * max_down[l];
+    if (var == pinned_) {
+      for (Exponent u = 0; u <= ups; ++u) {
+        for (Exponent d = 0; d <= downs; ++d)
+          entry[u * stride[l] + d] = LonePowerLog(var, u, d);
+      }
+      continue;
+    }
+    const BetaBernoulli& beta = betas_[var];
+    const double a = beta.alpha(), b = beta.beta(), s = beta.strength();
+    // L(u, 0) by the up ratios, then L(u, d + 1) = L(u, d) + log((b + d) / (s + u + d)).
+    double up_log = 0.0;
+    for (Exponent u = 0; u <= ups; ++u) {
+      if (u > 0) up_log += std::log((a + (u - 1)) / (s + (u - 1)));
+      double log_moment = up_log;
+      entry[u * stride[l]] = log_moment;
+      for (Exponent d = 0; d < downs; ++d) {
+        log_moment += std::log((b + d) / (s + u + d));
+        entry[u * stride[l] + d + 1] = log_moment;
+      }
+    }
+  }
+  auto log_term = [&](std::size_t i, std::size_t j) {
+    double log_value = std::log(poly.coefs[i]) + std::log(poly.coefs[j]);
+    const Exponent* x = poly.row(i);
+    const Exponent* y = poly.row(j);
+    for (std::size_t k = 0, l = 0; k < width; k += 2, ++l)
+      log_value += table_[offset[l] + (x[k] + y[k]) * stride[l] + x[k + 1] + y[k + 1]];
+    return log_value;
+  };
+  double largest = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < poly.terms(); ++i)
+    largest = std::max(largest, log_term(i, i));
+  if (largest == -std::numeric_limits<double>::infinity()) {
+    log_second = largest;
+    return true;
+  }
+  double sum = 0.0;
+  for (std::size_t i = 0; i < poly.terms(); ++i) {
+    sum += std::exp(log_term(i, i) - largest);
+    for (std::size_t j = i + 1; j < poly.terms(); ++j)
+      sum += 2.0 * std::exp(log_term(i, j) - largest);
+  }
+  log_second = largest + std::log(sum);
   return true;
 }
 

@@ -201,9 +201,9 @@ class PolyMoments {
                             double& log_second);
   // E[poly] and E[poly^2] in plain doubles, the fast path of the two above: false when
   // an exponent is large, the pinned variable occurs, the result is near underflow
-  // (below kPlainFloor) or, for the square, poly is not taken pair by pair; the output
-  // is then unchanged. PlainSquareExpectation charges no budget: Pairs(poly) is its
-  // work.
+  // (below kPlainFloor) or, for the square, poly is not taken pair by pair or has more
+  // than kPlainPairwiseTerms terms; the output is then unchanged. PlainSquareExpectation
+  // charges no budget: Pairs(poly) is its work.
   bool PlainExpectation(const Poly& poly, double& mean) const;
   bool PlainSquareExpectation(const Poly& poly, double& second) const;
   // True when E[poly^2] is summed pair by pair: every polynomial but a canonical
@@ -221,15 +221,22 @@ class PolyMoments {
   bool MultiplyPlainTerm(const Poly& poly, const Exponent* a, const Exponent* b,
                          double& x) const;
   double LogSum() const;
+  bool TabledLogSquare(const Poly& poly, double& log_second);
 
   // The plain-double sums of LogExpectation and LogSquareExpectation are kept from here
   // up; below, the scaled domain recomputes them.
   static constexpr double kPlainFloor = 1e-250;
+  // PlainSquareExpectation takes at most this many terms (ratio loops per pair); larger
+  // pairwise polynomials are summed from tables of log moments (TabledLogSquare), of at
+  // most kMaxTableEntries entries in all, else in the scaled domain.
+  static constexpr std::size_t kPlainPairwiseTerms = 64;
+  static constexpr std::size_t kMaxTableEntries = std::size_t{1} << 22;
   const std::vector<BetaBernoulli> betas_;
   const int pinned_;
   const double pinned_p_;
   std::vector<double> dense_;
   std::vector<Scaled> scaled_;
+  std::vector<double> table_;  // TabledLogSquare's log moments
 };
 
 }  // namespace selfassess::internal
