@@ -436,7 +436,8 @@ bool Engine::Evaluate(ExactSuccess& result) {
   for (const Poly& factor : root.factors) {
     result.terms += factor.terms();
     double mean = 0.0, second = 0.0;
-    // The square first: it refuses a factor not summed pair by pair without a pass.
+    // The square first: it refuses a factor not summed pair by pair, or too large for
+    // plain doubles, without a pass.
     if (moments_.PlainSquareExpectation(factor, second) &&
         moments_.PlainExpectation(factor, mean)) {
       if (!arithmetic_.Spend(PolyMoments::Pairs(factor))) return false;
