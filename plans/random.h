@@ -17,6 +17,18 @@
 // registers: a generator whose address escapes to an out-of-line call lives in memory.
 #define SELFASSESS_HOT_INLINE [[gnu::always_inline]] inline
 
+// The tables below are computed with <cmath>, which GCC evaluates in constant
+// expressions (an extension) and clang does not: with clang (the fuzzing build, make
+// fuzz) they are computed once at start-up instead, by libm (which may differ from
+// GCC's correctly rounded constants in the last bit).
+#if defined(__clang__)
+#define SELFASSESS_MATH_CONSTEXPR inline
+#define SELFASSESS_MATH_CONSTANT inline const
+#else
+#define SELFASSESS_MATH_CONSTEXPR constexpr
+#define SELFASSESS_MATH_CONSTANT inline constexpr
+#endif
+
 namespace selfassess {
 
 // One step of splitmix64 (Steele, Lea & Flood 2014; Vigna's reference code): advances
@@ -131,7 +143,7 @@ struct NormalZigguratTable {
   std::array<double, 256> ratio;
   std::array<double, 257> density;
 };
-constexpr NormalZigguratTable MakeNormalZigguratTable() {
+SELFASSESS_MATH_CONSTEXPR NormalZigguratTable MakeNormalZigguratTable() {
   constexpr double kLayerArea = 4.92867323399e-3;  // V
   NormalZigguratTable table{};
   double f = std::exp(-0.5 * kNormalTailStart * kNormalTailStart);
@@ -147,7 +159,7 @@ constexpr NormalZigguratTable MakeNormalZigguratTable() {
     table.density[i] = std::exp(-0.5 * table.x[i] * table.x[i]);
   return table;
 }
-inline constexpr NormalZigguratTable kNormalZiggurat = MakeNormalZigguratTable();
+SELFASSESS_MATH_CONSTANT NormalZigguratTable kNormalZiggurat = MakeNormalZigguratTable();
 inline const NormalZigguratTable& NormalZiggurat() { return kNormalZiggurat; }
 // The rare paths of StandardNormal (the tail beyond R and the wedges), for layer `layer`
 // and the signed uniform u of the rejected first try. Loops until it accepts.
@@ -161,7 +173,7 @@ struct ExponentialZigguratTable {
   std::array<double, 257> x;
   std::array<double, 256> ratio;
 };
-constexpr ExponentialZigguratTable MakeExponentialZigguratTable() {
+SELFASSESS_MATH_CONSTEXPR ExponentialZigguratTable MakeExponentialZigguratTable() {
   constexpr double kLayerArea = 3.949659822581572e-3;  // V
   ExponentialZigguratTable table{};
   table.x[0] = kLayerArea / std::exp(-kExponentialTailStart);
@@ -173,7 +185,7 @@ constexpr ExponentialZigguratTable MakeExponentialZigguratTable() {
   for (int i = 0; i < kZigguratLayers; ++i) table.ratio[i] = table.x[i + 1] / table.x[i];
   return table;
 }
-inline constexpr ExponentialZigguratTable kExponentialZiggurat =
+SELFASSESS_MATH_CONSTANT ExponentialZigguratTable kExponentialZiggurat =
     MakeExponentialZigguratTable();
 inline const ExponentialZigguratTable& ExponentialZiggurat() {
   return kExponentialZiggurat;
@@ -200,7 +212,7 @@ struct LogTable {
   std::array<double, 128> inverse_centre;  // 1 / (1 + (j + 1/2) / 128)
   std::array<double, 128> log_centre;      // log(1 + (j + 1/2) / 128)
 };
-constexpr LogTable MakeLogTable() {
+SELFASSESS_MATH_CONSTEXPR LogTable MakeLogTable() {
   LogTable table{};
   for (int j = 0; j < 128; ++j) {
     const double centre = 1.0 + (j + 0.5) / 128.0;
@@ -209,7 +221,7 @@ constexpr LogTable MakeLogTable() {
   }
   return table;
 }
-inline constexpr LogTable kLogTable = MakeLogTable();
+SELFASSESS_MATH_CONSTANT LogTable kLogTable = MakeLogTable();
 SELFASSESS_HOT_INLINE double FastLog(double x) {
   double twos = 0.0;                                     // x = the argument * 2^-twos
   if (!(x >= 0x1p-1022 && x < HUGE_VAL)) [[unlikely]] {  // no call: see the tables
@@ -243,14 +255,15 @@ SELFASSESS_HOT_INLINE double FastLog(double x) {
 struct ExpTable {
   std::array<double, 64> powers;  // 2^(j / 64)
 };
-constexpr ExpTable MakeExpTable() {
+SELFASSESS_MATH_CONSTEXPR ExpTable MakeExpTable() {
   ExpTable table{};
   for (int j = 0; j < 64; ++j) table.powers[j] = std::exp2(j / 64.0);
   return table;
 }
-inline constexpr ExpTable kExpTable = MakeExpTable();
+SELFASSESS_MATH_CONSTANT ExpTable kExpTable = MakeExpTable();
+SELFASSESS_MATH_CONSTANT double kExp700 = std::exp(700.0);
+SELFASSESS_MATH_CONSTANT double kExpMinus700 = std::exp(-700.0);
 SELFASSESS_HOT_INLINE double FastExp(double x) {
-  constexpr double kExp700 = std::exp(700.0), kExpMinus700 = std::exp(-700.0);
   double factor = 1.0;                         // exp(the argument) = exp(x) * factor
   if (!(std::fabs(x) < 700.0)) [[unlikely]] {  // no call: see the tables
     if (std::isnan(x)) return x;
