@@ -19,6 +19,10 @@ option(SELFASSESS_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SELFASSESS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(SELFASSESS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SELFASSESS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The libFuzzer harnesses of tests/fuzz instead of the tests and benchmarks (make fuzz,
+# in build-fuzz/): needs clang 16 or later (clang 14 cannot compile libstdc++ 12's
+# std::expected; clang 16 needs tests/fuzz/concepts_shim.h for it).
+option(SELFASSESS_FUZZ "Build the libFuzzer harnesses (clang; make fuzz)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SELFASSESS_WERROR)
@@ -27,6 +31,18 @@ endif()
 if(SELFASSESS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SELFASSESS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SELFASSESS_FUZZ needs clang (make fuzz uses clang++-16)")
+  endif()
+  # Every module instrumented for coverage; any sanitizer report stops the fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 19)
+    add_compile_options(-include "${PROJECT_SOURCE_DIR}/tests/fuzz/concepts_shim.h")
+  endif()
 endif()
 
 find_package(Threads REQUIRED)
@@ -70,6 +86,11 @@ install(FILES "${PROJECT_BINARY_DIR}/selfassessConfig.cmake"
               "${PROJECT_BINARY_DIR}/selfassessConfigVersion.cmake"
         DESTINATION ${SELFASSESS_PACKAGE_DIR})
 
+# The fuzzing build holds the harnesses only: no test suite, no benchmark.
+if(SELFASSESS_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 if(SELFASSESS_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

@@ -20,7 +20,8 @@ endfunction()
 # working on one module; empty (the default) builds every folder, so that a build
 # directory configured before a folder was added still builds it.
 set(SELFASSESS_ALL_TEST_SUITES
-    model estimators plans goalmgr data nao dialogue reports cli statistical layering install)
+    model estimators plans goalmgr data nao dialogue reports cli statistical layering install
+    fuzz)
 set(SELFASSESS_TEST_SUITES "" CACHE STRING "Test folders to build (empty: all)")
 set(suites ${SELFASSESS_TEST_SUITES})
 if(NOT suites)
