@@ -27,9 +27,17 @@ class CellIndex {
  public:
   static constexpr int32_t kNone = -1;
 
-  CellIndex(int64_t max_signature_id, int64_t max_context_id)
-      : signatures_(max_signature_id + 1), contexts_(max_context_id + 1) {
-    if (signatures_ > 0 && contexts_ > 0 && signatures_ * contexts_ <= kMaxDenseCells) {
+  // Ids may be anything a file holds, up to INT64_MAX: the dense table is sized only
+  // when both ranges are below kMaxDenseCells, where neither +1 nor the product can
+  // overflow.
+  CellIndex(int64_t max_signature_id, int64_t max_context_id) {
+    if (max_signature_id < 0 || max_signature_id >= kMaxDenseCells || max_context_id < 0 ||
+        max_context_id >= kMaxDenseCells) {
+      return;
+    }
+    signatures_ = max_signature_id + 1;
+    contexts_ = max_context_id + 1;
+    if (signatures_ * contexts_ <= kMaxDenseCells) {
       dense_.assign(static_cast<std::size_t>(signatures_ * contexts_), kNone);
     }
   }
@@ -48,11 +56,13 @@ class CellIndex {
   static constexpr int64_t kMaxDenseCells = int64_t{1} << 22;  // 16 MiB of int32
   struct PairHash {
     std::size_t operator()(const std::pair<int64_t, int64_t>& pair) const {
-      return std::hash<int64_t>()(pair.first * 1000003 ^ pair.second);
+      // Unsigned: the ids of a file may be any int64, whose signed product overflows.
+      return std::hash<uint64_t>()(static_cast<uint64_t>(pair.first) * 1000003u ^
+                                   static_cast<uint64_t>(pair.second));
     }
   };
-  int64_t signatures_;
-  int64_t contexts_;
+  int64_t signatures_ = 0;
+  int64_t contexts_ = 0;
   std::vector<int32_t> dense_;
   std::unordered_map<std::pair<int64_t, int64_t>, int32_t, PairHash> sparse_;
 };

@@ -248,5 +248,29 @@ TEST_F(RebuildTest, ManyContextsUseTheSparseIndex) {
   ExpectModelsEqual(*model, expected);
 }
 
+// Regression (found by tests/fuzz store harness): ids near INT64_MAX, which a file may
+// hold, overflowed the cell index's hash and sizes (signed overflow; UBSan reports it).
+TEST_F(RebuildTest, IdsUpToTheLargestInt64Rebuild) {
+  const Observation observation = Obs("wave(hand)", Outcome::kSuccess, 2.0, {"light=dim"});
+  ASSERT_OK(store_->RecordExecution(ExecutionRecord(observation)));
+  store_.reset();
+  {
+    RawDb raw(dir_.File("experience.db"));
+    ASSERT_EQ(raw.Exec("PRAGMA foreign_keys = OFF"), SQLITE_OK);
+    ASSERT_EQ(raw.Exec("UPDATE signatures SET id = 9223372036854775807"), SQLITE_OK);
+    ASSERT_EQ(raw.Exec("UPDATE contexts SET id = 9223372036854775806"), SQLITE_OK);
+    ASSERT_EQ(raw.Exec("UPDATE executions SET signature_id = 9223372036854775807, "
+                       "context_id = 9223372036854775806"),
+              SQLITE_OK);
+  }
+  store_ = OpenOrDie(dir_.File("experience.db"));
+  ASSERT_NE(store_, nullptr);
+  auto model = store_->RebuildModel();
+  ASSERT_OK(model);
+  PerformanceModel expected;
+  ASSERT_OK(expected.Record(observation));
+  ExpectModelsEqual(*model, expected);
+}
+
 }  // namespace
 }  // namespace selfassess
