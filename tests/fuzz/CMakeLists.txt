@@ -25,11 +25,13 @@ function(selfassess_fuzz_harness name)
   endif()
   target_include_directories(${target} PRIVATE ${SELFASSESS_SOURCE_INCLUDE})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS})
-  target_compile_definitions(${target} PRIVATE SELFASSESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(${target} PRIVATE SELFASSESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             $<$<BOOL:${SELFASSESS_FUZZ}>:SELFASSESS_FUZZ>)
 endfunction()
 
 selfassess_fuzz_harness(term LIBS selfassess::model)
 selfassess_fuzz_harness(library LIBS selfassess::model)
 selfassess_fuzz_harness(chat_script LIBS selfassess::dialogue)
 selfassess_fuzz_harness(utterance LIBS selfassess::dialogue)
-selfassess_fuzz_harness(store LIBS selfassess::data)
+# The store harness reads the schema of its input with SQLite itself (store_fuzz.cc).
+selfassess_fuzz_harness(store LIBS selfassess::data SQLite::SQLite3)
