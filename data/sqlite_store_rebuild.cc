@@ -31,8 +31,8 @@ class CellIndex {
   // when both ranges are below kMaxDenseCells, where neither +1 nor the product can
   // overflow.
   CellIndex(int64_t max_signature_id, int64_t max_context_id) {
-    if (max_signature_id < 0 || max_signature_id >= kMaxDenseCells || max_context_id < 0 ||
-        max_context_id >= kMaxDenseCells) {
+    if (max_signature_id < 0 || max_signature_id >= kMaxDenseCells ||
+        max_context_id < 0 || max_context_id >= kMaxDenseCells) {
       return;
     }
     signatures_ = max_signature_id + 1;

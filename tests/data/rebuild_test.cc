@@ -251,7 +251,8 @@ TEST_F(RebuildTest, ManyContextsUseTheSparseIndex) {
 // Regression (found by tests/fuzz store harness): ids near INT64_MAX, which a file may
 // hold, overflowed the cell index's hash and sizes (signed overflow; UBSan reports it).
 TEST_F(RebuildTest, IdsUpToTheLargestInt64Rebuild) {
-  const Observation observation = Obs("wave(hand)", Outcome::kSuccess, 2.0, {"light=dim"});
+  const Observation observation =
+      Obs("wave(hand)", Outcome::kSuccess, 2.0, {"light=dim"});
   ASSERT_OK(store_->RecordExecution(ExecutionRecord(observation)));
   store_.reset();
   {

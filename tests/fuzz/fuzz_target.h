@@ -30,8 +30,8 @@ inline std::string_view AsText(const std::uint8_t* data, std::size_t size) {
 }  // namespace selfassess::fuzz
 
 // Aborts (a finding) when `condition`, a promise of a header, does not hold.
-#define FUZZ_EXPECT(condition)                                            \
-  do {                                                                    \
+#define FUZZ_EXPECT(condition)                                                    \
+  do {                                                                            \
     if (!(condition)) ::selfassess::fuzz::Broken(__FILE__, __LINE__, #condition); \
   } while (false)
 

@@ -11,7 +11,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   selfassess::Result<selfassess::ActionLibrary> library =
-      selfassess::ActionLibrary::LoadString(selfassess::fuzz::AsText(data, size), "fuzz.yaml");
+      selfassess::ActionLibrary::LoadString(selfassess::fuzz::AsText(data, size),
+                                            "fuzz.yaml");
   if (!library) return 0;
   auto beliefs = library->MakeInitialBeliefs();
   (void)beliefs;  // an error is fine too

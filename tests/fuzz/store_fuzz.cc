@@ -11,8 +11,8 @@
 // In the fuzzing build only (SELFASSESS_FUZZ), SQLite files whose schema is not the
 // store's own (sqlite_master unreadable, or different from a fresh store's with
 // user_version >= 1) are skipped: any of them crashes on the known statement-cache bug
-// (tests/fuzz/known/README.md), which would otherwise be all the fuzzer finds. Remove the filter with that fix; the replay
-// build (make test) never filters.
+// (tests/fuzz/known/README.md), which would otherwise be all the fuzzer finds. Remove the
+// filter with that fix; the replay build (make test) never filters.
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -93,8 +93,9 @@ std::optional<SchemaText> ReadSchema(const std::string& path) {
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
     SchemaText text;
     bool ok = true;
-    for (const char* sql : {"SELECT type, name, tbl_name, sql FROM sqlite_master ORDER BY name",
-                            "PRAGMA user_version"}) {
+    for (const char* sql :
+         {"SELECT type, name, tbl_name, sql FROM sqlite_master ORDER BY name",
+          "PRAGMA user_version"}) {
       sqlite3_stmt* statement = nullptr;
       if (sqlite3_prepare_v2(db, sql, -1, &statement, nullptr) != SQLITE_OK) ok = false;
       int step = SQLITE_DONE;
@@ -156,7 +157,8 @@ void ReadEverything(selfassess::ExperienceStore& store) {
   }
   (void)store.LatestMission();
   std::size_t executions = 0;
-  (void)store.ForEachExecution([&executions](const selfassess::Observation&) { ++executions; });
+  (void)store.ForEachExecution(
+      [&executions](const selfassess::Observation&) { ++executions; });
   (void)store.RebuildModel();
 }
 
@@ -174,7 +176,8 @@ void OpenAndRead(const std::string& path, bool read_only) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = WriteDatabase(data, size);
 #if defined(SELFASSESS_FUZZ)
-  if (HasForeignSchema(path, selfassess::fuzz::AsText(data, size))) return -1;  // -1: not added to the corpus
+  // -1: libFuzzer keeps the input out of the corpus.
+  if (HasForeignSchema(path, selfassess::fuzz::AsText(data, size))) return -1;
 #endif
   OpenAndRead(path, /*read_only=*/true);
   OpenAndRead(path, /*read_only=*/false);

@@ -34,7 +34,8 @@ const selfassess::UtteranceParser& Parser() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const selfassess::Request request = Parser().Parse(selfassess::fuzz::AsText(data, size));
+  const selfassess::Request request =
+      Parser().Parse(selfassess::fuzz::AsText(data, size));
   FUZZ_EXPECT(!selfassess::ToString(request).empty());
   return 0;
 }
