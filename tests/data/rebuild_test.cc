@@ -256,7 +256,7 @@ TEST_F(RebuildTest, IdsUpToTheLargestInt64Rebuild) {
   ASSERT_OK(store_->RecordExecution(ExecutionRecord(observation)));
   store_.reset();
   {
-    RawDb raw(dir_.File("experience.db"));
+    testing_support::RawDb raw(dir_.File("experience.db"));
     ASSERT_EQ(raw.Exec("PRAGMA foreign_keys = OFF"), SQLITE_OK);
     ASSERT_EQ(raw.Exec("UPDATE signatures SET id = 9223372036854775807"), SQLITE_OK);
     ASSERT_EQ(raw.Exec("UPDATE contexts SET id = 9223372036854775806"), SQLITE_OK);
