@@ -1,5 +1,7 @@
 #include "cli/number_flags.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -7,8 +9,6 @@
 #include <string>
 #include <string_view>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "model/text.h"
 
@@ -21,7 +21,9 @@ bool AllDigits(std::string_view text) {
   });
 }
 
-std::string Got(const std::string& text) { return fmt::format("got '{}'", Excerpt(text)); }
+std::string Got(const std::string& text) {
+  return fmt::format("got '{}'", Excerpt(text));
+}
 
 }  // namespace
 

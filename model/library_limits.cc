@@ -1,10 +1,10 @@
 #include "model/library_limits.h"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cstdint>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "model/text.h"
 
@@ -13,11 +13,12 @@ namespace selfassess {
 Result<void> LibraryLimits::Validate() const {
   if (max_file_bytes < 1 || max_steps < 1 || max_script_depth < 1 || max_name_bytes < 1 ||
       max_text_bytes < 1) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     fmt::format("library limits: file_bytes {}, steps {}, script_depth {}, "
-                                 "name_bytes {} and text_bytes {} must all be at least 1",
-                                 max_file_bytes, max_steps, max_script_depth,
-                                 max_name_bytes, max_text_bytes));
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        fmt::format("library limits: file_bytes {}, steps {}, script_depth {}, "
+                    "name_bytes {} and text_bytes {} must all be at least 1",
+                    max_file_bytes, max_steps, max_script_depth, max_name_bytes,
+                    max_text_bytes));
   }
   return Ok();
 }
@@ -32,7 +33,8 @@ Result<void> LibraryLimits::Set(std::string_view assignment) {
   const std::string_view key = assignment.substr(0, equals);
   const std::string_view digits = assignment.substr(equals + 1);
   std::uint64_t value = 0;
-  auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  auto [end, error] =
+      std::from_chars(digits.data(), digits.data() + digits.size(), value);
   if (digits.empty() || error != std::errc() || end != digits.data() + digits.size() ||
       value < 1) {
     return fail("N must be a whole decimal number of at least 1");

@@ -15,7 +15,8 @@ ScriptIndex::ScriptIndex(const std::vector<ActionScript>& scripts) {
   }
 }
 
-std::optional<std::size_t> ScriptIndex::Find(std::string_view name, std::size_t arity) const {
+std::optional<std::size_t> ScriptIndex::Find(std::string_view name,
+                                             std::size_t arity) const {
   auto it = by_name_.find(name);
   if (it == by_name_.end()) return std::nullopt;
   for (auto [script_arity, position] : it->second) {

@@ -1,9 +1,8 @@
 #include "model/value_ranges.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
 
+#include <cmath>
 
 namespace selfassess {
 

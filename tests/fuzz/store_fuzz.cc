@@ -7,13 +7,6 @@
 //
 // The file lives in a directory of this process under the system's temporary
 // directory, removed at exit; each input rewrites it and removes SQLite's journals.
-//
-// In the fuzzing build only (SELFASSESS_FUZZ), SQLite files whose schema is not the
-// store's own (sqlite_master unreadable, or different from a fresh store's with
-// user_version >= 1) are skipped: any of them crashes on the known statement-cache bug
-// (tests/fuzz/known/README.md), which would otherwise be all the fuzzer finds. Remove the
-// filter with that fix; the replay build (make test) never filters.
-#include <sqlite3.h>
 #include <unistd.h>
 
 #include <cstddef>
@@ -80,64 +73,6 @@ std::string WriteDatabase(const std::uint8_t* data, std::size_t size) {
   return path.string();
 }
 
-#if defined(SELFASSESS_FUZZ)
-// The schema of the file at `path` as one text (every row of sqlite_master) and its
-// user_version; nullopt when SQLite cannot read them.
-struct SchemaText {
-  std::string rows;
-  int user_version = 0;
-};
-std::optional<SchemaText> ReadSchema(const std::string& path) {
-  sqlite3* db = nullptr;
-  std::optional<SchemaText> schema;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-    SchemaText text;
-    bool ok = true;
-    for (const char* sql :
-         {"SELECT type, name, tbl_name, sql FROM sqlite_master ORDER BY name",
-          "PRAGMA user_version"}) {
-      sqlite3_stmt* statement = nullptr;
-      if (sqlite3_prepare_v2(db, sql, -1, &statement, nullptr) != SQLITE_OK) ok = false;
-      int step = SQLITE_DONE;
-      while (ok && (step = sqlite3_step(statement)) == SQLITE_ROW) {
-        if (sqlite3_column_count(statement) == 1) {
-          text.user_version = sqlite3_column_int(statement, 0);
-          continue;
-        }
-        for (int column = 0; column < 4; ++column) {
-          const unsigned char* value = sqlite3_column_text(statement, column);
-          text.rows += value == nullptr ? "NULL" : reinterpret_cast<const char*>(value);
-          text.rows += '\x1f';
-        }
-        text.rows += '\n';
-      }
-      if (step != SQLITE_DONE) ok = false;
-      sqlite3_finalize(statement);
-    }
-    if (ok) schema = std::move(text);
-  }
-  sqlite3_close(db);
-  return schema;
-}
-
-// True when the input at `path` would only hit the known statement-cache crash: a
-// SQLite file whose schema SQLite cannot read (a statement of the store fails to
-// build), or a store's version but not a store's schema.
-bool HasForeignSchema(const std::string& path, std::string_view bytes) {
-  static const std::string expected = [] {
-    const std::string reference = (Scratch().path() / "reference.db").string();
-    FUZZ_EXPECT(selfassess::SqliteExperienceStore::Open(reference).has_value());
-    std::optional<SchemaText> schema = ReadSchema(reference);
-    FUZZ_EXPECT(schema.has_value());
-    return schema->rows;
-  }();
-  constexpr std::string_view kMagic("SQLite format 3\0", 16);
-  std::optional<SchemaText> schema = ReadSchema(path);
-  if (!schema) return bytes.starts_with(kMagic);
-  return schema->user_version >= 1 && schema->rows != expected;
-}
-#endif  // SELFASSESS_FUZZ
-
 // The reads of the commands; every error is a fine answer.
 void ReadEverything(selfassess::ExperienceStore& store) {
   auto missions = store.Missions();
@@ -175,10 +110,6 @@ void OpenAndRead(const std::string& path, bool read_only) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = WriteDatabase(data, size);
-#if defined(SELFASSESS_FUZZ)
-  // -1: libFuzzer keeps the input out of the corpus.
-  if (HasForeignSchema(path, selfassess::fuzz::AsText(data, size))) return -1;
-#endif
   OpenAndRead(path, /*read_only=*/true);
   OpenAndRead(path, /*read_only=*/false);
   return 0;
