@@ -12,6 +12,7 @@
 #include "data/schema.h"
 #include "data/sqlite_experience_store.h"
 #include "data/sqlite_store_impl.h"
+#include "model/value_ranges.h"
 
 namespace selfassess {
 namespace {
@@ -128,7 +129,14 @@ Result<void> ScanExecutions(SqliteExperienceStore::Impl& impl,
             fmt::format("an execution of {} has an invalid duration {} s",
                         cell.observation.signature.key(), duration_s)));
       }
-      cell.observation.duration_s = duration_s;
+      // A duration outside the recordable range (written before it was checked, or
+      // by another program: 1e308 s made every later median NaN) counts its outcome,
+      // not its duration; the row itself is kept as it is.
+      if (IsRecordableDuration(duration_s)) {
+        cell.observation.duration_s = duration_s;
+      } else {
+        cell.observation.duration_s.reset();
+      }
     }
     visit(cell);
   }

@@ -30,6 +30,7 @@
 #include "estimators/duration_estimate.h"
 #include "model/action_library.h"
 #include "model/context.h"
+#include "model/library_limits.h"
 #include "model/duration_model.h"
 #include "model/error.h"
 #include "model/performance_model.h"
@@ -46,8 +47,9 @@ struct DurationOptions {
   std::optional<double> within_s;
   // Default false. True: the durations of failed runs instead of successful ones.
   bool failures = false;
-  // Default 32. Deepest nesting of scripts expanded during composition.
-  int max_depth = 32;
+  // Default 32 (kMaxScriptDepth, which the library loader enforces). Deepest nesting
+  // of scripts expanded during composition.
+  int max_depth = kMaxScriptDepth;
   // Iterations and grid of every censored fit (estimators/censored_duration_fit.h).
   CensoredFitOptions censored_fit;
 

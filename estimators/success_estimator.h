@@ -35,6 +35,7 @@
 #include "model/action_library.h"
 #include "model/beta_bernoulli.h"
 #include "model/context.h"
+#include "model/library_limits.h"
 #include "model/error.h"
 #include "model/performance_model.h"
 #include "model/signature.h"
@@ -55,10 +56,11 @@ struct EstimatorOptions {
   // composed steps as its prior, capped at this strength (pseudo-observations) so its
   // own experience soon dominates.
   double composed_prior_max_strength = 2.0;
-  // Default 32. Deepest nesting of scripts whose priors are asked for one another (a
-  // script's composed prior needs its steps' models, whose priors may be composed in
-  // turn); deeper is kLimitExceeded.
-  int max_depth = 32;
+  // Default 32 (kMaxScriptDepth, which the library loader enforces). Deepest nesting
+  // of scripts whose priors are asked for one another (a script's composed prior needs
+  // its steps' models, whose priors may be composed in turn); deeper is
+  // kLimitExceeded.
+  int max_depth = kMaxScriptDepth;
   // Hyperprior and limits of the empirical-Bayes concentration fits (levels 1 and 3).
   EmpiricalBayesOptions pooling;
   // Default 1.5 and 1.0. Prior sds of the logistic context model's intercept (around

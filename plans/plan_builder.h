@@ -19,6 +19,7 @@
 #include "model/action_library.h"
 #include "model/belief_store.h"
 #include "model/context.h"
+#include "model/library_limits.h"
 #include "model/error.h"
 #include "model/hypotheses.h"
 #include "model/performance_model.h"
@@ -37,8 +38,9 @@ struct AlternativeRanking {
 };
 
 struct PlanBuildOptions {
-  // Default 32. Deepest nesting of scripts; deeper is kLimitExceeded.
-  int max_depth = 32;
+  // Default 32 (kMaxScriptDepth, which the library loader enforces). Deepest nesting
+  // of scripts; deeper is kLimitExceeded.
+  int max_depth = kMaxScriptDepth;
   // Default 200000. Most plan nodes; more is kLimitExceeded.
   std::size_t max_nodes = 200000;
   // Default 2. Prior strength (pseudo-observations) of an `if`'s p: for its condition.

@@ -285,6 +285,17 @@ TEST_F(CliTest, ARecordedDurationOutsideItsRangeIsRefused) {
   CommandResult query = Run("query dance --json");
   ASSERT_EQ(query.exit_code, 0) << query.err;
   EXPECT_THAT(query.out, Not(HasSubstr("null")));
+  // A row written before the check (or by another program) counts its outcome but
+  // not its duration, and stays in the store.
+  ASSERT_EQ(RunCommand("sqlite3 " + ShellQuote(db_) +
+                       " 'UPDATE executions SET duration_s = 1e308'")
+                .exit_code,
+            0);
+  CommandResult poisoned = Run("query dance --json");
+  ASSERT_EQ(poisoned.exit_code, 0) << poisoned.err;
+  EXPECT_THAT(poisoned.out, Not(HasSubstr("null")));
+  EXPECT_THAT(poisoned.out, HasSubstr("\"n\": 1.0"));
+  EXPECT_EQ(ExecutionCount(), 1);
 }
 
 // Issue 12: a bad term echoed the whole 128 KB input twice in a 240 KB line, and cut a
