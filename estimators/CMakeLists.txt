@@ -12,6 +12,8 @@ selfassess_module(estimators
     duration_estimator.h
     empirical_bayes.cc
     empirical_bayes.h
+    gamma_differences.cc
+    gamma_differences.h
     gradient_solver.h
     logistic_context.cc
     logistic_context.h

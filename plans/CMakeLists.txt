@@ -29,6 +29,7 @@ selfassess_module(plans
     plan_monte_carlo.h
     plan_program.cc
     plan_program.h
+    polynomial_moments.cc
     positive_polynomial.cc
     positive_polynomial.h
     random.cc

@@ -1,5 +1,6 @@
 // Positive polynomials in p_v and (1 - p_v) for the exact plan engine (plan_exact.cc):
-// their arithmetic within term and work limits, and their moments under Beta p_v.
+// their arithmetic within term and work limits (positive_polynomial.cc), and their
+// moments under Beta p_v (polynomial_moments.cc).
 #ifndef SELFASSESS_PLANS_POSITIVE_POLYNOMIAL_H_
 #define SELFASSESS_PLANS_POSITIVE_POLYNOMIAL_H_
 
@@ -40,6 +41,9 @@ struct Poly {
   std::size_t terms() const { return coefs.size(); }
   std::size_t width() const { return 2 * vars.size(); }
   const Exponent* row(std::size_t t) const { return exps.data() + t * width(); }
+  // True when each variable has one degree (up + down) in all terms (in one variable:
+  // a Bernstein basis, so the terms differ in their up-exponents).
+  bool IsCanonical() const;
 };
 
 // The constant polynomial `coefficient` (no variables, one term).
