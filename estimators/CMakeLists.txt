@@ -3,6 +3,8 @@
 # the estimate summaries. Ceres, Eigen and Boost.Math stay in the .cc files.
 selfassess_module(estimators
   SOURCES
+    beta_binomial_objective.cc
+    beta_binomial_objective.h
     censored_duration_fit.cc
     censored_duration_fit.h
     composed_prior.h
