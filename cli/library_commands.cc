@@ -24,9 +24,7 @@ namespace selfassess::cli {
 namespace {
 
 Result<ActionLibrary> LoadLibrary(const GlobalFlags& global) {
-  auto limits = ParseLibraryLimits(global.library_limits);
-  if (!limits) return std::unexpected(limits.error());
-  return ActionLibrary::LoadFile(ResolveLibraryPath(global.library), *limits);
+  return LoadLibraryOf(global.library, global.library_limits);
 }
 
 // The store `record` writes to, created when missing.

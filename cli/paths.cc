@@ -69,6 +69,13 @@ Result<LibraryLimits> ParseLibraryLimits(const std::vector<std::string>& assignm
   return limits;
 }
 
+Result<ActionLibrary> LoadLibraryOf(const std::string& flag,
+                                    const std::vector<std::string>& assignments) {
+  auto limits = ParseLibraryLimits(assignments);
+  if (!limits) return std::unexpected(limits.error());
+  return ActionLibrary::LoadFile(ResolveLibraryPath(flag), *limits);
+}
+
 std::string DefaultDemoScriptPath() { return DataFile("nao/demo.script"); }
 
 std::string ReportDirectoryFor(const std::string& database_path) {

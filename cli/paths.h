@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "model/action_library.h"
 #include "model/error.h"
 #include "model/library_limits.h"
 
@@ -34,6 +35,11 @@ std::string ResolveLibraryPath(const std::string& flag);
 // Errors (kInvalidArgument) name the assignment.
 [[nodiscard]] Result<LibraryLimits> ParseLibraryLimits(
     const std::vector<std::string>& assignments);
+
+// The library of --library `flag` (ResolveLibraryPath) loaded under the limits of
+// --library-limit `assignments` (ParseLibraryLimits).
+[[nodiscard]] Result<ActionLibrary> LoadLibraryOf(const std::string& flag,
+                                                 const std::vector<std::string>& assignments);
 
 // The demonstration chat script: the one installed with the program
 // (PREFIX/share/selfassess/nao/demo.script) when it exists, else that of this source

@@ -113,10 +113,8 @@ Result<bool> RunMission(SqliteExperienceStore& store, const ActionLibrary& libra
 Result<void> RunSimulate(const GlobalFlags& global, const SimulateFlags& flags) {
   auto request = CheckFlags(flags);
   if (!request) return std::unexpected(request.error());
-  std::string library_path = ResolveLibraryPath(global.library);
-  auto limits = ParseLibraryLimits(global.library_limits);
-  if (!limits) return std::unexpected(limits.error());
-  auto library = ActionLibrary::LoadFile(library_path, *limits);
+  const std::string library_path = ResolveLibraryPath(global.library);
+  auto library = LoadLibraryOf(global.library, global.library_limits);
   if (!library) return std::unexpected(library.error());
   // Everything the goal manager would refuse (no action performs or achieves the goal,
   // an argument left unbound) is refused before any mission is written. The ranking
