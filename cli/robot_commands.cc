@@ -29,8 +29,10 @@ namespace {
 Result<std::string> PlayScript(Session& session, const ChatScript& script,
                                const std::string& speaker, const std::string& report_dir) {
   Conversation conversation(session.manager(), session.assessment(), speaker);
-  ScriptPlayer player(conversation, session.manager(), session.virtual_clock());
+  ScriptPlayer player(conversation, session.manager(), session.virtual_clock(),
+                      [&session] { session.Checkpoint(); });
   auto transcript = player.Play(script);
+  session.CommitEvents();  // what the transcript shows is on disk first
   if (transcript) {
     for (const std::string& line : *transcript) fmt::print("{}\n", line);
     std::fflush(stdout);

@@ -97,6 +97,7 @@ Result<std::unique_ptr<Session>> Session::Open(const SessionOptions& options) {
   session->manager_ =
       std::make_unique<GoalManager>(session->library_, std::move(*beliefs), session->model_,
                                     *session->robot_, *session->clock_);
+  if (!options.real_time) session->observer_->GroupCommits(kScriptCommitInterval);
   session->manager_->AddObserver(session->observer_.get());
   session->assessment_ = std::make_unique<SelfAssessment>(*session->manager_);
   if (options.real_time) session->manager_->StartWorker();
@@ -113,6 +114,7 @@ Result<std::string> Session::Finish(const std::string& report_dir) {
   for (const Goal& goal : manager_->ActiveGoals()) (void)manager_->Cancel(goal.id);
   manager_->WaitIdle(10.0);
   manager_->StopWorker();
+  observer_->Flush();  // the mission ends outside any batch
 
   auto executions = store_->ExecutionsOf(mission_id_);
   if (!executions) return std::unexpected(executions.error());

@@ -103,6 +103,64 @@ Result<void> EndObservedMission(ExperienceStore& store, const StoreObserver& obs
                                        "to the database will mark it interrupted"));
 }
 
+void StoreObserver::GroupCommits(std::chrono::milliseconds interval) {
+  std::lock_guard lock(mutex_);
+  grouping_ = true;
+  interval_ = interval;
+}
+
+void StoreObserver::Checkpoint() {
+  std::lock_guard lock(mutex_);
+  if (batch_open_ && std::chrono::steady_clock::now() - batch_opened_ >= interval_) {
+    CommitBatch();
+  }
+}
+
+void StoreObserver::Flush() {
+  std::lock_guard lock(mutex_);
+  CommitBatch();
+}
+
+void StoreObserver::EnsureBatch() {
+  if (!grouping_ || batch_open_) return;
+  // When no batch can be opened (the database is locked by another writer, say), the
+  // event is written on its own, and will meet the same error or succeed durably.
+  if (!store_.BeginBatch()) return;
+  batch_open_ = true;
+  batch_opened_ = std::chrono::steady_clock::now();
+  batch_executions_ = 0;
+  batch_other_events_ = 0;
+  batch_goals_.clear();
+  batch_nodes_.clear();
+}
+
+void StoreObserver::Accepted(bool execution) {
+  if (!batch_open_) return;
+  if (!execution) {
+    ++batch_other_events_;
+  } else if (batch_executions_++ == 0) {
+    batch_first_execution_ = executions_ - 1;
+  }
+}
+
+void StoreObserver::CommitBatch() {
+  if (!batch_open_) return;
+  batch_open_ = false;
+  auto committed = store_.CommitBatch();
+  if (committed) return;
+  if (batch_executions_ > 0) {
+    if (executions_lost_ == 0 || batch_first_execution_ < first_execution_lost_) {
+      first_execution_lost_ = batch_first_execution_;
+    }
+    executions_lost_ += batch_executions_;
+  }
+  other_events_lost_ += batch_other_events_;
+  for (GoalId goal : batch_goals_) goal_ids_.erase(goal);
+  for (const auto& node : batch_nodes_) node_ids_.erase(node);
+  Note(committed.error(), fmt::format("committing {} event(s)",
+                                      batch_executions_ + batch_other_events_));
+}
+
 int64_t StoreObserver::GoalRecordId(const Goal& goal) {
   auto it = goal_ids_.find(goal.id);
   return it == goal_ids_.end() ? 0 : it->second;
@@ -111,6 +169,7 @@ int64_t StoreObserver::GoalRecordId(const Goal& goal) {
 void StoreObserver::OnGoal(const Goal& goal) {
   std::lock_guard lock(mutex_);
   GoalRecord record = ToRecord(goal, mission_id_);
+  EnsureBatch();
   auto it = goal_ids_.find(goal.id);
   if (it == goal_ids_.end()) {
     auto id = store_.InsertGoal(record);
@@ -119,13 +178,15 @@ void StoreObserver::OnGoal(const Goal& goal) {
       return Note(id.error(), fmt::format("recording goal {}", record.goal));
     }
     goal_ids_[goal.id] = *id;
-    return;
+    if (batch_open_) batch_goals_.push_back(goal.id);
+    return Accepted(/*execution=*/false);
   }
   record.id = it->second;
   if (auto updated = store_.UpdateGoal(record); !updated) {
     ++other_events_lost_;
-    Note(updated.error(), fmt::format("updating goal {}", record.goal));
+    return Note(updated.error(), fmt::format("updating goal {}", record.goal));
   }
+  Accepted(/*execution=*/false);
 }
 
 void StoreObserver::OnNode(const Goal& goal, const ExecutionNode& node) {
@@ -150,6 +211,7 @@ void StoreObserver::OnNode(const Goal& goal, const ExecutionNode& node) {
   record.end_s = node.end_s;
   record.duration_s = node.duration_s();
   record.justification = node.justification.text;
+  EnsureBatch();
   auto key = std::make_pair(goal.id, node.id);
   auto it = node_ids_.find(key);
   if (it == node_ids_.end()) {
@@ -168,13 +230,15 @@ void StoreObserver::OnNode(const Goal& goal, const ExecutionNode& node) {
       return Note(id.error(), fmt::format("recording step {}", record.signature));
     }
     node_ids_[key] = *id;
-    return;
+    if (batch_open_) batch_nodes_.push_back(key);
+    return Accepted(/*execution=*/false);
   }
   record.id = it->second;
   if (auto updated = store_.UpdateNode(record); !updated) {
     ++other_events_lost_;
-    Note(updated.error(), fmt::format("updating step {}", record.signature));
+    return Note(updated.error(), fmt::format("updating step {}", record.signature));
   }
+  Accepted(/*execution=*/false);
 }
 
 void StoreObserver::OnPrediction(const Goal& goal, const ExecutionNode& node,
@@ -199,10 +263,12 @@ void StoreObserver::OnPrediction(const Goal& goal, const ExecutionNode& node,
   record.source = std::string(ToString(prediction.source));
   record.n = prediction.n;
   record.model_state = ModelStateJson(prediction);
+  EnsureBatch();
   if (auto id = store_.RecordPrediction(record); !id) {
     ++other_events_lost_;
-    Note(id.error(), fmt::format("recording the prediction for {}", record.signature));
+    return Note(id.error(), fmt::format("recording the prediction for {}", record.signature));
   }
+  Accepted(/*execution=*/false);
 }
 
 void StoreObserver::OnExecution(const Goal& goal, const ExecutionNode& node,
@@ -213,11 +279,14 @@ void StoreObserver::OnExecution(const Goal& goal, const ExecutionNode& node,
   if (auto it = node_ids_.find(std::make_pair(goal.id, node.id)); it != node_ids_.end()) {
     record.node_id = it->second;
   }
+  EnsureBatch();
   ++executions_;
   if (auto id = store_.RecordExecution(record); !id) {
     if (executions_lost_++ == 0) first_execution_lost_ = executions_ - 1;
-    Note(id.error(), fmt::format("recording the execution of {}", observation.signature.key()));
+    return Note(id.error(),
+                fmt::format("recording the execution of {}", observation.signature.key()));
   }
+  Accepted(/*execution=*/true);
 }
 
 std::vector<std::string> StoreObserver::errors() const {

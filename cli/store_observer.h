@@ -4,6 +4,7 @@
 #ifndef SELFASSESS_CLI_STORE_OBSERVER_H_
 #define SELFASSESS_CLI_STORE_OBSERVER_H_
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -29,6 +30,19 @@ class StoreObserver final : public ExecutionObserver {
   void OnExecution(const Goal& goal, const ExecutionNode& node,
                    const Observation& observation) override;
 
+  // Group commit, for a played chat script (its transcript is printed only at the
+  // end, so nothing is acknowledged in between): from now on the events go into
+  // batches of the store (ExperienceStore::BeginBatch), one opened by the first event
+  // after a commit. Checkpoint() commits the open batch once `interval` has passed
+  // since it was opened; Flush() commits it at once (grouping goes on). A batch
+  // that the store loses counts all its events as not recorded (LossSummary), and
+  // the goals and steps it had inserted are forgotten, so that no later update is
+  // written to a row that no longer exists. One fsync per batch instead of one per
+  // event: a script of 1,000 "Please dance." lines went from 16 s to 0.45 s on disk.
+  void GroupCommits(std::chrono::milliseconds interval);
+  void Checkpoint();
+  void Flush();
+
   // The store errors met so far, one line each (empty when every write succeeded).
   std::vector<std::string> errors() const;
   // Counts a write of the mission made outside the observer (the after-mission model
@@ -43,6 +57,14 @@ class StoreObserver final : public ExecutionObserver {
  private:
   void Note(const Error& error, std::string_view what);
   int64_t GoalRecordId(const Goal& goal);
+  // REQUIRES: mutex_ held. Opens a batch when grouping and none is open.
+  void EnsureBatch();
+  // REQUIRES: mutex_ held. Commits the open batch, if any; on failure counts its
+  // events as lost.
+  void CommitBatch();
+  // REQUIRES: mutex_ held. Counts one event the store accepted (inside a batch, it is
+  // kept only if the batch commits).
+  void Accepted(bool execution);
 
   ExperienceStore& store_;
   const int64_t mission_id_;
@@ -55,6 +77,17 @@ class StoreObserver final : public ExecutionObserver {
   int executions_lost_ = 0;       // ...of which not recorded
   int first_execution_lost_ = 0;  // index (from 0) of the first one not recorded
   int other_events_lost_ = 0;     // goals, steps, predictions, snapshots not recorded
+
+  // Group commit (GroupCommits): the interval, and the open batch's state.
+  bool grouping_ = false;
+  std::chrono::milliseconds interval_{0};
+  bool batch_open_ = false;
+  std::chrono::steady_clock::time_point batch_opened_;
+  int batch_executions_ = 0;         // executions accepted in the open batch
+  int batch_first_execution_ = 0;    // index (from 0) of the first of them
+  int batch_other_events_ = 0;       // other events accepted in the open batch
+  std::vector<GoalId> batch_goals_;  // goals and nodes the open batch inserted
+  std::vector<std::pair<GoalId, NodeId>> batch_nodes_;
 };
 
 // Ends mission `mission_id`, whose events `observer` recorded: as completed when every

@@ -22,6 +22,7 @@ namespace selfassess {
 // Contract shared by every implementation:
 // - Every write is atomic and durable: when it returns Ok the data is committed (a
 //   crash right after loses nothing); when it returns an error nothing was changed.
+//   Inside a batch (BeginBatch), durable means once the batch is committed.
 // - Bad records fail with kInvalidArgument (see the records' Validate()); a reference
 //   to a mission, goal or node that does not exist fails with kNotFound; failures of
 //   the storage itself (corrupt, locked, full) with kDatabase.
@@ -33,11 +34,33 @@ class ExperienceStore {
  public:
   virtual ~ExperienceStore() = default;
 
+  // --- Batches --------------------------------------------------------------------
+
+  // Groups the writes that follow, from any thread, into one transaction until
+  // CommitBatch: for a caller that acknowledges its work only at known points (a
+  // played chat script prints its transcript at the end), one commit (one fsync) per
+  // batch instead of one per write. Inside a batch each write is still atomic (one
+  // that fails changes nothing and the batch goes on), but none is durable, or
+  // visible to another connection, before CommitBatch returns Ok. When a write fails
+  // in a way that takes the whole transaction with it (a full disk), the batch is
+  // lost: every later write of it fails at once with that cause, and CommitBatch
+  // errors. A store destroyed with a batch open rolls it back, as a crash would.
+  // Missions are begun and ended outside batches. Errors: kFailedPrecondition when a
+  // batch is open already; kDatabase when the store cannot write.
+  [[nodiscard]] virtual Result<void> BeginBatch() = 0;
+  // Commits the open batch. Ok when every write of it that returned Ok is durable;
+  // kDatabase when the batch was lost or its commit failed (then none of its writes
+  // is kept, and no batch is open any more); kFailedPrecondition when none is open.
+  [[nodiscard]] virtual Result<void> CommitBatch() = 0;
+  // Whether a batch is open.
+  [[nodiscard]] virtual bool InBatch() = 0;
+
   // --- Missions -------------------------------------------------------------------
 
   // Starts a mission; stamps started_at. Returns the new mission id. The mission is
   // this store's until EndMission: if the store (or its program) goes away first, the
-  // next write to the database, by any program, closes it as interrupted.
+  // next write to the database, by any program, closes it as interrupted. Neither
+  // this nor EndMission may be called inside a batch (kFailedPrecondition).
   [[nodiscard]] virtual Result<int64_t> BeginMission(const MissionRecord& mission) = 0;
   // Stamps ended_at of mission `mission_id` and records how it ended (kInterrupted
   // for a mission whose events could not all be recorded); a mission already closed

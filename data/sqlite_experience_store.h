@@ -1,5 +1,5 @@
 // The SQLite experience store: one database file (WAL journal, synchronous=FULL), one
-// transaction per write, a versioned schema (data/schema.h documents every table).
+// transaction per write or per batch of writes, a versioned schema (data/schema.h documents every table).
 // SQLite stays behind a pimpl: this header includes no SQLite header.
 #ifndef SELFASSESS_DATA_SQLITE_EXPERIENCE_STORE_H_
 #define SELFASSESS_DATA_SQLITE_EXPERIENCE_STORE_H_
@@ -69,6 +69,13 @@ class SqliteExperienceStore final : public ExperienceStore {
   // IMMEDIATE transaction, committed before the call returns; a write that cannot get
   // the lock within busy_timeout_ms fails with kDatabase "locked". Thread-safe: one
   // internal mutex serializes all calls.
+  // A batch is one IMMEDIATE transaction, holding the database's write lock until it
+  // is committed (other writers wait up to their busy timeout); each write inside it
+  // is a SAVEPOINT, released when it succeeds and rolled back when it fails.
+  [[nodiscard]] Result<void> BeginBatch() override;
+  [[nodiscard]] Result<void> CommitBatch() override;
+  [[nodiscard]] bool InBatch() override;
+
   [[nodiscard]] Result<int64_t> BeginMission(const MissionRecord& mission) override;
   [[nodiscard]] Result<void> EndMission(
       int64_t mission_id, MissionEnd end) override;

@@ -10,7 +10,9 @@
 #include <SQLiteCpp/Statement.h>
 #include <SQLiteCpp/Transaction.h>
 #include <fmt/format.h>
+#include <sqlite3.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <memory>
@@ -61,9 +63,20 @@ struct SqliteExperienceStore::Impl {
   std::unordered_map<std::string, int64_t> context_ids;
   std::unordered_map<int64_t, Signature> signatures_by_id;
   std::unordered_map<int64_t, Context> contexts_by_id;
-  // (key, id) inserted by the open transaction: forgotten if it rolls back.
+  // (key, id) inserted by the open transaction: forgotten if it rolls back. In a
+  // batch, the entries from forget_from_* on are the current write's (its SAVEPOINT
+  // may roll back alone); outside one, both marks are 0.
   std::vector<std::pair<std::string, int64_t>> new_signatures;
   std::vector<std::pair<std::string, int64_t>> new_contexts;
+  std::size_t forget_from_signature = 0;
+  std::size_t forget_from_context = 0;
+
+  // The open batch (BeginBatch): its transaction is open on db while batch_open.
+  bool batch_open = false;
+  // How many writes of the open batch returned Ok, for messages.
+  int64_t batch_writes = 0;
+  // Set when SQLite rolled the open batch's transaction back (a full disk): the cause.
+  std::optional<Error> batch_lost;
 
   // The cached statement for `sql`, reset and with its bindings cleared. Throws
   // SQLite::Exception when it cannot be prepared ("no such table"); then nothing is
@@ -105,17 +118,25 @@ struct SqliteExperienceStore::Impl {
   void KeepNewIds() {
     new_signatures.clear();
     new_contexts.clear();
+    forget_from_signature = forget_from_context = 0;
   }
+  // Forgets the ids that the failed write (from the forget_from_* marks on) added.
   void ForgetNewIds() {
-    for (const auto& [key, id] : new_signatures) {
-      signature_ids.erase(key);
-      signatures_by_id.erase(id);
+    for (std::size_t i = forget_from_signature; i < new_signatures.size(); ++i) {
+      signature_ids.erase(new_signatures[i].first);
+      signatures_by_id.erase(new_signatures[i].second);
     }
-    for (const auto& [key, id] : new_contexts) {
-      context_ids.erase(key);
-      contexts_by_id.erase(id);
+    for (std::size_t i = forget_from_context; i < new_contexts.size(); ++i) {
+      context_ids.erase(new_contexts[i].first);
+      contexts_by_id.erase(new_contexts[i].second);
     }
-    KeepNewIds();
+    new_signatures.resize(forget_from_signature);
+    new_contexts.resize(forget_from_context);
+  }
+  // Forgets every id the open transaction added (it was rolled back as a whole).
+  void ForgetAllNewIds() {
+    forget_from_signature = forget_from_context = 0;
+    ForgetNewIds();
   }
 
   internal::SqliteErrorContext Where(std::string_view operation) const {
@@ -133,17 +154,32 @@ struct SqliteExperienceStore::Impl {
     return Unlocked(operation, std::forward<Body>(body));
   }
 
+  // Whether a write may join an open batch (BeginMission and EndMission may not:
+  // their owner lock is taken or released around their commit).
+  enum class Batching { kJoins, kRefused };
+
   // Runs `body` under the lock in one IMMEDIATE transaction: committed when it
   // returns a value, rolled back (with the id caches) on an error or exception. Each
   // transaction first closes, as interrupted, the open missions whose program has
-  // died (CloseMissionsOfGoneOwners): "on the next write", whoever makes it.
+  // died (CloseMissionsOfGoneOwners): "on the next write", whoever makes it. Inside a
+  // batch, `body` runs in a SAVEPOINT of the batch's transaction instead.
   template <typename Body>
-  auto Write(std::string_view operation, Body&& body) -> decltype(body()) {
+  auto Write(std::string_view operation, Body&& body, Batching batching = Batching::kJoins)
+      -> decltype(body()) {
     std::lock_guard<std::mutex> lock(mutex);
     if (options.read_only) {
       return std::unexpected(Error{
           ErrorCode::kDatabase,
           fmt::format("database '{}' is open read-only: cannot {}", path, operation)});
+    }
+    if (batch_open) {
+      if (batching == Batching::kRefused) {
+        return std::unexpected(Error{
+            ErrorCode::kFailedPrecondition,
+            fmt::format("database '{}': cannot {} inside a batch: commit it first", path,
+                        operation)});
+      }
+      return BatchedWrite(operation, std::forward<Body>(body));
     }
     return Unlocked(operation, [&]() -> decltype(body()) {
       SQLite::Transaction transaction(db, SQLite::TransactionBehavior::IMMEDIATE);
@@ -159,7 +195,90 @@ struct SqliteExperienceStore::Impl {
     });
   }
 
+  // Opens a batch: BEGIN IMMEDIATE, then the check for missions of dead programs that
+  // each lone write makes. REQUIRES: the lock held, no batch open, writable.
+  void OpenBatch() {
+    db.exec("BEGIN IMMEDIATE");
+    try {
+      CloseMissionsOfGoneOwners();
+    } catch (...) {
+      db.tryExec("ROLLBACK");
+      throw;
+    }
+    batch_open = true;
+    batch_writes = 0;
+    batch_lost.reset();
+    KeepNewIds();
+  }
+
+  // Ends the open batch's bookkeeping; with `kept`, its new ids stay cached.
+  void CloseBatch(bool kept) {
+    if (kept) {
+      KeepNewIds();
+    } else {
+      ForgetAllNewIds();
+    }
+    batch_open = false;
+    batch_writes = 0;
+    batch_lost.reset();
+  }
+
+  // Whether SQLite has ended the open transaction on its own (it rolls back the whole
+  // transaction on a full disk, an I/O error or running out of memory).
+  bool TransactionGone() const { return sqlite3_get_autocommit(db.getHandle()) != 0; }
+
  private:
+  // One write of the open batch, in its own SAVEPOINT: released on success, rolled
+  // back (with the ids it added) on an error, so that the batch's other writes stand.
+  // When the failure took the whole transaction with it, the batch is marked lost.
+  template <typename Body>
+  auto BatchedWrite(std::string_view operation, Body&& body) -> decltype(body()) {
+    if (batch_lost) {
+      return std::unexpected(
+          Error{ErrorCode::kDatabase,
+                fmt::format("database '{}': cannot {}: an earlier write of this batch "
+                            "failed and took the batch with it: {}",
+                            path, operation, batch_lost->message)});
+    }
+    forget_from_signature = new_signatures.size();
+    forget_from_context = new_contexts.size();
+    auto result = Unlocked(operation, [&]() -> decltype(body()) {
+      Statement("SAVEPOINT batched_write").exec();
+      std::optional<decltype(body())> outcome;
+      try {
+        outcome.emplace(body());
+      } catch (...) {
+        UndoSavepoint();
+        throw;
+      }
+      if (!*outcome) {
+        UndoSavepoint();
+        return std::move(*outcome);
+      }
+      Statement("RELEASE batched_write").exec();
+      return std::move(*outcome);
+    });
+    if (result) {
+      ++batch_writes;
+    } else if (TransactionGone()) {
+      batch_lost = result.error();
+      ForgetAllNewIds();
+    } else {
+      ForgetNewIds();
+    }
+    forget_from_signature = new_signatures.size();
+    forget_from_context = new_contexts.size();
+    return result;
+  }
+
+  // Rolls the current write's SAVEPOINT back, unless SQLite has already rolled back
+  // the whole transaction. Never throws: it runs while an error is on its way out.
+  void UndoSavepoint() noexcept {
+    if (TransactionGone()) return;
+    db.tryExec("ROLLBACK TO batched_write");
+    db.tryExec("RELEASE batched_write");
+  }
+
   // Marks every open mission whose lock nobody holds (its program ended without
   // ending it) as ended now, interrupted. Under the write transaction, so no mission
   // can begin or end meanwhile; a mission's lock is taken before its BeginMission
@@ -198,6 +317,9 @@ struct SqliteExperienceStore::Impl {
     }
   }
 
+ public:
+  // Runs `body`, turning SQLite's and other exceptions into Errors and resetting the
+  // cached statements afterwards. REQUIRES: the lock held.
   template <typename Body>
   auto Unlocked(std::string_view operation, Body&& body) -> decltype(body()) {
     struct ResetOnExit {

@@ -136,6 +136,61 @@ int64_t SqliteExperienceStore::Impl::InsertExecution(SQLite::Statement& insert,
   return db.getLastInsertRowid();
 }
 
+// --- Batches -----------------------------------------------------------------------
+
+Result<void> SqliteExperienceStore::BeginBatch() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (impl_->options.read_only) {
+    return MakeError(ErrorCode::kDatabase,
+                     fmt::format("database '{}' is open read-only: cannot begin a batch",
+                                 impl_->path));
+  }
+  if (impl_->batch_open) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("database '{}': a batch is open already", impl_->path));
+  }
+  return impl_->Unlocked("begin a batch", [&]() -> Result<void> {
+    impl_->OpenBatch();
+    return Ok();
+  });
+}
+
+Result<void> SqliteExperienceStore::CommitBatch() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (!impl_->batch_open) {
+    return MakeError(ErrorCode::kFailedPrecondition,
+                     fmt::format("database '{}': no batch is open to commit", impl_->path));
+  }
+  if (impl_->batch_lost) {
+    Error error{ErrorCode::kDatabase,
+                fmt::format("database '{}': the batch was lost, none of its {} write(s) is "
+                            "kept: {}",
+                            impl_->path, impl_->batch_writes, impl_->batch_lost->message)};
+    impl_->CloseBatch(/*kept=*/false);
+    return std::unexpected(std::move(error));
+  }
+  const int64_t writes = impl_->batch_writes;
+  auto committed = impl_->Unlocked("commit a batch", [&]() -> Result<void> {
+    impl_->db.exec("COMMIT");
+    return Ok();
+  });
+  if (committed) {
+    impl_->CloseBatch(/*kept=*/true);
+    return Ok();
+  }
+  // A commit that failed leaves no batch: whatever SQLite kept open is rolled back.
+  if (!impl_->TransactionGone()) impl_->db.tryExec("ROLLBACK");
+  impl_->CloseBatch(/*kept=*/false);
+  return MakeError(ErrorCode::kDatabase,
+                   fmt::format("{}; none of the batch's {} write(s) is kept",
+                               committed.error().message, writes));
+}
+
+bool SqliteExperienceStore::InBatch() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->batch_open;
+}
+
 // --- Missions ----------------------------------------------------------------------
 
 Result<int64_t> SqliteExperienceStore::BeginMission(const MissionRecord& mission) {
@@ -153,7 +208,7 @@ Result<int64_t> SqliteExperienceStore::BeginMission(const MissionRecord& mission
     if (auto held = impl_->owner_locks->Hold(id); !held) return std::unexpected(held.error());
     locked = id;
     return id;
-  });
+  }, Impl::Batching::kRefused);
   if (!begun && locked != 0) impl_->owner_locks->Release(locked);  // not committed
   return begun;
 }
@@ -171,7 +226,7 @@ Result<void> SqliteExperienceStore::EndMission(int64_t mission_id, MissionEnd en
           fmt::format("mission {} does not exist in '{}'", mission_id, impl_->path));
     }
     return Ok();
-  });
+  }, Impl::Batching::kRefused);
   if (ended) impl_->owner_locks->Release(mission_id);  // after the commit
   return ended;
 }

@@ -133,8 +133,11 @@ Result<ChatScript> LoadChatScript(const std::string& path) {
 }
 
 ScriptPlayer::ScriptPlayer(Conversation& conversation, GoalManager& manager,
-                           VirtualClock* clock)
-    : conversation_(conversation), manager_(manager), clock_(clock) {}
+                           VirtualClock* clock, std::function<void()> after_line)
+    : conversation_(conversation),
+      manager_(manager),
+      clock_(clock),
+      after_line_(std::move(after_line)) {}
 
 Result<std::vector<std::string>> ScriptPlayer::Play(const ChatScript& script) {
   std::vector<std::string> transcript;
@@ -164,6 +167,7 @@ Result<std::vector<std::string>> ScriptPlayer::Play(const ChatScript& script) {
         manager_.RunUntilIdle();
         break;
     }
+    if (after_line_) after_line_();
   }
   return transcript;
 }

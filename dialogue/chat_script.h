@@ -11,6 +11,7 @@
 #ifndef SELFASSESS_DIALOGUE_CHAT_SCRIPT_H_
 #define SELFASSESS_DIALOGUE_CHAT_SCRIPT_H_
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -58,8 +59,11 @@ class ScriptPlayer {
  public:
   // `conversation` and `manager` (the one the conversation talks to) must outlive the
   // player. `clock` is the manager's clock when it is virtual, so that @wait advances
-  // it; null otherwise (then @wait only runs events for that long).
-  ScriptPlayer(Conversation& conversation, GoalManager& manager, VirtualClock* clock);
+  // it; null otherwise (then @wait only runs events for that long). `after_line`, when
+  // given, is called after each line has been played (the CLI commits the events
+  // recorded so far there when they are due).
+  ScriptPlayer(Conversation& conversation, GoalManager& manager, VirtualClock* clock,
+               std::function<void()> after_line = {});
 
   // Plays the script and returns the transcript: for each Human line "Human: TEXT" then
   // "Robot: ANSWER". Directives drive the goal manager: @after -> RunUntilFinished(step),
@@ -73,6 +77,7 @@ class ScriptPlayer {
   Conversation& conversation_;
   GoalManager& manager_;
   VirtualClock* clock_;
+  std::function<void()> after_line_;
 };
 
 }  // namespace selfassess

@@ -201,6 +201,33 @@ TEST_F(CliTest, AFullDiskDuringSimulateSaysWhatWasNotRecorded) {
                                    "is interrupted";
 }
 
+// A chat script commits its events in batches (one fsync for many events, issue 12's
+// 1,000 "Please dance." lines): a batch that a full disk refuses is counted as lost
+// in the error, with every event of it, and the mission is marked interrupted; what
+// earlier batches committed stays.
+TEST_F(CliTest, AFullDiskDuringAChatScriptSaysWhatWasNotRecorded) {
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);  // the schema, checkpointed
+  std::string script = dir_ / "dances.script";
+  std::string text;
+  for (int i = 0; i < 1000; ++i) text += "Human: Please dance.\n";
+  WriteFile(script, text);
+  CommandResult chat = RunCommand("trap '' XFSZ; ulimit -f 160; exec " + ShellQuote(kBinary) +
+                                  " --db " + ShellQuote(db_) + " chat --script " +
+                                  ShellQuote(script));
+  EXPECT_EQ(chat.exit_code, 1) << chat.err;
+  ExpectOneLineError(chat);
+  EXPECT_THAT(chat.err, testing::MatchesRegex(
+                            "selfassess: mission [0-9]+: [0-9]+ events .* not recorded: "
+                            "database '.*': commit a batch failed: .*; none of the "
+                            "batch's [0-9]+ write\\(s\\) is kept; the mission is "
+                            "marked interrupted\n"));
+  CommandResult counts = RunCommand(
+      "sqlite3 " + ShellQuote(db_) + " " +
+      ShellQuote("select count(*) > 0 and count(*) < 1000 from goals; "
+                 "select end_status from missions where kind = 'chat'"));
+  EXPECT_EQ(counts.out, "1\ninterrupted\n") << "the batches before the full disk stay";
+}
+
 // Bad input that used to leave traces: a goal with an unbound argument, a chat script
 // that does not load. Nothing is recorded for them.
 TEST_F(CliTest, RejectedMissionsLeaveNoMission) {

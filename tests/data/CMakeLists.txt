@@ -10,5 +10,6 @@ selfassess_test(data_test
     records_test.cc
     schema_test.cc
     store_test_support.h
+    write_batch_test.cc
   LIBS selfassess::data SQLiteCpp SQLite::SQLite3
 )
