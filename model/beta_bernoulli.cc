@@ -8,7 +8,6 @@
 #include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
 
-#include "model/golden_section.h"
 #include "model/number_format.h"
 
 namespace selfassess {
@@ -172,21 +171,122 @@ Interval BetaBernoulli::CredibleInterval(double level) const {
   return {Quantile(tail), Quantile(1.0 - tail)};
 }
 
+namespace {
+
+// g = log f of Beta(a, b) up to its constant, (a - 1) log x + (b - 1) log(1 - x), for
+// a, b > 1: it rises from -inf at 0 to its top at the mode and falls to -inf at 1.
+// The points where it equals a level c are found in logarithmic coordinates (y = log x
+// below the mode, z = log(1 - x) above it), where g is smooth and nearly linear even
+// when the point is 1e-40 from an end, so that Newton's method converges in a few steps.
+struct LogKernel {
+  double a1;  // a - 1
+  double b1;  // b - 1
+
+  double operator()(double x) const { return a1 * std::log(x) + b1 * std::log1p(-x); }
+  // dg/dx.
+  double Slope(double x) const { return a1 / x - b1 / (1.0 - x); }
+  double Mode() const { return a1 / (a1 + b1); }
+
+  // The x on the rising side (below the mode) with g(x) = c. REQUIRES: c <= g(mode).
+  double RisingPoint(double c) const {
+    // g(e^y) = a1 y + b1 log(1 - e^y), increasing in y up to log(mode).
+    auto h = [&](double y) { return a1 * y + b1 * std::log1p(-std::exp(y)) - c; };
+    auto dh = [&](double y) { return a1 - b1 * std::exp(y) / -std::expm1(y); };
+    return std::exp(SolveIncreasing(h, dh, std::log(Mode()), c / a1));
+  }
+  // The x on the falling side (above the mode) with g(x) = c. REQUIRES: c <= g(mode).
+  double FallingPoint(double c) const {
+    // g(1 - e^z) = a1 log(1 - e^z) + b1 z, increasing in z up to log(1 - mode).
+    auto h = [&](double z) { return a1 * std::log1p(-std::exp(z)) + b1 * z - c; };
+    auto dh = [&](double z) { return b1 - a1 * std::exp(z) / -std::expm1(z); };
+    return -std::expm1(SolveIncreasing(h, dh, std::log1p(-Mode()), c / b1));
+  }
+
+ private:
+  // The root of h, increasing on (-inf, top] with h(top) >= 0, by Newton's method kept
+  // in a bracket [lo, top]; `guess` (below the root: h there is at most the linear
+  // term) starts it, and the bracket's lower end is found by doubling steps from it.
+  template <typename H, typename DH>
+  static double SolveIncreasing(H h, DH dh, double top, double guess) {
+    double hi = top;
+    double lo = std::min(guess, top);
+    for (double width = 1.0; h(lo) > 0.0 && width < 1e300; width *= 2.0) lo = top - width;
+    double y = lo;
+    for (int i = 0; i < 200; ++i) {
+      const double value = h(y);
+      if (value == 0.0) return y;
+      if (value < 0.0) {
+        lo = y;
+      } else {
+        hi = y;
+      }
+      double next = y - value / dh(y);
+      if (!(std::isfinite(next) && next > lo && next < hi)) next = 0.5 * (lo + hi);
+      if (std::abs(next - y) <= 1e-15 * std::max(1.0, std::abs(y)) || hi - lo <= 0.0) {
+        return next;
+      }
+      y = next;
+    }
+    return y;
+  }
+};
+
+}  // namespace
+
 Interval BetaBernoulli::HighestDensityInterval(double level) const {
   SELFASSESS_CHECK(level > 0.0 && level < 1.0);
-  // The interval [Q(t), Q(t + level)] for t in [0, 1 - level]; its width is minimized
-  // by golden-section search (convex in t for a unimodal density). The two end
-  // positions are also tried, which are the answer for monotone and U-shaped ones.
-  auto width = [&](double t) { return Quantile(t + level) - Quantile(t); };
-  double best_t = GoldenSectionMinimum(width, 0.0, 1.0 - level, 80, 1e-12);
-  double best_width = width(best_t);
-  for (double t : {0.0, 1.0 - level}) {
-    if (double w = width(t); w < best_width) {
-      best_width = w;
-      best_t = t;
-    }
+  // Normal limit: symmetric, so the equal-tailed interval is the shortest.
+  if (InNormalLimit()) return CredibleInterval(level);
+  // Monotone densities: the interval touches the end where the density is highest.
+  // Beta(1, 1), flat, has no single shortest interval: the central one is given.
+  const bool a_low = alpha_ <= 1.0;
+  const bool b_low = beta_ <= 1.0;
+  if (alpha_ == 1.0 && beta_ == 1.0) return CredibleInterval(level);
+  if (a_low && b_low) {  // U-shaped: the shorter of the two end intervals
+    const Interval left{0.0, Quantile(level)};
+    const Interval right{Quantile(1.0 - level), 1.0};
+    return left.width() <= right.width() ? left : right;
   }
-  return {Quantile(best_t), Quantile(best_t + level)};
+  if (a_low) return {0.0, Quantile(level)};        // falling from 0
+  if (b_low) return {Quantile(1.0 - level), 1.0};  // rising to 1
+  // Unimodal: the interval [l(c), u(c)] between the two points where log f equals c,
+  // with mass M(c) = F(u) - F(l) = level. M falls from 1 (c = -inf) to 0 (c at the
+  // top), with dM/dc = f (1 / g'(u) - 1 / g'(l)) (f the density at both ends, g =
+  // log f): Newton's method on c, kept in a bracket. Each step costs two incomplete
+  // beta functions and one density, where minimizing the width over quantiles cost
+  // some 160 inverse incomplete betas, and the answer meets both equations to
+  // rounding instead of to the tolerance of a search.
+  const LogKernel kernel{alpha_ - 1.0, beta_ - 1.0};
+  const double top = kernel(kernel.Mode());
+  // Start at the density level of the equal-tailed interval's ends (the lower one).
+  double c = std::min(kernel(std::max(Quantile((1.0 - level) / 2.0), 1e-300)), top);
+  double lo = -INFINITY;  // M(lo) >= level
+  double hi = top;        // M(hi) = 0 <= level
+  double l = 0.0;
+  double u = 1.0;
+  for (int i = 0; i < 100; ++i) {
+    l = kernel.RisingPoint(c);
+    u = kernel.FallingPoint(c);
+    if (!(std::isfinite(l) && std::isfinite(u))) break;  // answered below
+    const double excess = Cdf(u) - Cdf(l) - level;
+    if (excess == 0.0) break;
+    if (excess > 0.0) {
+      lo = c;
+    } else {
+      hi = c;
+    }
+    const double slope = Pdf(l) * (1.0 / kernel.Slope(u) - 1.0 / kernel.Slope(l));
+    double next = c - excess / slope;
+    if (!(std::isfinite(next) && next > lo && next < hi)) {
+      next = std::isfinite(lo) ? 0.5 * (lo + hi) : hi - 2.0 * (std::abs(hi - c) + 1.0);
+    }
+    if (std::abs(next - c) <= 1e-15 * std::max(1.0, std::abs(c))) break;
+    c = next;
+  }
+  if (!(std::isfinite(l) && std::isfinite(u) && 0.0 <= l && l <= u && u <= 1.0)) {
+    return CredibleInterval(level);
+  }
+  return {l, u};
 }
 
 std::string BetaBernoulli::ToString() const {

@@ -1,6 +1,6 @@
-// Golden-section search for the minimum of a unimodal function on an interval, shared
-// by the highest-density intervals (model/beta_bernoulli.cc, estimators/
-// logistic_context.cc). Header-only: a template over the function.
+// Golden-section search for the minimum of a unimodal function on an interval, used by
+// the logit-normal highest-density interval (estimators/logistic_context.cc).
+// Header-only: a template over the function.
 #ifndef SELFASSESS_MODEL_GOLDEN_SECTION_H_
 #define SELFASSESS_MODEL_GOLDEN_SECTION_H_
 

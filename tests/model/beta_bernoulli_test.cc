@@ -103,7 +103,48 @@ TEST(BetaBernoulli, HighestDensityIntervalIsShortestWithEqualDensityAtEnds) {
   Interval equal_tailed = beta.CredibleInterval(0.9);
   EXPECT_NEAR(beta.Cdf(hdi.upper) - beta.Cdf(hdi.lower), 0.9, 1e-9);
   EXPECT_LT(hdi.width(), equal_tailed.width());
-  EXPECT_NEAR(beta.Pdf(hdi.lower), beta.Pdf(hdi.upper), 1e-4);
+  EXPECT_NEAR(beta.Pdf(hdi.lower), beta.Pdf(hdi.upper), 1e-12);
+}
+
+// Reference HDIs solved with mpmath at 40 digits (f(l) = f(u) by bisection of the log
+// kernel, I_u(a, b) - I_l(a, b) = level by bisection of l; /tmp script in the closing
+// note of issue 12): both ends to 1e-12 relative. The golden-section search that this
+// replaced met them to ~1e-7.
+TEST(BetaBernoulli, HighestDensityIntervalMatchesMpmath) {
+  struct Case {
+    double a, b, level, lower, upper;
+  };
+  const Case cases[] = {
+      {2, 5, 0.9, 0.030150864398200833, 0.52528864270226916},
+      {3, 7, 0.9, 0.073929037304708017, 0.51515436635438448},
+      {1.5, 1.5, 0.5, 0.2980136233502414, 0.7019863766497586},
+      {50, 3, 0.95, 0.8816480901193874, 0.99368599755809009},
+      {1001, 10, 0.9, 0.98524550348348272, 0.99513762972294974},
+      {2.5, 4000, 0.99, 1.264452936733583e-5, 0.0018887441969696062},
+      {30.5, 12.5, 0.8, 0.62618234904034536, 0.80162388933111249},
+      {1.2, 3, 0.9, 0.0001104931680026042, 0.57507413215258049},
+      {4, 1.5, 0.99, 0.25981644236884985, 0.99977200075726816},
+      {1000, 2000, 0.9, 0.31916858459997135, 0.34747623965336715},
+  };
+  for (const Case& c : cases) {
+    auto beta = *BetaBernoulli::FromAlphaBeta(c.a, c.b);
+    Interval hdi = beta.HighestDensityInterval(c.level);
+    EXPECT_NEAR(hdi.lower, c.lower, 1e-12 * c.lower) << beta.ToString() << " " << c.level;
+    EXPECT_NEAR(hdi.upper, c.upper, 1e-12 * c.upper) << beta.ToString() << " " << c.level;
+  }
+}
+
+// Near a = 1 the density rises from 0 so steeply that the HDI starts below 1e-35; the
+// bracketed Newton iteration must still land inside [0, mode] with the right mass.
+TEST(BetaBernoulli, HighestDensityIntervalJustAboveOneIsStillExact) {
+  for (double a : {1.0 + 1e-9, 1.01, 1.1}) {
+    auto beta = *BetaBernoulli::FromAlphaBeta(a, 3.0);
+    Interval hdi = beta.HighestDensityInterval(0.9);
+    const double mode = (a - 1.0) / (a + 1.0);
+    EXPECT_GE(hdi.lower, 0.0);
+    EXPECT_LE(hdi.lower, mode);
+    EXPECT_NEAR(beta.Cdf(hdi.upper) - beta.Cdf(hdi.lower), 0.9, 1e-12) << a;
+  }
 }
 
 TEST(BetaBernoulli, HighestDensityIntervalOfAMonotoneDensityTouchesZero) {
