@@ -106,10 +106,10 @@ TEST(BetaBernoulli, HighestDensityIntervalIsShortestWithEqualDensityAtEnds) {
   EXPECT_NEAR(beta.Pdf(hdi.lower), beta.Pdf(hdi.upper), 1e-12);
 }
 
-// Reference HDIs solved with mpmath at 40 digits (f(l) = f(u) by bisection of the log
-// kernel, I_u(a, b) - I_l(a, b) = level by bisection of l; /tmp script in the closing
-// note of issue 12): both ends to 1e-12 relative. The golden-section search that this
-// replaced met them to ~1e-7.
+// Reference HDIs solved with mpmath at 40 digits by bisection alone
+// (tests/model/testdata/beta_hdi_mpmath.py prints this table): both ends to 1e-12
+// relative (they agree to 3e-14). The golden-section search over quantiles that the
+// Newton iteration replaced was off by up to 2.7e-7 relative (Beta(2.5, 4000)).
 TEST(BetaBernoulli, HighestDensityIntervalMatchesMpmath) {
   struct Case {
     double a, b, level, lower, upper;
