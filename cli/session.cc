@@ -97,7 +97,7 @@ Result<std::unique_ptr<Session>> Session::Open(const SessionOptions& options) {
   session->manager_ =
       std::make_unique<GoalManager>(session->library_, std::move(*beliefs), session->model_,
                                     *session->robot_, *session->clock_);
-  if (!options.real_time) session->observer_->GroupCommits(kScriptCommitInterval);
+  if (!options.real_time) session->observer_->GroupCommits(kGroupCommitInterval);
   session->manager_->AddObserver(session->observer_.get());
   session->assessment_ = std::make_unique<SelfAssessment>(*session->manager_);
   if (options.real_time) session->manager_->StartWorker();

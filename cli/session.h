@@ -4,7 +4,6 @@
 #ifndef SELFASSESS_CLI_SESSION_H_
 #define SELFASSESS_CLI_SESSION_H_
 
-#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -21,11 +20,6 @@
 #include "nao/sim_nao.h"
 
 namespace selfassess::cli {
-
-// How long a played script's events may wait for their commit: a crash loses at most
-// this much of the script's work, none of it shown yet (its transcript is printed at
-// the end); in exchange one fsync covers many events instead of one each.
-inline constexpr std::chrono::milliseconds kScriptCommitInterval{50};
 
 struct SessionOptions {
   std::string database_path;
@@ -67,7 +61,7 @@ class Session {
   int64_t mission_id() const { return mission_id_; }
 
   // Without real time (a played script), the observer commits the mission's events in
-  // batches (StoreObserver::GroupCommits, every kScriptCommitInterval): Checkpoint()
+  // batches (StoreObserver::GroupCommits, every kGroupCommitInterval): Checkpoint()
   // commits the open batch when it is due, CommitEvents() at once (before the
   // transcript is shown, so that nothing shown can be lost).
   void Checkpoint() { observer_->Checkpoint(); }

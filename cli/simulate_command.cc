@@ -91,7 +91,10 @@ Result<bool> RunMission(SqliteExperienceStore& store, const ActionLibrary& libra
   SimulatedNao::Options robot_options;
   robot_options.seed = seed;
   SimulatedNao robot(clock, robot_options, context);
+  // The mission's events in batches (nothing of it is printed before the end), the
+  // last one committed before the mission ends.
   StoreObserver observer(store, *mission_id);
+  observer.GroupCommits(kGroupCommitInterval);
   bool satisfied = false;
   {
     GoalManager manager(library, std::move(*beliefs), model, robot, clock);
@@ -102,6 +105,7 @@ Result<bool> RunMission(SqliteExperienceStore& store, const ActionLibrary& libra
     auto outcome = manager.GetGoal(*id);
     satisfied = outcome && outcome->status == GoalStatus::kSatisfied;
   }
+  observer.Flush();
   if (auto ended = EndObservedMission(store, observer, *mission_id); !ended) {
     return std::unexpected(ended.error());
   }

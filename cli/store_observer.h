@@ -17,6 +17,11 @@
 
 namespace selfassess::cli {
 
+// How long the events of a run that shows nothing until its end (a played chat
+// script, a simulated mission) may wait for their commit: a crash loses at most this
+// much of its work, none of it shown yet; in exchange one fsync covers many events.
+inline constexpr std::chrono::milliseconds kGroupCommitInterval{50};
+
 class StoreObserver final : public ExecutionObserver {
  public:
   // `store` must outlive the observer; events are filed under `mission_id`.
@@ -30,8 +35,8 @@ class StoreObserver final : public ExecutionObserver {
   void OnExecution(const Goal& goal, const ExecutionNode& node,
                    const Observation& observation) override;
 
-  // Group commit, for a played chat script (its transcript is printed only at the
-  // end, so nothing is acknowledged in between): from now on the events go into
+  // Group commit, for a played chat script or a simulated mission (their results are
+  // printed only at the end, so nothing is acknowledged in between): from now on the events go into
   // batches of the store (ExperienceStore::BeginBatch), one opened by the first event
   // after a commit. Checkpoint() commits the open batch once `interval` has passed
   // since it was opened; Flush() commits it at once (grouping goes on). A batch

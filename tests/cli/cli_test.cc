@@ -219,8 +219,10 @@ TEST_F(CliTest, AFullDiskDuringAChatScriptSaysWhatWasNotRecorded) {
   EXPECT_THAT(chat.err, testing::MatchesRegex(
                             "selfassess: mission [0-9]+: [0-9]+ events .* not recorded: "
                             "database '.*': commit a batch failed: .*; none of the "
-                            "batch's [0-9]+ write\\(s\\) is kept; the mission is "
-                            "marked interrupted\n"));
+                            "batch's [0-9]+ write\\(s\\) is kept; (the mission is "
+                            "marked interrupted|it could not be closed either, and the "
+                            "next write to the database will mark it interrupted)\n"));
+  ASSERT_EQ(Run("record dance --outcome success").exit_code, 0);  // the next write
   CommandResult counts = RunCommand(
       "sqlite3 " + ShellQuote(db_) + " " +
       ShellQuote("select count(*) > 0 and count(*) < 1000 from goals; "
