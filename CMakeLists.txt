@@ -51,7 +51,9 @@ find_package(Boost 1.74 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(SQLiteCpp REQUIRED)
-find_package(yaml-cpp REQUIRED)
+# libyaml has no CMake package of its own: cmake/FindLibYAML.cmake.
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+find_package(LibYAML REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -84,6 +86,7 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/selfassessConfigVersion.
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/selfassessConfig.cmake"
               "${PROJECT_BINARY_DIR}/selfassessConfigVersion.cmake"
+              cmake/FindLibYAML.cmake
         DESTINATION ${SELFASSESS_PACKAGE_DIR})
 
 # The fuzzing build holds the harnesses only: no test suite, no benchmark.

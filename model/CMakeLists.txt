@@ -1,5 +1,6 @@
 # model/: terms, beliefs, action scripts, the action library, performance statistics.
-# Uses no other module; yaml-cpp, Boost.Math and fmt stay private (no header needs them).
+# Uses no other module; libyaml, Boost.Math and fmt stay private (no header needs them:
+# only yaml_document.cc includes yaml.h).
 selfassess_module(model
   SOURCES
     action_library.cc
@@ -44,9 +45,11 @@ selfassess_module(model
     text.h
     value_ranges.cc
     value_ranges.h
+    yaml_document.cc
+    yaml_document.h
     yaml_field_reader.cc
     yaml_field_reader.h
     yaml_flow_escape.cc
     yaml_flow_escape.h
-  PRIVATE_LIBS Boost::headers yaml-cpp fmt::fmt
+  PRIVATE_LIBS Boost::headers LibYAML::LibYAML fmt::fmt
 )

@@ -1,8 +1,6 @@
 #include "model/action_library_loader.h"
 
 #include <fmt/format.h>
-#include <yaml-cpp/depthguard.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -23,6 +21,7 @@
 #include "model/script_index.h"
 #include "model/text.h"
 #include "model/value_ranges.h"
+#include "model/yaml_document.h"
 #include "model/yaml_field_reader.h"
 #include "model/yaml_flow_escape.h"
 
@@ -45,12 +44,12 @@ SourceLocation LocationOfOffset(const std::string& file, std::string_view text,
 // first error found is returned; nothing is kept from a failed load.
 class Loader {
  public:
-  Loader(std::string file, FlowEscapes escapes, const LibraryLimits& limits)
-      : reader_(std::move(file), std::move(escapes), limits), limits_(limits) {
+  Loader(std::string file, const LibraryLimits& limits)
+      : reader_(std::move(file), limits), limits_(limits) {
     step_budget_.max = limits.max_steps;
   }
 
-  Result<ActionLibrary::Parts> Load(const YAML::Node& root);
+  Result<ActionLibrary::Parts> Load(YamlNode root);
 
  private:
   // ---- sections
@@ -82,9 +81,9 @@ class Loader {
 
 // ---- sections
 
-Result<ActionLibrary::Parts> Loader::Load(const YAML::Node& root) {
-  Field top = MakeField(root, YAML::Mark(), "");
-  if (!root.IsMap()) {
+Result<ActionLibrary::Parts> Loader::Load(YamlNode root) {
+  Field top = MakeField(root, YamlMark(), "");
+  if (!root.IsMapping()) {
     return reader_.Fail(
         top, fmt::format("expected a mapping with 'robot' and 'actions', got {}",
                          reader_.Describe(root)));
@@ -106,8 +105,8 @@ Result<ActionLibrary::Parts> Loader::Load(const YAML::Node& root) {
   if (const Field* types = mapping->Find("types")) {
     if (auto ok = ReadTypes(*types); !ok) return std::unexpected(ok.error());
   }
-  Field no_beliefs = MakeField(YAML::Node(), top.mark, "beliefs");
-  Field no_rules = MakeField(YAML::Node(), top.mark, "rules");
+  Field no_beliefs = MakeField(YamlNode(), top.mark, "beliefs");
+  Field no_rules = MakeField(YamlNode(), top.mark, "rules");
   const Field* beliefs = mapping->Find("beliefs");
   const Field* rules = mapping->Find("rules");
   if (beliefs == nullptr) beliefs = &no_beliefs;
@@ -161,19 +160,19 @@ Result<std::string> Loader::ReadRobot(const Field& field) const {
 Result<void> Loader::ReadTypes(const Field& field) {
   types_present_ = true;
   if (field.node.IsNull()) return Ok();
-  if (!field.node.IsMap()) {
+  if (!field.node.IsMapping()) {
     return reader_.Fail(field,
                         fmt::format("expected a mapping from type to members, got {}",
                                     reader_.Describe(field.node)));
   }
-  for (auto it = field.node.begin(); it != field.node.end(); ++it) {
-    Field key = MakeField(it->first, field.mark, field.path);
+  for (std::size_t i = 0; i < field.node.size(); ++i) {
+    Field key = MakeField(field.node.key(i), field.mark, field.path);
     auto name = reader_.ReadName(key);
     if (!name) return std::unexpected(name.error());
     if (declared_types_.contains(*name)) {
       return reader_.Fail(key, fmt::format("type '{}' declared twice", *name));
     }
-    Field value = MakeField(it->second, key.mark, Member(field.path, *name));
+    Field value = MakeField(field.node.value(i), key.mark, Member(field.path, *name));
     auto items = reader_.ReadSequence(value);
     if (!items) return std::unexpected(items.error());
     std::vector<Term> members;
@@ -235,14 +234,14 @@ Result<void> Loader::CheckWorld(const std::vector<Term>& facts,
   BeliefStore store;
   for (std::size_t i = 0; i < facts.size(); ++i) {
     if (auto ok = store.Assert(facts[i]); !ok) {
-      Field item = MakeField(beliefs.node[i], beliefs.mark, Index(beliefs.path, i));
+      Field item = MakeField(beliefs.node.item(i), beliefs.mark, Index(beliefs.path, i));
       return reader_.Fail(item, ok.error().message);
     }
   }
   for (std::size_t i = 0; i < rules.size(); ++i) {
     if (auto ok = store.AddRule(rules[i]); !ok) {
       Field item =
-          MakeField(rules_field.node[i], rules_field.mark, Index(rules_field.path, i));
+          MakeField(rules_field.node.item(i), rules_field.mark, Index(rules_field.path, i));
       return reader_.Fail(item, ok.error().message);
     }
   }
@@ -387,7 +386,7 @@ Result<std::vector<ArgumentSpec>> Loader::ReadArgs(const Field& field) const {
 // "?part" or "?part:bodypart".
 Result<ArgumentSpec> Loader::ReadArg(const Field& field) const {
   constexpr std::string_view kExpected = "expected ?variable or ?variable:type";
-  if (field.node.IsMap()) {
+  if (field.node.IsMapping()) {
     return reader_.Fail(
         field, fmt::format("{} (write no space after ':'), got a mapping", kExpected));
   }
@@ -436,14 +435,14 @@ Result<SuccessPrior> Loader::ReadPrior(const Field& field) const {
   if (!kPriorMeanRange.Contains(*mean_value)) {
     return reader_.Fail(*mean, fmt::format("expected a number {}, got {}",
                                            kPriorMeanRange.Describe(),
-                                           reader_.Restore(mean->node.Scalar())));
+                                           mean->node.scalar()));
   }
   auto strength_value = reader_.ReadNumber(*strength);
   if (!strength_value) return std::unexpected(strength_value.error());
   if (!kPriorStrengthRange.Contains(*strength_value)) {
     return reader_.Fail(*strength, fmt::format("expected a number {}, got {}",
                                                kPriorStrengthRange.Describe(),
-                                               reader_.Restore(strength->node.Scalar())));
+                                               strength->node.scalar()));
   }
   prior.mean = *mean_value;
   prior.strength = *strength_value;
@@ -470,7 +469,7 @@ Result<DurationPrior> Loader::ReadDurationPrior(const Field& field) const {
     if (!part.range->Contains(*value)) {
       return reader_.Fail(*value_field,
                           fmt::format("expected a number {}, got {}", part.range->Describe(),
-                                      reader_.Restore(value_field->node.Scalar())));
+                                      value_field->node.scalar()));
     }
     *part.target = *value;
   }
@@ -498,28 +497,14 @@ Result<ActionLibrary::Parts> LoadLibraryParts(std::string_view yaml,
                                                     : fmt::format("byte \\x{:02x} is not UTF-8",
                                                                   static_cast<unsigned char>(yaml[*bad]))));
   }
+  // Only allocation failures throw here (libyaml and our own code return errors).
   try {
-    FlowEscapes escapes(yaml);
-    YAML::Node root = YAML::Load(escapes.Hide(yaml));
-    Loader loader(file, escapes, limits);
-    return loader.Load(root);
-  } catch (const YAML::DeepRecursion& error) {
-    SourceLocation location{file, 0, 0};
-    if (!error.mark.is_null() && error.mark.line >= 0) {
-      location.line = error.mark.line + 1;
-      location.column = error.mark.column + 1;
-    }
-    return MakeError(ErrorCode::kLimitExceeded,
-                     fmt::format("{}: the YAML nests deeper than {} levels (yaml-cpp's limit)",
-                                 location.ToString(), error.depth() - 1));
-  } catch (const YAML::Exception& error) {
-    SourceLocation location{file, 0, 0};
-    if (!error.mark.is_null() && error.mark.line >= 0) {
-      location.line = error.mark.line + 1;
-      location.column = error.mark.column + 1;
-    }
-    return MakeError(ErrorCode::kParse, fmt::format("{}: YAML syntax error: {}",
-                                                    location.ToString(), error.msg));
+    const FlowEscapes escapes(yaml);
+    auto document = YamlDocument::Parse(escapes.Hide(yaml), file);
+    if (!document) return std::unexpected(document.error());
+    escapes.Restore(document->mutable_scalar_bytes());
+    Loader loader(file, limits);
+    return loader.Load(document->root());
   } catch (const std::exception& error) {
     return MakeError(
         ErrorCode::kInternal,

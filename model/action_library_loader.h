@@ -1,5 +1,5 @@
 // Internal to ActionLibrary: turns the YAML text of a library into validated
-// ActionLibrary::Parts, or the first error at FILE:LINE:COLUMN. Keeps yaml-cpp out of
+// ActionLibrary::Parts, or the first error at FILE:LINE:COLUMN. Keeps libyaml out of
 // action_library.cc; no exception leaves it.
 #ifndef SELFASSESS_MODEL_ACTION_LIBRARY_LOADER_H_
 #define SELFASSESS_MODEL_ACTION_LIBRARY_LOADER_H_
@@ -20,7 +20,7 @@ namespace selfassess::internal {
 // key); kInvalidArgument when fields are well-formed but inconsistent with each other
 // (a duplicate action, a step naming no action, an undeclared variable or type, a
 // constant that is not a member of its argument's type, an action that calls itself);
-// kInternal when yaml-cpp or the allocator fails unexpectedly.
+// kInternal when libyaml or the allocator fails unexpectedly.
 // `limits` bound the text's size, its steps (aliases counted each time), names, texts
 // and script depth: kLimitExceeded. Text that is not UTF-8 or holds a NUL byte is
 // kParse at its line and column.

@@ -87,7 +87,7 @@ Result<Step> StepReader::ReadStep(const Field& field, const ActionScript& script
                                            kMaxStepNesting));
   }
   if (field.node.IsScalar()) return ReadActionStep(field, script);
-  if (!field.node.IsMap()) {
+  if (!field.node.IsMapping()) {
     return reader_.Fail(
         field, fmt::format("expected an action term or a control step (if, retry, "
                            "choose or repeat), got {}",
@@ -95,8 +95,9 @@ Result<Step> StepReader::ReadStep(const Field& field, const ActionScript& script
   }
   std::vector<std::string> kinds;
   std::vector<std::string> keys;
-  for (auto it = field.node.begin(); it != field.node.end(); ++it) {
-    std::string key = it->first.IsScalar() ? reader_.Restore(it->first.Scalar()) : "?";
+  for (std::size_t i = 0; i < field.node.size(); ++i) {
+    const YamlNode key_node = field.node.key(i);
+    std::string key = key_node.IsScalar() ? std::string(key_node.scalar()) : "?";
     keys.push_back(fmt::format("'{}'", key));
     if (key == "if" || key == "retry" || key == "choose" || key == "repeat")
       kinds.push_back(key);
@@ -159,7 +160,7 @@ Result<Step> StepReader::ReadIf(const Field& field, const ActionScript& script,
     if (!(*value >= 0.0 && *value <= 1.0)) {
       return reader_.Fail(*p,
                           fmt::format("expected a probability between 0 and 1, got {}",
-                                      reader_.Restore(p->node.Scalar())));
+                                      p->node.scalar()));
     }
     step.p = *value;
   }

@@ -14,9 +14,9 @@
 
 namespace selfassess::internal {
 
-Field MakeField(const YAML::Node& node, const YAML::Mark& fallback, std::string path) {
-  YAML::Mark mark = node.Mark();
-  if (mark.is_null() || mark.line < 0 || node.IsNull()) mark = fallback;
+Field MakeField(YamlNode node, YamlMark fallback, std::string path) {
+  YamlMark mark = node.mark();
+  if (mark.line <= 0 || node.IsNull()) mark = fallback;
   return Field{node, mark, std::move(path)};
 }
 
@@ -33,11 +33,11 @@ const Field* Mapping::Find(std::string_view key) const {
   return it == fields.end() ? nullptr : &it->second;
 }
 
-FieldReader::FieldReader(std::string file, FlowEscapes escapes, LibraryLimits limits)
-    : file_(std::move(file)), escapes_(std::move(escapes)), limits_(limits) {}
+FieldReader::FieldReader(std::string file, LibraryLimits limits)
+    : file_(std::move(file)), limits_(limits) {}
 
 Result<std::string> FieldReader::ScalarText(const Field& field) const {
-  const std::size_t size = field.node.Scalar().size();
+  const std::size_t size = field.node.scalar().size();
   if (size > limits_.max_text_bytes) {
     return Fail(field,
                 fmt::format("a text of {} bytes is longer than {} bytes {}", size,
@@ -45,7 +45,7 @@ Result<std::string> FieldReader::ScalarText(const Field& field) const {
                             LimitHint("text_bytes", limits_.max_text_bytes)),
                 ErrorCode::kLimitExceeded);
   }
-  std::string text = escapes_.Restore(field.node.Scalar());
+  std::string text(field.node.scalar());
   // The file itself is checked to be UTF-8 without NUL; a double-quoted "\0" still
   // makes one.
   if (text.find('\0') != std::string::npos) {
@@ -69,9 +69,9 @@ Result<std::string> FieldReader::CheckNameLength(const Field& field, std::string
 
 SourceLocation FieldReader::LocationOf(const Field& field) const {
   SourceLocation location{file_, 0, 0};
-  if (!field.mark.is_null() && field.mark.line >= 0) {
-    location.line = field.mark.line + 1;
-    location.column = field.mark.column + 1;
+  if (field.mark.line > 0) {
+    location.line = field.mark.line;
+    location.column = field.mark.column;
   }
   return location;
 }
@@ -81,35 +81,30 @@ std::unexpected<Error> FieldReader::Fail(const Field& field, std::string what,
   return FailAt(LocationOf(field), field.path, std::move(what), code);
 }
 
-std::string FieldReader::Describe(const YAML::Node& node) const {
-  switch (node.Type()) {
-    case YAML::NodeType::Scalar:
-      return fmt::format("'{}'", Excerpt(escapes_.Restore(node.Scalar())));
-    case YAML::NodeType::Sequence:
+std::string FieldReader::Describe(YamlNode node) const {
+  switch (node.kind()) {
+    case YamlKind::kScalar:
+      return fmt::format("'{}'", Excerpt(node.scalar()));
+    case YamlKind::kSequence:
       return "a list";
-    case YAML::NodeType::Map:
+    case YamlKind::kMapping:
       return "a mapping";
-    case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined:
+    case YamlKind::kNull:
       return "nothing";
   }
   return "nothing";
-}
-
-std::string FieldReader::Restore(std::string text) const {
-  return escapes_.Restore(std::move(text));
 }
 
 // ---- readers
 
 Result<Mapping> FieldReader::ReadMapping(
     const Field& field, std::initializer_list<std::string_view> allowed) const {
-  if (!field.node.IsMap()) {
+  if (!field.node.IsMapping()) {
     return Fail(field, fmt::format("expected a mapping, got {}", Describe(field.node)));
   }
   Mapping mapping{field, {}};
-  for (auto it = field.node.begin(); it != field.node.end(); ++it) {
-    Field key = MakeField(it->first, field.mark, field.path);
+  for (std::size_t i = 0; i < field.node.size(); ++i) {
+    Field key = MakeField(field.node.key(i), field.mark, field.path);
     if (!key.node.IsScalar()) {
       return Fail(key, fmt::format("expected a plain key, got {}", Describe(key.node)));
     }
@@ -125,7 +120,7 @@ Result<Mapping> FieldReader::ReadMapping(
       return Fail(key, fmt::format("key '{}' given twice", name));
     }
     mapping.fields.emplace(name,
-                           MakeField(it->second, key.mark, Member(field.path, name)));
+                           MakeField(field.node.value(i), key.mark, Member(field.path, name)));
   }
   return mapping;
 }
@@ -136,10 +131,9 @@ Result<std::vector<Field>> FieldReader::ReadSequence(const Field& field) const {
     return Fail(field, fmt::format("expected a list, got {}", Describe(field.node)));
   }
   std::vector<Field> items;
-  std::size_t index = 0;
-  for (const YAML::Node& item : field.node) {
-    items.push_back(MakeField(item, field.mark, Index(field.path, index)));
-    ++index;
+  items.reserve(field.node.size());
+  for (std::size_t i = 0; i < field.node.size(); ++i) {
+    items.push_back(MakeField(field.node.item(i), field.mark, Index(field.path, i)));
   }
   return items;
 }
@@ -170,7 +164,7 @@ Result<double> FieldReader::ReadNumber(const Field& field) const {
   auto scalar = ScalarText(field);
   if (!scalar) return std::unexpected(scalar.error());
   const std::string text = std::move(*scalar);
-  if (field.node.Tag() == "!") {
+  if (field.node.string_marked()) {
     return Fail(field, fmt::format("expected a number, got the string \"{}\"", Excerpt(text)));
   }
   std::string lower = text;
@@ -202,7 +196,7 @@ Result<int> FieldReader::ReadInteger(const Field& field, int minimum, int maximu
   auto scalar = ScalarText(field);
   if (!scalar) return std::unexpected(scalar.error());
   const std::string text = std::move(*scalar);
-  if (field.node.Tag() == "!") {
+  if (field.node.string_marked()) {
     return Fail(field, fmt::format("{}, got the string \"{}\"", expected, Excerpt(text)));
   }
   std::string_view digits = text;
@@ -220,8 +214,8 @@ Result<int> FieldReader::ReadInteger(const Field& field, int minimum, int maximu
 }
 
 Result<bool> FieldReader::ReadBool(const Field& field) const {
-  if (field.node.IsScalar() && field.node.Tag() != "!") {
-    const std::string& text = field.node.Scalar();
+  if (field.node.IsScalar() && !field.node.string_marked()) {
+    const std::string_view text = field.node.scalar();
     if (text == "true" || text == "True" || text == "TRUE") return true;
     if (text == "false" || text == "False" || text == "FALSE") return false;
   }

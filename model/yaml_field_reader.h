@@ -1,10 +1,8 @@
 // Internal to the action library loader: reads typed values (mappings with known keys,
 // lists, strings, names, numbers, terms) from YAML nodes, failing "FILE:LINE:COLUMN:
-// field: what was expected". Includes yaml-cpp; only the loader's .cc files include it.
+// field: what was expected".
 #ifndef SELFASSESS_MODEL_YAML_FIELD_READER_H_
 #define SELFASSESS_MODEL_YAML_FIELD_READER_H_
-
-#include <yaml-cpp/yaml.h>
 
 #include <climits>
 #include <cstddef>
@@ -20,20 +18,20 @@
 #include "model/error.h"
 #include "model/library_limits.h"
 #include "model/term.h"
-#include "model/yaml_flow_escape.h"
+#include "model/yaml_document.h"
 
 namespace selfassess::internal {
 
 // A YAML node with where it was written and its field path (actions[2].prior.mean).
 struct Field {
-  YAML::Node node;
-  YAML::Mark mark;
+  YamlNode node;
+  YamlMark mark;
   std::string path;
 };
 
-// `node` as a field; an empty node (key:) has no useful mark of its own and takes
-// `fallback` (the key's or the enclosing collection's).
-Field MakeField(const YAML::Node& node, const YAML::Mark& fallback, std::string path);
+// `node` as a field; a null node (key: or key: ~) has no useful mark of its own and
+// takes `fallback` (the key's or the enclosing collection's).
+Field MakeField(YamlNode node, YamlMark fallback, std::string path);
 
 // The path of member `key` of `path` ("prior" + "mean" -> "prior.mean"; "" + "robot"
 // -> "robot").
@@ -50,12 +48,12 @@ struct Mapping {
   const Field* Find(std::string_view key) const;
 };
 
-// Reads fields of one document of `file`, whose text was hidden by `escapes`: every
-// scalar read is restored first. Each reader returns kParse on a node of the wrong kind
-// or a malformed value. Holds no node; const methods only, so one reader may be shared.
+// Reads fields of one document of `file`. Each reader returns kParse on a node of the
+// wrong kind or a malformed value. Holds no node; const methods only, so one reader may
+// be shared.
 class FieldReader {
  public:
-  FieldReader(std::string file, FlowEscapes escapes, LibraryLimits limits = {});
+  FieldReader(std::string file, LibraryLimits limits = {});
 
   const LibraryLimits& limits() const { return limits_; }
 
@@ -66,9 +64,7 @@ class FieldReader {
   std::unexpected<Error> Fail(const Field& field, std::string what,
                               ErrorCode code = ErrorCode::kParse) const;
   // How an error names what it got instead: 'text', a list, a mapping, nothing.
-  std::string Describe(const YAML::Node& node) const;
-  // A scalar as the file wrote it (escapes undone).
-  std::string Restore(std::string text) const;
+  std::string Describe(YamlNode node) const;
 
   // ---- typed readers
   // A mapping whose keys are all in `allowed`, each given once.
@@ -79,7 +75,7 @@ class FieldReader {
   Result<std::string> ReadString(const Field& field) const;
   // A name: a letter, then letters, digits, '_' or '-', at most max_name_bytes.
   Result<std::string> ReadName(const Field& field) const;
-  // A finite number; a quoted scalar ("1.5") is a string, not a number.
+  // A finite number; a string-marked scalar ("1.5", ! 1.5) is a string, not a number.
   Result<double> ReadNumber(const Field& field) const;
   // An integer in [minimum, maximum] (maximum defaults to the int range).
   Result<int> ReadInteger(const Field& field, int minimum, int maximum = INT_MAX) const;
@@ -91,13 +87,12 @@ class FieldReader {
   Result<std::vector<Term>> ReadConditions(const Field& field, bool allow_single) const;
 
  private:
-  // A scalar's text, restored; kLimitExceeded past limits_.max_text_bytes.
+  // A scalar's text; kLimitExceeded past limits_.max_text_bytes.
   Result<std::string> ScalarText(const Field& field) const;
   // `text` itself; kLimitExceeded past limits_.max_name_bytes.
   Result<std::string> CheckNameLength(const Field& field, std::string text) const;
 
   std::string file_;
-  FlowEscapes escapes_;
   LibraryLimits limits_;
 };
 

@@ -7,8 +7,7 @@
 namespace selfassess::internal {
 
 FlowEscapes::FlowEscapes(std::string_view text) {
-  for (char candidate = 1; candidate < 0x20; ++candidate) {
-    if (candidate == '\t' || candidate == '\n' || candidate == '\r') continue;
+  for (char candidate : std::string_view("$^;=<+")) {
     if (text.find(candidate) != std::string_view::npos) continue;
     if (question_ == 0) {
       question_ = candidate;
@@ -41,13 +40,12 @@ std::string FlowEscapes::Hide(std::string_view text) const {
   return out;
 }
 
-std::string FlowEscapes::Restore(std::string text) const {
-  if (comma_ == 0) return text;
-  for (char& c : text) {
+void FlowEscapes::Restore(std::span<char> scalars) const {
+  if (comma_ == 0) return;
+  for (char& c : scalars) {
     if (c == question_) c = '?';
     if (c == comma_) c = ',';
   }
-  return text;
 }
 
 }  // namespace selfassess::internal

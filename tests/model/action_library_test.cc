@@ -276,7 +276,8 @@ TEST(ActionLibrary, StepsAndScriptsCarryTheirSourceLocation) {
 }
 
 TEST(ActionLibrary, VariablesInFlowListsAndQuotedScalarsParse) {
-  // Regression: yaml-cpp 0.7 alone rejects '?' inside flow collections.
+  // Regression: yaml-cpp 0.7 rejected '?' inside flow collections, libyaml reads a
+  // leading one as a key (model/yaml_flow_escape.h).
   auto library = ActionLibrary::LoadString(R"yaml(robot: {name: R}
 actions:
   - name: hold

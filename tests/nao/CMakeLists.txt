@@ -12,5 +12,5 @@ selfassess_test(nao_test
     sim_nao_test.cc
     sim_random_test.cc
     whole_body_motion_test.cc
-  LIBS selfassess::nao yaml-cpp
+  LIBS selfassess::nao
 )

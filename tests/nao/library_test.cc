@@ -1,99 +1,120 @@
-// The Nao action library file and the demo script: parsed directly with yaml-cpp, then
-// through the ActionLibrary loader, and checked against the simulated body.
+// The Nao action library file and the demo script: parsed directly as YAML (the
+// loader's own YAML parser, model/yaml_document.h, without the loader's reading and
+// checks), then through the ActionLibrary loader, and checked against the simulated body.
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
-#include <algorithm>
-#include <cctype>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "model/action_library.h"
+#include "model/yaml_document.h"
+#include "model/yaml_flow_escape.h"
 #include "nao/ground_truth.h"
 #include "nao/motion.h"
 
 namespace selfassess {
 namespace {
 
+using internal::FlowEscapes;
+using internal::YamlDocument;
+using internal::YamlNode;
+
 const std::string kLibraryPath =
     std::string(SELFASSESS_SOURCE_DIR) + "/nao/library/nao.yaml";
 const std::string kScriptPath = std::string(SELFASSESS_SOURCE_DIR) + "/nao/demo.script";
 
-// yaml-cpp 0.7 ends a plain scalar at '?' inside a flow collection, so
-// [standing(?actor)] -- valid YAML 1.2 and the format of DESIGN.md section 4 -- is an
-// "unknown token" to it. Like the ActionLibrary loader, the test hides each '?' that
-// starts a variable behind a control byte before parsing and restores it in scalars.
-constexpr char kQuestion = '\x01';
-
-YAML::Node LoadLibraryYaml() {
+// The parsed file. [standing(?actor)] and [at(?x, y)] -- valid YAML 1.2 and the format
+// of DESIGN.md section 4 -- are no term text to a YAML parser in a flow list, so, like the
+// ActionLibrary loader, the text is hidden by FlowEscapes before parsing and its scalars
+// restored after. Held in a unique_ptr: node handles point at the document.
+std::unique_ptr<YamlDocument> LoadLibraryYaml() {
   std::ifstream file(kLibraryPath);
   std::stringstream text;
   text << file.rdbuf();
-  std::string yaml = text.str();
-  EXPECT_EQ(yaml.find(kQuestion), std::string::npos);
-  for (std::size_t i = 0; i + 1 < yaml.size(); ++i) {
-    if (yaml[i] == '?' && std::isalpha(static_cast<unsigned char>(yaml[i + 1]))) {
-      yaml[i] = kQuestion;
-    }
+  const std::string yaml = text.str();
+  const FlowEscapes escapes(yaml);
+  auto document = YamlDocument::Parse(escapes.Hide(yaml), kLibraryPath);
+  if (!document) {
+    ADD_FAILURE() << document.error().message;
+    return nullptr;
   }
-  return YAML::Load(yaml);
+  auto held = std::make_unique<YamlDocument>(std::move(*document));
+  escapes.Restore(held->mutable_scalar_bytes());
+  return held;
 }
 
-std::string Str(const YAML::Node& node) {
-  std::string text = node.as<std::string>();
-  std::replace(text.begin(), text.end(), kQuestion, '?');
-  return text;
+// Member `key` of a mapping; nothing when `node` is no mapping or has no such key.
+YamlNode Get(YamlNode node, std::string_view key) {
+  if (!node.IsMapping()) return YamlNode();
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    if (node.key(i).scalar() == key) return node.value(i);
+  }
+  return YamlNode();
 }
 
-std::vector<std::string> Strs(const YAML::Node& node) {
+std::string Str(YamlNode node) { return std::string(node.scalar()); }
+
+double Number(YamlNode node) { return std::stod(Str(node)); }
+
+std::vector<std::string> Strs(YamlNode node) {
   std::vector<std::string> texts;
-  for (const YAML::Node& item : node) texts.push_back(Str(item));
+  if (node.IsScalar()) texts.push_back(Str(node));  // a condition on its own
+  for (std::size_t i = 0; node.IsSequence() && i < node.size(); ++i) {
+    texts.push_back(Str(node.item(i)));
+  }
   return texts;
 }
 
-YAML::Node FindAction(const YAML::Node& root, const std::string& name) {
-  for (const YAML::Node& action : root["actions"]) {
-    if (Str(action["name"]) == name) return action;
+YamlNode FindAction(YamlNode root, const std::string& name) {
+  const YamlNode actions = Get(root, "actions");
+  for (std::size_t i = 0; actions.IsSequence() && i < actions.size(); ++i) {
+    if (Str(Get(actions.item(i), "name")) == name) return actions.item(i);
   }
-  return YAML::Node();
+  return YamlNode();
 }
 
 TEST(NaoLibraryYaml, ParsesWithTheDanceOfTable1) {
-  YAML::Node root;
-  ASSERT_NO_THROW(root = LoadLibraryYaml());
-  EXPECT_EQ(Str(root["robot"]["name"]), "Dempster");
-  const YAML::Node dance = FindAction(root, "dance");
-  ASSERT_TRUE(dance.IsMap());
+  const auto document = LoadLibraryYaml();
+  ASSERT_NE(document, nullptr);
+  const YamlNode root = document->root();
+  EXPECT_EQ(Str(Get(Get(root, "robot"), "name")), "Dempster");
+  const YamlNode dance = FindAction(root, "dance");
+  ASSERT_TRUE(dance.IsMapping());
   const std::vector<std::string> expected = {
       "raise(arms)",   "lower(arms)", "look(left)", "look(right)",
       "look(forward)", "raise(arms)", "lower(arms)"};
-  EXPECT_EQ(Strs(dance["steps"]), expected);
-  EXPECT_EQ(Strs(dance["pre"]),
+  EXPECT_EQ(Strs(Get(dance, "steps")), expected);
+  EXPECT_EQ(Strs(Get(dance, "pre")),
             (std::vector<std::string>{"down(arms)", "looking(forward)"}));
-  EXPECT_EQ(Strs(dance["operating"]), std::vector<std::string>{"standing(?actor)"});
-  EXPECT_EQ(Strs(dance["post"]), std::vector<std::string>{"danced(?actor)"});
-  EXPECT_DOUBLE_EQ(dance["prior"]["mean"].as<double>(), 0.9);
-  EXPECT_DOUBLE_EQ(dance["prior"]["strength"].as<double>(), 5.0);
-  EXPECT_EQ(Str(dance["say"]), "dance");
-  EXPECT_EQ(Strs(root["types"]["bodypart"]),
+  EXPECT_EQ(Strs(Get(dance, "operating")), std::vector<std::string>{"standing(?actor)"});
+  EXPECT_EQ(Strs(Get(dance, "post")), std::vector<std::string>{"danced(?actor)"});
+  EXPECT_DOUBLE_EQ(Number(Get(Get(dance, "prior"), "mean")), 0.9);
+  EXPECT_DOUBLE_EQ(Number(Get(Get(dance, "prior"), "strength")), 5.0);
+  EXPECT_EQ(Str(Get(dance, "say")), "dance");
+  const YamlNode types = Get(root, "types");
+  EXPECT_EQ(Strs(Get(types, "bodypart")),
             (std::vector<std::string>{"arms", "leftarm", "rightarm"}));
-  EXPECT_EQ(Strs(root["types"]["direction"]),
+  EXPECT_EQ(Strs(Get(types, "direction")),
             (std::vector<std::string>{"left", "right", "forward", "up", "down"}));
-  EXPECT_EQ(Strs(root["beliefs"]),
+  EXPECT_EQ(Strs(Get(root, "beliefs")),
             (std::vector<std::string>{"down(arms)", "down(leftarm)", "down(rightarm)",
                                       "looking(forward)", "standing(self)"}));
 }
 
 TEST(NaoLibraryYaml, SayTemplatesGiveThePapersDescription) {
-  const YAML::Node root = LoadLibraryYaml();
-  EXPECT_EQ(Str(FindAction(root, "raise")["say"]), "raise my ?part");
-  EXPECT_EQ(Str(FindAction(root, "lower")["say"]), "lower my ?part");
-  EXPECT_EQ(Str(FindAction(root, "look")["say"]), "look ?dir");
-  EXPECT_EQ(Str(FindAction(root, "stand")["say"]), "stand up");
-  EXPECT_EQ(Str(FindAction(root, "sit")["say"]), "sit down");
-  EXPECT_EQ(Str(FindAction(root, "detect")["say"]), "look for the ?object");
+  const auto document = LoadLibraryYaml();
+  ASSERT_NE(document, nullptr);
+  const YamlNode root = document->root();
+  EXPECT_EQ(Str(Get(FindAction(root, "raise"), "say")), "raise my ?part");
+  EXPECT_EQ(Str(Get(FindAction(root, "lower"), "say")), "lower my ?part");
+  EXPECT_EQ(Str(Get(FindAction(root, "look"), "say")), "look ?dir");
+  EXPECT_EQ(Str(Get(FindAction(root, "stand"), "say")), "stand up");
+  EXPECT_EQ(Str(Get(FindAction(root, "sit"), "say")), "sit down");
+  EXPECT_EQ(Str(Get(FindAction(root, "detect"), "say")), "look for the ?object");
 }
 
 // Every primitive of the library is one the simulated body runs, and its
@@ -103,20 +124,22 @@ TEST(NaoLibraryYaml, SayTemplatesGiveThePapersDescription) {
 // (grasp's 3.07 s is the cup's, 1.8 % off the toy's; release's 1.53 s is 3.7 % off
 // the toy's). 5 % in log seconds is a sixth of the priors' spread 0.3.
 TEST(NaoLibraryYaml, PrimitivesMatchTheSimulatedBody) {
-  const YAML::Node root = LoadLibraryYaml();
+  const auto document = LoadLibraryYaml();
+  ASSERT_NE(document, nullptr);
+  const YamlNode root = document->root();
   const GroundTruth truth{SimulatedNaoOptions{}};
   const std::pair<const char*, const char*> examples[] = {
       {"raise", "raise(arms)"}, {"lower", "lower(arms)"}, {"look", "look(left)"},
       {"stand", "stand"},       {"sit", "sit"},           {"detect", "detect(ball)"}};
   for (const auto& [name, example] : examples) {
-    const YAML::Node action = FindAction(root, name);
-    ASSERT_TRUE(action.IsMap()) << name;
-    EXPECT_TRUE(action["primitive"].as<bool>()) << name;
+    const YamlNode action = FindAction(root, name);
+    ASSERT_TRUE(action.IsMapping()) << name;
+    EXPECT_EQ(Str(Get(action, "primitive")), "true") << name;
     const Signature signature = *Signature::Parse(example);
     ASSERT_TRUE(ParsePrimitive(signature)) << example;
-    const double median_s = action["duration_prior"]["median_s"].as<double>();
+    const double median_s = Number(Get(Get(action, "duration_prior"), "median_s"));
     EXPECT_NEAR(median_s, truth.MedianDurationS(signature, {}), 0.05 * median_s) << name;
-    EXPECT_DOUBLE_EQ(action["duration_prior"]["spread"].as<double>(), 0.3) << name;
+    EXPECT_DOUBLE_EQ(Number(Get(Get(action, "duration_prior"), "spread")), 0.3) << name;
   }
 }
 
