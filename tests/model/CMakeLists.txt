@@ -12,6 +12,6 @@ selfassess_test(model_test
   LIBS selfassess::model
 )
 selfassess_test(model_library_test
-  SOURCES action_library_test.cc
+  SOURCES action_library_test.cc yaml_document_test.cc
   LIBS selfassess::model
 )

@@ -299,6 +299,45 @@ actions:
   EXPECT_EQ(library->FindByName("fetch", 1)->steps[0].action, T("hold(?x,table)"));
 }
 
+// The stand-ins FlowEscapes hides '?' and ',' behind ('$', '^', ...) may occur in the
+// text: the next free ones are taken. A UTF-8 byte order mark and CRLF line ends are
+// read as an editor writes them, and columns stay bytes from the start of the line.
+TEST(ActionLibrary, LoadsWithStandInsInTheTextABomAndCrlf) {
+  auto library = ActionLibrary::LoadString(
+      "\xEF\xBB\xBFrobot: {name: R}\r\n"
+      "actions:\r\n"
+      "  - {name: pay, args: [?who, ?sum:money], primitive: true, say: \"pay $5 ^2 ?who\"}\r\n"
+      "  - {name: all, say: \"\xC3\xA9 all\", args: [?x], steps: [pay(?x, ten), \"pay(?x, "
+      "\xC3\xA9), x\"]}\r\n",
+      "crlf.yaml");
+  ASSERT_FALSE(library);  // the second step is no term: the error shows where it is
+  EXPECT_THAT(library.error().message, HasSubstr("crlf.yaml:4:66: actions[1].steps[1]:"));
+  auto loaded = ActionLibrary::LoadString(
+      "\xEF\xBB\xBFrobot: {name: R}\r\n"
+      "actions:\r\n"
+      "  - {name: pay, args: [?who, ?sum:money], primitive: true, say: \"pay $5 ^2 ?who\"}\r\n"
+      "  - {name: all, say: \"\xC3\xA9 all\", args: [?x], steps: [pay(?x, ten)]}\r\n",
+      "crlf.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  const ActionScript* pay = loaded->FindByName("pay", 2);
+  ASSERT_NE(pay, nullptr);
+  EXPECT_EQ(pay->args[1].type, "money");
+  EXPECT_EQ(pay->say, "pay $5 ^2 ?who");
+  const ActionScript* all = loaded->FindByName("all", 1);
+  ASSERT_NE(all, nullptr);
+  EXPECT_EQ(all->steps[0].action, T("pay(?x,ten)"));
+  EXPECT_EQ(all->steps[0].location.ToString(), "crlf.yaml:4:52");
+}
+
+// libyaml refuses control characters (yaml-cpp read them into the text): the error
+// names the byte.
+TEST(ActionLibrary, RejectsControlCharactersAtTheirPlace) {
+  Error error = LoadError("robot:\n  name: R\x07\nactions: []\n");
+  EXPECT_EQ(error.code, ErrorCode::kParse);
+  EXPECT_THAT(error.message, HasSubstr("lib.yaml:2:10: YAML syntax error: control "
+                                       "characters are not allowed (#x07)"));
+}
+
 TEST(ActionLibrary, LoadsFromFile) {
   auto library = ActionLibrary::LoadFile(SELFASSESS_SOURCE_DIR
                                          "/tests/support/testdata/dance_library.yaml");
