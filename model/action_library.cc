@@ -89,7 +89,7 @@ ActionLibrary::ActionLibrary(Parts parts)
       types_(std::move(parts.types)),
       initial_facts_(std::move(parts.initial_facts)),
       initial_rules_(std::move(parts.initial_rules)),
-      index_(scripts_) {}
+      index_(parts.index ? std::move(*parts.index) : ScriptIndex(scripts_)) {}
 
 const ActionScript* ActionLibrary::FindByName(std::string_view name,
                                               std::size_t arity) const {

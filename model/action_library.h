@@ -76,6 +76,9 @@ class ActionLibrary {
     std::map<std::string, std::vector<Term>> types;
     std::vector<Term> initial_facts;
     std::vector<Rule> initial_rules;
+    // The loader's index of `scripts` (by position), so that it is not built twice;
+    // built from `scripts` when not given.
+    std::optional<ScriptIndex> index;
   };
   explicit ActionLibrary(Parts parts);
 

@@ -121,7 +121,7 @@ Result<ActionLibrary::Parts> Loader::Load(YamlNode root) {
 
   auto scripts = ReadActions(*mapping->Find("actions"));
   if (!scripts) return std::unexpected(scripts.error());
-  const ScriptIndex index(*scripts);
+  ScriptIndex index(*scripts);
   if (auto ok = CheckDuplicates(*scripts, index); !ok) return std::unexpected(ok.error());
   if (auto ok = CheckReferences(*scripts, index, references_, types_); !ok) {
     return std::unexpected(ok.error());
@@ -131,6 +131,7 @@ Result<ActionLibrary::Parts> Loader::Load(YamlNode root) {
   }
 
   parts.scripts = std::move(*scripts);
+  parts.index = std::move(index);  // by position: still right for the moved scripts
   parts.types = types_;
   parts.initial_facts = std::move(*facts);
   parts.initial_rules = std::move(*rule_list);
@@ -256,6 +257,8 @@ Result<std::vector<ActionScript>> Loader::ReadActions(const Field& field) {
   auto items = reader_.ReadSequence(field);
   if (!items) return std::unexpected(items.error());
   std::vector<ActionScript> scripts;
+  // An ActionScript is large: growing the vector would move each one again and again.
+  scripts.reserve(items->size());
   for (std::size_t i = 0; i < items->size(); ++i) {
     current_script_ = i;
     auto script = ReadAction((*items)[i]);

@@ -159,9 +159,12 @@ Result<YamlDocument> YamlDocumentBuilder::Build() {
                                text_.size());
   document_.nodes_.push_back({});  // the root of a stream without a document
   document_.root_ = 0;
-  document_.scalars_.reserve(text_.size() / 2);
-  document_.nodes_.reserve(text_.size() / 8);
-  document_.children_.reserve(text_.size() / 8);
+  // Reserved, not touched: pages that stay unused cost no memory. A scalar is never
+  // longer than its text (aliases copy nothing), and a node takes at least about four
+  // bytes of text ("- a\n", "a, "), so these never grow but on odd texts ({a, b, c}).
+  document_.scalars_.reserve(text_.size());
+  document_.nodes_.reserve(text_.size() / 4 + 1);
+  document_.children_.reserve(text_.size() / 4 + 1);
 
   EventHolder event;
   for (;;) {

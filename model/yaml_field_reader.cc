@@ -29,15 +29,24 @@ std::string Index(const std::string& path, std::size_t index) {
 }
 
 const Field* Mapping::Find(std::string_view key) const {
-  auto it = fields.find(key);
-  return it == fields.end() ? nullptr : &it->second;
+  for (const auto& [name, field] : fields) {
+    if (name == key) return &field;
+  }
+  return nullptr;
 }
 
 FieldReader::FieldReader(std::string file, LibraryLimits limits)
     : file_(std::move(file)), limits_(limits) {}
 
 Result<std::string> FieldReader::ScalarText(const Field& field) const {
-  const std::size_t size = field.node.scalar().size();
+  auto text = ScalarView(field);
+  if (!text) return std::unexpected(text.error());
+  return std::string(*text);
+}
+
+Result<std::string_view> FieldReader::ScalarView(const Field& field) const {
+  const std::string_view text = field.node.scalar();
+  const std::size_t size = text.size();
   if (size > limits_.max_text_bytes) {
     return Fail(field,
                 fmt::format("a text of {} bytes is longer than {} bytes {}", size,
@@ -45,10 +54,9 @@ Result<std::string> FieldReader::ScalarText(const Field& field) const {
                             LimitHint("text_bytes", limits_.max_text_bytes)),
                 ErrorCode::kLimitExceeded);
   }
-  std::string text(field.node.scalar());
   // The file itself is checked to be UTF-8 without NUL; a double-quoted "\0" still
   // makes one.
-  if (text.find('\0') != std::string::npos) {
+  if (text.find('\0') != std::string_view::npos) {
     return Fail(field, "a text holds a NUL byte");
   }
   return text;
@@ -108,19 +116,20 @@ Result<Mapping> FieldReader::ReadMapping(
     if (!key.node.IsScalar()) {
       return Fail(key, fmt::format("expected a plain key, got {}", Describe(key.node)));
     }
-    auto key_text = ScalarText(key);
+    auto key_text = ScalarView(key);
     if (!key_text) return std::unexpected(key_text.error());
-    std::string name = Excerpt(*key_text);
-    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-      std::vector<std::string> known(allowed.begin(), allowed.end());
-      return Fail(key, fmt::format("unknown key '{}' (expected one of: {})", name,
-                                   Join(known, ", ")));
+    const auto known = std::find(allowed.begin(), allowed.end(), *key_text);
+    if (known == allowed.end()) {
+      std::vector<std::string> names(allowed.begin(), allowed.end());
+      return Fail(key, fmt::format("unknown key '{}' (expected one of: {})",
+                                   Excerpt(*key_text), Join(names, ", ")));
     }
-    if (mapping.fields.contains(name)) {
+    const std::string_view name = *known;  // the literal, which outlives the mapping
+    if (mapping.Find(name) != nullptr) {
       return Fail(key, fmt::format("key '{}' given twice", name));
     }
-    mapping.fields.emplace(name,
-                           MakeField(field.node.value(i), key.mark, Member(field.path, name)));
+    mapping.fields.emplace_back(
+        name, MakeField(field.node.value(i), key.mark, Member(field.path, name)));
   }
   return mapping;
 }

@@ -9,9 +9,9 @@
 #include <expected>
 #include <functional>
 #include <initializer_list>
-#include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "model/action_script.h"
@@ -39,10 +39,12 @@ std::string Member(const std::string& path, std::string_view key);
 // The path of item `index` of `path` ("actions", 2 -> "actions[2]").
 std::string Index(const std::string& path, std::size_t index);
 
-// A YAML mapping whose keys were checked: each one known and given once.
+// A YAML mapping whose keys were checked: each one known and given once. A handful of
+// keys at most, so a vector searched in order (a std::map per mapping cost more than the
+// lookups it saved); each key views the reader's `allowed` literal.
 struct Mapping {
   Field self;
-  std::map<std::string, Field, std::less<>> fields;
+  std::vector<std::pair<std::string_view, Field>> fields;
 
   // The field under `key`, or nullptr when the key was not given.
   const Field* Find(std::string_view key) const;
@@ -67,7 +69,8 @@ class FieldReader {
   std::string Describe(YamlNode node) const;
 
   // ---- typed readers
-  // A mapping whose keys are all in `allowed`, each given once.
+  // A mapping whose keys are all in `allowed`, each given once. REQUIRES: the views of
+  // `allowed` outlive the mapping (string literals do).
   Result<Mapping> ReadMapping(const Field& field,
                               std::initializer_list<std::string_view> allowed) const;
   // The items of a list; an empty node is an empty list.
@@ -89,6 +92,8 @@ class FieldReader {
  private:
   // A scalar's text; kLimitExceeded past limits_.max_text_bytes.
   Result<std::string> ScalarText(const Field& field) const;
+  // The same, viewing the document's text instead of copying it.
+  Result<std::string_view> ScalarView(const Field& field) const;
   // `text` itself; kLimitExceeded past limits_.max_name_bytes.
   Result<std::string> CheckNameLength(const Field& field, std::string text) const;
 
