@@ -1,39 +1,37 @@
 // Internal to the action library loader: reads typed values (mappings with known keys,
 // lists, strings, names, numbers, terms) from YAML nodes, failing "FILE:LINE:COLUMN:
-// field: what was expected". Includes yaml-cpp; only the loader's .cc files include it.
+// field: what was expected".
 #ifndef SELFASSESS_MODEL_YAML_FIELD_READER_H_
 #define SELFASSESS_MODEL_YAML_FIELD_READER_H_
-
-#include <yaml-cpp/yaml.h>
 
 #include <climits>
 #include <cstddef>
 #include <expected>
 #include <functional>
 #include <initializer_list>
-#include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "model/action_script.h"
 #include "model/error.h"
 #include "model/library_limits.h"
 #include "model/term.h"
-#include "model/yaml_flow_escape.h"
+#include "model/yaml_document.h"
 
 namespace selfassess::internal {
 
 // A YAML node with where it was written and its field path (actions[2].prior.mean).
 struct Field {
-  YAML::Node node;
-  YAML::Mark mark;
+  YamlNode node;
+  YamlMark mark;
   std::string path;
 };
 
-// `node` as a field; an empty node (key:) has no useful mark of its own and takes
-// `fallback` (the key's or the enclosing collection's).
-Field MakeField(const YAML::Node& node, const YAML::Mark& fallback, std::string path);
+// `node` as a field; a null node (key: or key: ~) has no useful mark of its own and
+// takes `fallback` (the key's or the enclosing collection's).
+Field MakeField(YamlNode node, YamlMark fallback, std::string path);
 
 // The path of member `key` of `path` ("prior" + "mean" -> "prior.mean"; "" + "robot"
 // -> "robot").
@@ -41,21 +39,23 @@ std::string Member(const std::string& path, std::string_view key);
 // The path of item `index` of `path` ("actions", 2 -> "actions[2]").
 std::string Index(const std::string& path, std::size_t index);
 
-// A YAML mapping whose keys were checked: each one known and given once.
+// A YAML mapping whose keys were checked: each one known and given once. A handful of
+// keys at most, so a vector searched in order (a std::map per mapping cost more than the
+// lookups it saved); each key views the reader's `allowed` literal.
 struct Mapping {
   Field self;
-  std::map<std::string, Field, std::less<>> fields;
+  std::vector<std::pair<std::string_view, Field>> fields;
 
   // The field under `key`, or nullptr when the key was not given.
   const Field* Find(std::string_view key) const;
 };
 
-// Reads fields of one document of `file`, whose text was hidden by `escapes`: every
-// scalar read is restored first. Each reader returns kParse on a node of the wrong kind
-// or a malformed value. Holds no node; const methods only, so one reader may be shared.
+// Reads fields of one document of `file`. Each reader returns kParse on a node of the
+// wrong kind or a malformed value. Holds no node; const methods only, so one reader may
+// be shared.
 class FieldReader {
  public:
-  FieldReader(std::string file, FlowEscapes escapes, LibraryLimits limits = {});
+  FieldReader(std::string file, LibraryLimits limits = {});
 
   const LibraryLimits& limits() const { return limits_; }
 
@@ -66,12 +66,11 @@ class FieldReader {
   std::unexpected<Error> Fail(const Field& field, std::string what,
                               ErrorCode code = ErrorCode::kParse) const;
   // How an error names what it got instead: 'text', a list, a mapping, nothing.
-  std::string Describe(const YAML::Node& node) const;
-  // A scalar as the file wrote it (escapes undone).
-  std::string Restore(std::string text) const;
+  std::string Describe(YamlNode node) const;
 
   // ---- typed readers
-  // A mapping whose keys are all in `allowed`, each given once.
+  // A mapping whose keys are all in `allowed`, each given once. REQUIRES: the views of
+  // `allowed` outlive the mapping (string literals do).
   Result<Mapping> ReadMapping(const Field& field,
                               std::initializer_list<std::string_view> allowed) const;
   // The items of a list; an empty node is an empty list.
@@ -79,7 +78,7 @@ class FieldReader {
   Result<std::string> ReadString(const Field& field) const;
   // A name: a letter, then letters, digits, '_' or '-', at most max_name_bytes.
   Result<std::string> ReadName(const Field& field) const;
-  // A finite number; a quoted scalar ("1.5") is a string, not a number.
+  // A finite number; a string-marked scalar ("1.5", ! 1.5) is a string, not a number.
   Result<double> ReadNumber(const Field& field) const;
   // An integer in [minimum, maximum] (maximum defaults to the int range).
   Result<int> ReadInteger(const Field& field, int minimum, int maximum = INT_MAX) const;
@@ -91,13 +90,14 @@ class FieldReader {
   Result<std::vector<Term>> ReadConditions(const Field& field, bool allow_single) const;
 
  private:
-  // A scalar's text, restored; kLimitExceeded past limits_.max_text_bytes.
+  // A scalar's text; kLimitExceeded past limits_.max_text_bytes.
   Result<std::string> ScalarText(const Field& field) const;
+  // The same, viewing the document's text instead of copying it.
+  Result<std::string_view> ScalarView(const Field& field) const;
   // `text` itself; kLimitExceeded past limits_.max_name_bytes.
   Result<std::string> CheckNameLength(const Field& field, std::string text) const;
 
   std::string file_;
-  FlowEscapes escapes_;
   LibraryLimits limits_;
 };
 
