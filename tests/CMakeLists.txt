@@ -21,7 +21,7 @@ endfunction()
 # directory configured before a folder was added still builds it.
 set(SELFASSESS_ALL_TEST_SUITES
     model estimators plans goalmgr data nao dialogue reports cli statistical layering install
-    stress fuzz)
+    stress fuzz bench)
 set(SELFASSESS_TEST_SUITES "" CACHE STRING "Test folders to build (empty: all)")
 set(suites ${SELFASSESS_TEST_SUITES})
 if(NOT suites)
