@@ -6,3 +6,10 @@ foreach(bench empirical_bayes plan_exact plan_monte_carlo query_latency rebuild)
   target_link_libraries(bench_${bench} PRIVATE selfassess::plans selfassess::data fmt::fmt
                         benchmark::benchmark)
 endforeach()
+
+# The paper's (DIARC's) estimator beside ours on simulated missions with known truth
+# (issue 14, item 2): prints a Markdown table; not a Google Benchmark program.
+add_executable(paper_estimator_study paper_estimator_study.cc diarc_assessment.cc
+               diarc_assessment.h)
+target_include_directories(paper_estimator_study PRIVATE ${SELFASSESS_SOURCE_INCLUDE})
+target_link_libraries(paper_estimator_study PRIVATE selfassess::nao CLI11::CLI11 fmt::fmt)
