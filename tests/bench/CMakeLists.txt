@@ -14,9 +14,10 @@ if(SELFASSESS_BUILD_BENCH)
            COMMAND paper_estimator_study --self-test)
   set_tests_properties(Bench.DiarcReimplementationKeepsThePapersRules PROPERTIES
     PASS_REGULAR_EXPRESSION "paper_estimator_study self-test: ok")
+  # Both the exit status and the table's row count (a pass regular expression alone
+  # would ignore a crash after the table was printed).
   add_test(NAME Bench.PaperEstimatorStudyPrintsItsTable
-           COMMAND paper_estimator_study --seeds 2 --lengths 7 --missions 3,10 --no-dance)
-  set_tests_properties(Bench.PaperEstimatorStudyPrintsItsTable PROPERTIES
-    TIMEOUT 300
-    PASS_REGULAR_EXPRESSION "\\| 7 steps \\| 10 \\| 0\\.[0-9]+ \\|")
+           COMMAND sh -c "out=$($0 --seeds 2 --lengths 7 --missions 3,10 --no-dance) || exit 1; printf '%s\\n' \"$out\"; printf '%s\\n' \"$out\" | grep -Eq '[|] 7 steps [|] 10 [|] 0[.][0-9]+ [|]'"
+                   $<TARGET_FILE:paper_estimator_study>)
+  set_tests_properties(Bench.PaperEstimatorStudyPrintsItsTable PROPERTIES TIMEOUT 300)
 endif()
