@@ -1,6 +1,7 @@
 #include "estimators/censored_duration_fit.h"
 #include "estimators/gradient_solver.h"
 
+#include <boost/math/distributions/normal.hpp>
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 #include <fmt/format.h>
@@ -14,6 +15,7 @@ namespace selfassess {
 namespace {
 
 constexpr double kLogSqrtTwoPi = 0.91893853320467274178;
+const boost::math::normal_distribution<double> kStandardNormal;
 constexpr double kSqrtHalf = 0.70710678118654752440;
 // Above this z the survival function comes from its asymptotic series (erfc would
 // underflow near z = 38); the series' first omitted term, 945 / z^10, is below 2e-12.
@@ -45,23 +47,41 @@ SurvivalTerms NormalSurvival(double z) {
   return {log_q, std::exp(-0.5 * z * z - kLogSqrtTwoPi - log_q)};
 }
 
+// Equal censored values with their count. Time-outs all stop at the same limit, so a
+// cell's censored runs often share a few values: each distinct one costs one survival
+// evaluation instead of one per run (the fit evaluates L some 4,000 times).
+struct CensoredValue {
+  double log_duration;
+  double count;
+};
+
 // The cell's data in the form L needs.
 struct PosteriorData {
   NormalInverseGamma prior;
   double n = 0.0;
   double xbar = 0.0;
   double squares = 0.0;  // S
-  std::span<const double> censored;
+  std::vector<CensoredValue> censored;  // distinct values, ascending
 };
 
 PosteriorData MakeData(const NormalInverseGamma& prior,
                        const LogDurationStats& uncensored,
                        std::span<const double> censored) {
-  PosteriorData data{.prior = prior, .censored = censored};
+  PosteriorData data;
+  data.prior = prior;
   data.n = uncensored.count;
   if (data.n > 0.0) {
     data.xbar = uncensored.sum / data.n;
     data.squares = std::max(0.0, uncensored.sum_squares - uncensored.sum * data.xbar);
+  }
+  std::vector<double> sorted(censored.begin(), censored.end());
+  std::sort(sorted.begin(), sorted.end());
+  for (double c : sorted) {
+    if (!data.censored.empty() && data.censored.back().log_duration == c) {
+      data.censored.back().count += 1.0;
+    } else {
+      data.censored.push_back({c, 1.0});
+    }
   }
   return data;
 }
@@ -90,18 +110,45 @@ Evaluation Evaluate(const PosteriorData& data, double mu, double tau) {
   e.d_mu_mu = -(p.kappa + data.n) * v;
   e.d_mu_tau = 2.0 * g * v;
   e.d_tau_tau = -2.0 * a * v;
-  for (double c : data.censored) {
+  for (const auto& [c, count] : data.censored) {
     const double z = (c - mu) * inverse_sigma;
     const SurvivalTerms s = NormalSurvival(z);
     const double slope = s.mills * (s.mills - z);  // lambda'(z), in (0, 1)
-    e.value += s.log_q;
-    e.d_mu += s.mills * inverse_sigma;
-    e.d_tau += s.mills * z;
-    e.d_mu_mu -= slope * v;
-    e.d_mu_tau -= (z * slope + s.mills) * inverse_sigma;
-    e.d_tau_tau -= z * z * slope + s.mills * z;
+    e.value += count * s.log_q;
+    e.d_mu += count * s.mills * inverse_sigma;
+    e.d_tau += count * s.mills * z;
+    e.d_mu_mu -= count * slope * v;
+    e.d_mu_tau -= count * (z * slope + s.mills) * inverse_sigma;
+    e.d_tau_tau -= count * (z * z * slope + s.mills * z);
   }
   return e;
+}
+
+// log Q(z) alone: NormalSurvival's log_q without the inverse Mills ratio's exp.
+double LogSurvival(double z) {
+  if (z > kAsymptoticZ) {
+    const double r = 1.0 / (z * z);
+    const double series = 1.0 - r * (1.0 - r * (3.0 - r * (15.0 - r * 105.0)));
+    return -0.5 * z * z - std::log(z) - kLogSqrtTwoPi + std::log(series);
+  }
+  return std::log(0.5 * std::erfc(z * kSqrtHalf));
+}
+
+// Evaluate(data, mu, tau).value without the derivatives, for the grid's weights and
+// the rows' ends, which need only L: the same terms, summed in the same order.
+double EvaluateValue(const PosteriorData& data, double mu, double tau) {
+  const NormalInverseGamma& p = data.prior;
+  const double inverse_sigma = std::exp(-tau);
+  const double v = inverse_sigma * inverse_sigma;
+  const double from_prior = mu - p.mean;
+  const double from_data = data.xbar - mu;
+  const double a = 2.0 * p.scale + p.kappa * from_prior * from_prior + data.squares +
+                   data.n * from_data * from_data;
+  double value = -(2.0 * p.shape + 1.0 + data.n) * tau - 0.5 * a * v;
+  for (const auto& [c, count] : data.censored) {
+    value += count * LogSurvival((c - mu) * inverse_sigma);
+  }
+  return value;
 }
 
 // -L for Ceres, over (mu, tau).
@@ -162,13 +209,13 @@ double RowHalfWidth(const PosteriorData& data, double tau, const RowMode& mode,
   double inside = 0.0;
   double outside = 1.0 / std::sqrt(mode.curvature);
   for (int doubling = 0; doubling < 80; ++doubling) {
-    if (!(Evaluate(data, mode.mu + sign * outside, tau).value >= target)) break;
+    if (!(EvaluateValue(data, mode.mu + sign * outside, tau) >= target)) break;
     inside = outside;
     outside *= 2.0;
   }
   for (int bisection = 0; bisection < 10; ++bisection) {
     const double middle = 0.5 * (inside + outside);
-    if (Evaluate(data, mode.mu + sign * middle, tau).value >= target) {
+    if (EvaluateValue(data, mode.mu + sign * middle, tau) >= target) {
       inside = middle;
     } else {
       outside = middle;
@@ -429,7 +476,7 @@ Result<CensoredDurationPosterior> CensoredDurationPosterior::Fit(
     for (int column = 0; column < columns; ++column) {
       const double mu = lower + (column + 0.5) * width;
       cells.push_back({mu, tau, std::exp(tau), width});
-      log_weights.push_back(Evaluate(data, mu, tau).value + std::log(width));
+      log_weights.push_back(EvaluateValue(data, mu, tau) + std::log(width));
     }
   }
   const auto total = posterior.KeepWeightiestCells(cells, log_weights);
@@ -536,7 +583,12 @@ double CensoredDurationPosterior::PredictiveQuantileS(double q) const {
   SELFASSESS_CHECK(q > 0.0 && q < 1.0);
   double lower = min_mu_ - 40.0 * max_sigma_;
   double upper = max_mu_ + 40.0 * max_sigma_;
-  double x = std::clamp(mean_mu_, lower, upper);
+  // Started at the quantile of the normal with the mixture's mean and variance, close
+  // to the answer, so that Newton needs a few passes over the grid instead of some
+  // eight from the mean (each pass is one normal CDF per cell).
+  const double z = boost::math::quantile(kStandardNormal, q);
+  double x = std::clamp(mean_mu_ + z * std::sqrt(variance_mu_ + mean_sigma_squared_),
+                        lower, upper);
   for (int iteration = 0; iteration < 200; ++iteration) {
     double density = 0.0;
     const double error = PredictiveCdf(x, &density) - q;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace selfassess {
 namespace {
@@ -14,10 +15,19 @@ void SummarizePredictive(const Posterior& posterior,
                          std::span<const double> quantile_levels,
                          std::optional<double> within_s, DurationEstimate& estimate) {
   estimate.mean_s = posterior.MeanS();
-  estimate.median_s = posterior.PredictiveMedianS();
   estimate.quantiles.clear();
   for (double q : quantile_levels) {
     estimate.quantiles.emplace_back(q, posterior.PredictiveQuantileS(q));
+  }
+  // The censored median is the 0.5 quantile, a search over the whole grid: reused when
+  // it was asked for (the default levels include it).
+  const auto asked = std::find_if(estimate.quantiles.begin(), estimate.quantiles.end(),
+                                  [](const auto& quantile) { return quantile.first == 0.5; });
+  if (std::is_same_v<Posterior, CensoredDurationPosterior> &&
+      asked != estimate.quantiles.end()) {
+    estimate.median_s = asked->second;
+  } else {
+    estimate.median_s = posterior.PredictiveMedianS();
   }
   estimate.within_s = within_s;
   estimate.probability_within.reset();
