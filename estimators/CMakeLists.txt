@@ -10,6 +10,8 @@ selfassess_module(estimators
     composed_prior.h
     duration_estimate.cc
     duration_estimate.h
+    duration_estimate_memo.cc
+    duration_estimate_memo.h
     duration_estimator.cc
     duration_estimator.h
     empirical_bayes.cc

@@ -210,10 +210,16 @@ std::span<const double> DurationEstimator::Censored(const CellStats& cell) const
 
 Result<DurationEstimate> DurationEstimator::FromCell(const LogNormalDurationModel& prior,
                                                      const CellStats& cell,
-                                                     EstimateSource source) const {
-  auto estimate =
-      EstimateDuration(prior, Uncensored(cell), Censored(cell), options_.quantiles,
-                       options_.within_s, options_.censored_fit);
+                                                     EstimateSource source,
+                                                     bool summaries) const {
+  const LogDurationStats& uncensored = Uncensored(cell);
+  const std::span<const double> censored = Censored(cell);
+  auto estimate = memo_.GetOrCompute(prior, uncensored, censored, summaries ? 0 : 1, [&] {
+    return summaries ? EstimateDuration(prior, uncensored, censored, options_.quantiles,
+                                        options_.within_s, options_.censored_fit)
+                     : EstimateDuration(prior, uncensored, censored, {}, std::nullopt,
+                                        options_.censored_fit);
+  });
   if (!estimate) return estimate;
   estimate->source = source;
   return estimate;
@@ -283,7 +289,8 @@ Result<DurationEstimator::SignaturePrior> DurationEstimator::SignaturePriorOf(
   }
   if (siblings.size() < 2) return base;
   const std::string action = fmt::format("{}/{}", signature.action(), signature.arity());
-  auto centre = FromCell(*base_model, pooled, EstimateSource::kAction);
+  // Only its posterior's parameters are read: no quantiles.
+  auto centre = FromCell(*base_model, pooled, EstimateSource::kAction, /*summaries=*/false);
   if (!centre) return std::unexpected(centre.error());
   if (centre->fit_failed) {
     base.note = fmt::format(
@@ -397,6 +404,28 @@ Result<std::optional<DurationEstimate>> DurationEstimator::ContextLevel(
   return std::optional<DurationEstimate>(std::move(*estimate));
 }
 
+Result<std::shared_ptr<const DurationEstimator::Priors>> DurationEstimator::PriorsOf(
+    const Signature& signature) const {
+  const std::string& key = signature.key();
+  {
+    std::lock_guard lock(prior_cache_mutex_);
+    if (prior_cache_version_ != model_.version()) {
+      prior_cache_.clear();
+      prior_cache_version_ = model_.version();
+    }
+    if (auto it = prior_cache_.find(key); it != prior_cache_.end()) return it->second;
+  }
+  auto base = BasePriorOf(signature);
+  if (!base) return std::unexpected(base.error());
+  auto pooled = SignaturePriorOf(signature, *base);
+  if (!pooled) return std::unexpected(pooled.error());
+  auto priors = std::make_shared<const Priors>(Priors{std::move(*base), std::move(*pooled)});
+  std::lock_guard lock(prior_cache_mutex_);
+  // Kept only when the model did not change while they were made.
+  if (prior_cache_version_ == model_.version()) prior_cache_.insert_or_assign(key, priors);
+  return priors;
+}
+
 Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
     const Signature& signature, const Context& context) const {
   const SignatureCells* cells = model_.Find(signature);
@@ -406,10 +435,10 @@ Result<std::optional<DurationEstimate>> DurationEstimator::OwnEstimate(
   // whatever its prior: that prior (for a script, the sum of its steps) is not built,
   // as the caller builds it next.
   if (!has_runs && signature.arity() == 0) return std::optional<DurationEstimate>();
-  auto base = BasePriorOf(signature);
-  if (!base) return std::unexpected(base.error());
-  auto prior = SignaturePriorOf(signature, *base);
-  if (!prior) return std::unexpected(prior.error());
+  auto priors = PriorsOf(signature);
+  if (!priors) return std::unexpected(priors.error());
+  const SignaturePrior* base = &(*priors)->base;
+  const SignaturePrior* prior = &(*priors)->pooled;
   if (!has_runs) return ParentLevel(signature, *base, *prior, "");
   auto signature_level = FromCell(prior->model, cells->total, EstimateSource::kSignature);
   if (!signature_level) return std::unexpected(signature_level.error());

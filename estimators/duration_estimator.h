@@ -21,6 +21,10 @@
 #define SELFASSESS_ESTIMATORS_DURATION_ESTIMATOR_H_
 
 #include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -28,6 +32,7 @@
 
 #include "estimators/censored_duration_fit.h"
 #include "estimators/duration_estimate.h"
+#include "estimators/duration_estimate_memo.h"
 #include "model/action_library.h"
 #include "model/context.h"
 #include "model/library_limits.h"
@@ -81,6 +86,10 @@ std::optional<CellMean> CensoredCellMean(const LogDurationStats& uncensored,
                                          std::span<const double> censored_log_durations,
                                          double sigma);
 
+// Thread-safe over a model not written meanwhile. Long-lived: every cell's estimate
+// (a censored fit costs milliseconds) is remembered by its inputs
+// (DurationEstimateMemo) and each signature's pooled prior until the model's version
+// changes, so a question asked again refits nothing whose data did not change.
 class DurationEstimator {
  public:
   // `library` and `model` must outlive the estimator.
@@ -108,6 +117,8 @@ class DurationEstimator {
   [[nodiscard]] Result<LogNormalDurationModel> PriorOf(const Signature& signature) const;
 
   const DurationOptions& options() const { return options_; }
+  // The memo of cell estimates (its hit and miss counts, for tests).
+  const DurationEstimateMemo& memo() const { return memo_; }
 
  private:
   // A signature's prior with its provenance.
@@ -139,9 +150,12 @@ class DurationEstimator {
   Result<SignaturePrior> SignaturePriorOf(const Signature& signature,
                                           const SignaturePrior& base) const;
   // The next-duration estimate of `cell` under `prior` (uncensored and censored runs of
-  // the kind asked), with `source` set.
+  // the kind asked), with `source` set; from the memo when these inputs were seen.
+  // Without `summaries` only the parameters, mean and median are meaningful (no
+  // quantiles, no P(within)): what a parent level used as a centre needs.
   Result<DurationEstimate> FromCell(const LogNormalDurationModel& prior,
-                                    const CellStats& cell, EstimateSource source) const;
+                                    const CellStats& cell, EstimateSource source,
+                                    bool summaries = true) const;
   // The estimate of a signature's prior alone, with its source.
   Result<DurationEstimate> PriorOnly(const SignaturePrior& prior) const;
   const LogDurationStats& Uncensored(const CellStats& cell) const;
@@ -179,6 +193,19 @@ class DurationEstimator {
   const ActionLibrary& library_;
   const PerformanceModel& model_;
   DurationOptions options_;
+  DurationEstimateMemo memo_;
+  // SignaturePriorOf's answers by signature key, for the model's version
+  // prior_cache_version_ (a sibling's new run changes the pooled prior).
+  mutable std::mutex prior_cache_mutex_;
+  mutable std::uint64_t prior_cache_version_ = 0;
+  struct Priors {
+    SignaturePrior base;    // BasePriorOf
+    SignaturePrior pooled;  // SignaturePriorOf(base)
+  };
+  // BasePriorOf and SignaturePriorOf of `signature`, from prior_cache_ when the model's
+  // version has not changed since they were made.
+  Result<std::shared_ptr<const Priors>> PriorsOf(const Signature& signature) const;
+  mutable std::map<std::string, std::shared_ptr<const Priors>, std::less<>> prior_cache_;
 };
 
 }  // namespace selfassess

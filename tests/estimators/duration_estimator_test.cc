@@ -363,6 +363,115 @@ TEST_F(DurationEstimatorTest, ASignatureIsPooledTowardsItsAction) {
   EXPECT_GT(Quantile(*unseen, 0.9) / Quantile(*unseen, 0.1), 1.0);
 }
 
+// Every field a caller reads, compared exactly: a remembered answer must be the answer.
+void ExpectSameEstimate(const DurationEstimate& a, const DurationEstimate& b) {
+  EXPECT_EQ(a.mean_s, b.mean_s);
+  EXPECT_EQ(a.median_s, b.median_s);
+  EXPECT_EQ(a.quantiles, b.quantiles);
+  EXPECT_EQ(a.n, b.n);
+  EXPECT_EQ(a.censored, b.censored);
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.censored_fit, b.censored_fit);
+  EXPECT_EQ(a.prior, b.prior);
+  EXPECT_EQ(a.note, b.note);
+  EXPECT_EQ(a.parameters.mean, b.parameters.mean);
+  EXPECT_EQ(a.parameters.kappa, b.parameters.kappa);
+}
+
+// A long-lived estimator keeps each censored fit until the runs it was fitted to
+// change: asked again, it refits nothing; a run of another action leaves the fit of
+// raise(arms) alone; a new run of raise(arms) refits it, and the answer is then the one
+// a fresh estimator gives (not the remembered one).
+TEST_F(DurationEstimatorTest, ACensoredFitIsKeptUntilItsRunsChange) {
+  for (int i = 0; i < 12; ++i) Run("raise(arms)", Outcome::kSuccess, 1.0 + 0.05 * (i % 5));
+  for (int i = 0; i < 4; ++i) Run("raise(arms)", Outcome::kTimeout, 1.5);
+  for (int i = 0; i < 6; ++i) Run("raise(leftarm)", Outcome::kSuccess, 1.2);
+  Run("raise(leftarm)", Outcome::kCanceled, 0.6);
+  DurationEstimator estimator(library_, model_);
+  auto first = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(first) << first.error().message;
+  ASSERT_TRUE(first->censored_fit);
+  const std::uint64_t fits = estimator.memo().misses();
+  EXPECT_GE(fits, 2u) << "the signature's fit and its action's (the pooled prior's centre)";
+
+  auto again = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(again);
+  EXPECT_EQ(estimator.memo().misses(), fits) << "nothing refitted";
+  EXPECT_GT(estimator.memo().hits(), 0u);
+  ExpectSameEstimate(*again, *first);
+
+  Run("look(left)", Outcome::kSuccess, 0.5);  // another action: raise's runs unchanged
+  auto after_other = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(after_other);
+  EXPECT_EQ(estimator.memo().misses(), fits) << "a run of look refits no raise cell";
+  ExpectSameEstimate(*after_other, *first);
+
+  Run("raise(arms)", Outcome::kTimeout, 1.5);
+  auto after_own = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(after_own);
+  EXPECT_GT(estimator.memo().misses(), fits) << "the new time-out is fitted";
+  EXPECT_EQ(after_own->censored, 5.0);
+  EXPECT_GT(after_own->median_s, first->median_s);
+  ExpectSameEstimate(*after_own, EstimateOrDie("raise(arms)"));
+}
+
+// The pooled prior of a signature is kept only while the model's version stands: a
+// sibling's new run (raise(leftarm)) moves raise(arms)'s prior, and the long-lived
+// estimator answers as a fresh one does.
+TEST_F(DurationEstimatorTest, APooledPriorFollowsItsSiblingsRuns) {
+  for (int i = 0; i < 8; ++i) Run("raise(arms)", Outcome::kSuccess, 1.0 + 0.1 * (i % 3));
+  for (int i = 0; i < 8; ++i) Run("raise(leftarm)", Outcome::kSuccess, 2.0 + 0.1 * (i % 3));
+  DurationEstimator estimator(library_, model_);
+  auto before = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(before);
+  EXPECT_THAT(before->prior, testing::HasSubstr("pooled over 2 signatures"));
+  for (int i = 0; i < 8; ++i) Run("raise(rightarm)", Outcome::kSuccess, 4.0);
+  auto after = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(after);
+  EXPECT_THAT(after->prior, testing::HasSubstr("pooled over 3 signatures"));
+  EXPECT_NE(after->median_s, before->median_s);
+  ExpectSameEstimate(*after, EstimateOrDie("raise(arms)"));
+}
+
+TEST(DurationEstimateMemo, RemembersByEveryInputAndDropsTheOldestWhenFull) {
+  DurationEstimateMemo memo(2);
+  const LogNormalDurationModel prior = LogNormalDurationModel::WeakDefault();
+  LogDurationStats stats;
+  stats.Add(0.1);
+  const std::vector<double> censored = {0.5, 0.5};
+  int computed = 0;
+  auto compute = [&] {
+    ++computed;
+    DurationEstimate estimate;
+    estimate.median_s = computed;
+    return Result<DurationEstimate>(estimate);
+  };
+  EXPECT_EQ(memo.GetOrCompute(prior, stats, censored, 0, compute)->median_s, 1.0);
+  EXPECT_EQ(memo.GetOrCompute(prior, stats, censored, 0, compute)->median_s, 1.0);
+  EXPECT_EQ(computed, 1);
+  // Another variant, another censored run, another statistic: each a new key.
+  EXPECT_EQ(memo.GetOrCompute(prior, stats, censored, 1, compute)->median_s, 2.0);
+  const std::vector<double> more = {0.5, 0.5, 0.7};
+  EXPECT_EQ(memo.GetOrCompute(prior, stats, more, 0, compute)->median_s, 3.0);
+  EXPECT_EQ(memo.size(), 2u);
+  LogDurationStats changed = stats;
+  changed.Add(0.2);
+  EXPECT_EQ(memo.GetOrCompute(prior, changed, censored, 0, compute)->median_s, 4.0);
+  // The first answer was the oldest of capacity 2: dropped, so computed again.
+  EXPECT_EQ(memo.GetOrCompute(prior, stats, censored, 0, compute)->median_s, 5.0);
+  EXPECT_EQ(memo.hits(), 1u);
+  EXPECT_EQ(memo.misses(), 5u);
+  // Errors are not remembered.
+  int failed = 0;
+  auto fail = [&] {
+    ++failed;
+    return Result<DurationEstimate>(MakeError(ErrorCode::kInternal, "no"));
+  };
+  EXPECT_FALSE(memo.GetOrCompute(prior, stats, more, 1, fail));
+  EXPECT_FALSE(memo.GetOrCompute(prior, stats, more, 1, fail));
+  EXPECT_EQ(failed, 2);
+}
+
 TEST(CensoredCellMean, IsTheSampleMeanWithoutCensoringAndHigherWithIt) {
   LogDurationStats stats;
   for (double x : {0.0, 0.2, -0.2, 0.1}) stats.Add(x);
