@@ -1,6 +1,7 @@
 #include "estimators/success_estimator.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <utility>
 
@@ -46,13 +47,54 @@ SuccessEstimator::SuccessEstimator(const ActionLibrary& library, const Performan
     : library_(library),
       model_(model),
       options_(std::move(options)),
-      composition_(composition) {}
+      composition_(composition),
+      options_valid_(options_.Validate()) {}
 
 void SuccessEstimator::ClearCachesIfStale() const {
   if (cache_version_ == model_.version()) return;
   concentration_cache_.clear();
   logistic_cache_.clear();
+  prior_cache_.clear();
   cache_version_ = model_.version();
+}
+
+std::uint64_t SuccessEstimator::summary_hits() const {
+  std::lock_guard lock(cache_mutex_);
+  return summary_hits_;
+}
+
+std::uint64_t SuccessEstimator::prior_hits() const {
+  std::lock_guard lock(cache_mutex_);
+  return prior_hits_;
+}
+
+void SuccessEstimator::SummarizeRemembered(const BetaBernoulli& beta, bool highest_density,
+                                           SuccessEstimate& estimate) const {
+  const std::tuple<std::uint64_t, std::uint64_t, bool> key{
+      std::bit_cast<std::uint64_t>(beta.alpha()), std::bit_cast<std::uint64_t>(beta.beta()),
+      highest_density};
+  {
+    std::lock_guard lock(cache_mutex_);
+    if (auto it = summary_cache_.find(key); it != summary_cache_.end()) {
+      ++summary_hits_;
+      const Summary& summary = it->second;
+      estimate.mean = summary.mean;
+      estimate.sd = summary.sd;
+      estimate.level = options_.level;
+      estimate.interval = summary.interval;
+      estimate.hdi = summary.hdi;
+      estimate.alpha = beta.alpha();
+      estimate.beta = beta.beta();
+      estimate.threshold = options_.threshold;
+      estimate.probability_above = summary.probability_above;
+      return;
+    }
+  }
+  Summarize(beta, options_.level, options_.threshold, highest_density, estimate);
+  std::lock_guard lock(cache_mutex_);
+  if (summary_cache_.size() >= kMaxSummaries) summary_cache_.clear();
+  summary_cache_.insert_or_assign(key, Summary{estimate.mean, estimate.sd, estimate.interval,
+                                               estimate.hdi, estimate.probability_above});
 }
 
 std::optional<ConcentrationFit> SuccessEstimator::CachedConcentration(
@@ -140,6 +182,28 @@ Result<SignaturePrior> SuccessEstimator::BasePriorOf(const ScriptMatch& match, i
 }
 
 Result<SignaturePrior> SuccessEstimator::PriorOf(const Signature& signature, int depth) const {
+  // A prior depends on the library, the model and (through the composition of a
+  // script's steps, made without beliefs) on nothing else: kept for the model's version.
+  std::pair<std::string, int> key{signature.key(), depth};
+  {
+    std::lock_guard lock(cache_mutex_);
+    ClearCachesIfStale();
+    if (auto it = prior_cache_.find(key); it != prior_cache_.end()) {
+      ++prior_hits_;
+      return it->second;
+    }
+  }
+  const std::uint64_t version = model_.version();
+  auto prior = MakePriorOf(signature, depth);
+  if (!prior) return prior;
+  std::lock_guard lock(cache_mutex_);
+  ClearCachesIfStale();
+  if (cache_version_ == version) prior_cache_.insert_or_assign(std::move(key), *prior);
+  return prior;
+}
+
+Result<SignaturePrior> SuccessEstimator::MakePriorOf(const Signature& signature,
+                                                     int depth) const {
   auto match = library_.Find(signature.term());
   if (!match) {
     return MakeError(ErrorCode::kNotFound,
@@ -357,7 +421,7 @@ Result<std::optional<SuccessEstimator::Level>> SuccessEstimator::OwnLevel(
 }
 
 Result<ScriptMatch> SuccessEstimator::Resolve(const Term& action) const {
-  if (auto valid = options_.Validate(); !valid) return std::unexpected(valid.error());
+  if (!options_valid_) return std::unexpected(options_valid_.error());
   if (auto signature = Signature::FromTerm(action); !signature) {
     return std::unexpected(signature.error());
   }
@@ -376,8 +440,7 @@ Result<ScriptMatch> SuccessEstimator::Resolve(const Term& action) const {
 
 void SuccessEstimator::Fill(const Level& level, SuccessEstimate& estimate) const {
   // The logistic level replaces the Beta's highest-density interval: not searched.
-  Summarize(level.beta, options_.level, options_.threshold,
-            options_.highest_density && !level.logistic, estimate);
+  SummarizeRemembered(level.beta, options_.highest_density && !level.logistic, estimate);
   if (level.logistic) {
     // The logistic model's own posterior gives mean, sd and the exact interval; the
     // Beta is its moment match.
@@ -428,8 +491,7 @@ Result<SuccessEstimate> SuccessEstimator::Estimate(const Term& action,
   SuccessEstimate estimate;
   estimate.action = action.ToString();
   estimate.context = context;
-  Summarize(prior->beta, options_.level, options_.threshold, options_.highest_density,
-            estimate);
+  SummarizeRemembered(prior->beta, options_.highest_density, estimate);
   estimate.source = prior->source;
   estimate.prior = prior->description;
   estimate.note = prior->note;

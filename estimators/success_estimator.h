@@ -26,6 +26,8 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "estimators/composed_prior.h"
@@ -114,6 +116,9 @@ class SuccessEstimator {
   const EstimatorOptions& options() const { return options_; }
   const ActionLibrary& library() const { return library_; }
   const PerformanceModel& model() const { return model_; }
+  // How many Beta summaries and signature priors were served from the caches (tests).
+  std::uint64_t summary_hits() const;
+  std::uint64_t prior_hits() const;
 
  private:
   // A Beta with its provenance: one level of the chain.
@@ -127,7 +132,10 @@ class SuccessEstimator {
     // Set by the logistic level, whose interval comes from its own posterior.
     std::optional<LogisticContextModel::Prediction> logistic;
   };
+  // PriorOf, from prior_cache_ when it was made for the model's version.
   Result<SignaturePrior> PriorOf(const Signature& signature, int depth) const;
+  // PriorOf without the cache.
+  Result<SignaturePrior> MakePriorOf(const Signature& signature, int depth) const;
   // The prior a script or primitive has before pooling: its composition (a script
   // with a composition given) or Beta(1, 1).
   Result<SignaturePrior> BasePriorOf(const ScriptMatch& match, int depth) const;
@@ -154,6 +162,13 @@ class SuccessEstimator {
                                         int depth) const;
   // Fills the summary fields of `estimate` from a level.
   void Fill(const Level& level, SuccessEstimate& estimate) const;
+  // Summarize (estimators/success_estimate.h) with the estimator's level and
+  // threshold, remembered by the Beta's exact parameters: its quantiles and
+  // highest-density interval are searches (two inverse incomplete betas, some ten
+  // incomplete betas), and a cell's Beta changes only when its data do, so the key
+  // cannot go stale.
+  void SummarizeRemembered(const BetaBernoulli& beta, bool highest_density,
+                           SuccessEstimate& estimate) const;
   Result<ScriptMatch> Resolve(const Term& action) const;
   // Empties the fit caches when the model has changed since they were filled.
   // REQUIRES: cache_mutex_.
@@ -171,12 +186,27 @@ class SuccessEstimator {
   const PerformanceModel& model_;
   EstimatorOptions options_;
   const ComposedPrior* composition_;
+  // options_.Validate(), decided once: the options never change.
+  Result<void> options_valid_;
 
   mutable std::mutex cache_mutex_;
   mutable std::uint64_t cache_version_ = 0;
   mutable std::map<std::string, std::optional<ConcentrationFit>> concentration_cache_;
   mutable std::map<std::string, Result<std::shared_ptr<const LogisticContextModel>>>
       logistic_cache_;
+  // PriorOf's answers by (signature key, depth), for cache_version_.
+  mutable std::map<std::pair<std::string, int>, SignaturePrior> prior_cache_;
+  // SummarizeRemembered's answers by the bits of (alpha, beta) and whether the
+  // highest-density interval was searched; emptied when it holds kMaxSummaries.
+  struct Summary {
+    double mean, sd;
+    Interval interval, hdi;
+    std::optional<double> probability_above;
+  };
+  static constexpr std::size_t kMaxSummaries = 1024;
+  mutable std::map<std::tuple<std::uint64_t, std::uint64_t, bool>, Summary> summary_cache_;
+  mutable std::uint64_t summary_hits_ = 0;
+  mutable std::uint64_t prior_hits_ = 0;
 };
 
 }  // namespace selfassess

@@ -284,5 +284,59 @@ TEST(SuccessEstimatorLibrary, AScriptThatIncludesItselfIsRejectedWhenLoaded) {
   EXPECT_THAT(library.error().message, testing::HasSubstr("a/0 -> b/0 -> a/0"));
 }
 
+// Every field a caller reads, compared exactly.
+void ExpectSameEstimate(const SuccessEstimate& a, const SuccessEstimate& b) {
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.sd, b.sd);
+  EXPECT_EQ(a.interval.lower, b.interval.lower);
+  EXPECT_EQ(a.interval.upper, b.interval.upper);
+  EXPECT_EQ(a.hdi.lower, b.hdi.lower);
+  EXPECT_EQ(a.hdi.upper, b.hdi.upper);
+  EXPECT_EQ(a.alpha, b.alpha);
+  EXPECT_EQ(a.beta, b.beta);
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.n, b.n);
+  EXPECT_EQ(a.prior, b.prior);
+  EXPECT_EQ(a.note, b.note);
+  EXPECT_EQ(a.probability_above, b.probability_above);
+}
+
+// A long-lived estimator remembers a Beta's summary (its quantiles and highest-density
+// interval) and each signature's prior; a new run changes the Beta (a new key) and the
+// model's version (the priors are remade), so the answer is then a fresh estimator's.
+TEST_F(SuccessEstimatorTest, RememberedSummariesAndPriorsFollowTheModel) {
+  RecordN("raise(arms)", 30, 6);
+  RecordN("raise(leftarm)", 10, 2);
+  EstimatorOptions options;
+  options.threshold = 0.7;
+  SuccessEstimator estimator(library_, model_, options);
+  auto first = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(first) << first.error().message;
+  ASSERT_EQ(first->source, EstimateSource::kSignature);
+  ASSERT_THAT(first->prior, testing::HasSubstr("pooled over 2 signatures"));
+  auto again = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(again);
+  EXPECT_GE(estimator.summary_hits(), 1u);
+  EXPECT_GE(estimator.prior_hits(), 1u);
+  ExpectSameEstimate(*again, *first);
+
+  // A sibling's runs move the pooled prior of raise(arms) while its own counts stand.
+  RecordN("raise(rightarm)", 2, 10);
+  auto after_sibling = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(after_sibling);
+  EXPECT_THAT(after_sibling->prior, testing::HasSubstr("pooled over 3 signatures"));
+  EXPECT_NE(after_sibling->mean, first->mean);
+  SuccessEstimator fresh(library_, model_, options);
+  ExpectSameEstimate(*after_sibling, *fresh.Estimate(T("raise(arms)")));
+
+  // Its own run: a new Beta.
+  RecordN("raise(arms)", 0, 1);
+  auto after_own = estimator.Estimate(T("raise(arms)"));
+  ASSERT_TRUE(after_own);
+  EXPECT_EQ(after_own->n, 37.0);
+  SuccessEstimator fresh_again(library_, model_, options);
+  ExpectSameEstimate(*after_own, *fresh_again.Estimate(T("raise(arms)")));
+}
+
 }  // namespace
 }  // namespace selfassess
