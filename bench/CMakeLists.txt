@@ -6,3 +6,10 @@ foreach(bench empirical_bayes plan_exact plan_monte_carlo query_latency rebuild)
   target_link_libraries(bench_${bench} PRIVATE selfassess::plans selfassess::data fmt::fmt
                         benchmark::benchmark)
 endforeach()
+
+# One dialogue turn through the real Conversation over a chat session on the simulated
+# Nao (the goal manager, its self-assessment and the dialogue on top).
+add_executable(bench_dialogue_turn bench_dialogue_turn.cc)
+target_include_directories(bench_dialogue_turn PRIVATE ${SELFASSESS_SOURCE_INCLUDE})
+target_link_libraries(bench_dialogue_turn PRIVATE selfassess::dialogue selfassess::nao
+                      benchmark::benchmark)

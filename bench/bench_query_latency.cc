@@ -213,6 +213,7 @@ BENCHMARK(BM_QueryCold)
     ->ArgNames({"context", "hdi", "censored"})
     ->Args({0, 0, 0})
     ->Args({1, 0, 0})  // (b) floor=carpet, cold
+    ->Args({0, 0, 1})  // (a) with time-outs: the censored fits of a first query
     ->Repetitions(9)
     ->ReportAggregatesOnly(true)
     ->Unit(benchmark::kMicrosecond);
