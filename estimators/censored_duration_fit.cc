@@ -202,23 +202,45 @@ RowMode FindRowMode(const PosteriorData& data, double tau, double start) {
 }
 
 // The distance from a row's mode at which L falls `drop` below its mode value, in
-// direction `sign`: doubling then bisection (L is concave along mu, so monotone).
+// direction `sign` (L is concave along mu, so monotone on each side), found to within
+// 1/1024 of itself and rounded outwards, so that the row keeps all it must: a bracket
+// from the quadratic's crossing sqrt(2 drop / curvature), which the row's L (a
+// quadratic plus the concave log Q terms) meets nearby, then false position with the
+// Illinois modification. Some seven evaluations of L where doubling from one Laplace sd
+// and ten bisections took some fifteen.
 double RowHalfWidth(const PosteriorData& data, double tau, const RowMode& mode,
                     double drop, double sign) {
   const double target = mode.value - drop;
-  double inside = 0.0;
-  double outside = 1.0 / std::sqrt(mode.curvature);
-  for (int doubling = 0; doubling < 80; ++doubling) {
-    if (!(EvaluateValue(data, mode.mu + sign * outside, tau) >= target)) break;
+  auto excess = [&](double distance) {
+    return EvaluateValue(data, mode.mu + sign * distance, tau) - target;
+  };
+  double inside = 0.0;  // excess >= 0 here
+  double inside_excess = drop;
+  double outside = std::sqrt(2.0 * drop / mode.curvature);  // excess < 0 here
+  double outside_excess = excess(outside);
+  for (int step = 0; step < 80 && outside_excess >= 0.0; ++step) {
     inside = outside;
+    inside_excess = outside_excess;
     outside *= 2.0;
+    outside_excess = excess(outside);
   }
-  for (int bisection = 0; bisection < 10; ++bisection) {
-    const double middle = 0.5 * (inside + outside);
-    if (EvaluateValue(data, mode.mu + sign * middle, tau) >= target) {
-      inside = middle;
+  if (!(outside_excess < 0.0)) return outside;  // NaN or never below: the last tried
+  int kept_side = 0;  // which end stayed put in the last step (Illinois)
+  for (int iteration = 0; iteration < 60 && outside - inside > outside / 1024.0;
+       ++iteration) {
+    double next = inside + (outside - inside) * inside_excess / (inside_excess - outside_excess);
+    if (!(next > inside && next < outside)) next = 0.5 * (inside + outside);
+    const double value = excess(next);
+    if (value >= 0.0) {
+      inside = next;
+      inside_excess = value;
+      if (kept_side == 1) outside_excess *= 0.5;
+      kept_side = 1;
     } else {
-      outside = middle;
+      outside = next;
+      outside_excess = value;
+      if (kept_side == -1) inside_excess *= 0.5;
+      kept_side = -1;
     }
   }
   return outside;
