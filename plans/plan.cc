@@ -62,18 +62,37 @@ Result<void> Plan::Validate() const {
           break;
       }
     }
-    if (next < node.children.size()) {
-      PlanNodeId child = node.children[next++];
-      if (child < 0 || child >= static_cast<PlanNodeId>(nodes.size())) {
+    // The children in a local loop (the cursor and the sizes in registers), leaving it
+    // only to descend into a child that has children of its own.
+    const PlanNodeId node_count = static_cast<PlanNodeId>(nodes.size());
+    const int variable_count = static_cast<int>(variables.size());
+    bool descended = false;
+    std::size_t cursor = next;
+    while (cursor < node.children.size()) {
+      const PlanNodeId child = node.children[cursor++];
+      if (child < 0 || child >= node_count) {
         return fail(id, fmt::format("child {} does not exist", child));
       }
       if (state[child] == 1) return fail(id, fmt::format("a cycle through node {}", child));
-      if (state[child] == 0) {
-        state[child] = 1;
-        stack.emplace_back(child, 0);
+      if (state[child] == 2) continue;
+      const PlanNode& child_node = nodes[child];
+      // A leaf child is checked here rather than pushed: it has no children to walk,
+      // and in a plan of mostly leaves the push and pop were most of the walk's time.
+      if (child_node.kind == PlanNode::Kind::kLeaf) {
+        if (child_node.variable < 0 || child_node.variable >= variable_count) {
+          return fail(child, "a leaf without a variable");
+        }
+        if (!child_node.children.empty()) return fail(child, "a leaf with children");
+        state[child] = 2;
+        continue;
       }
-      continue;
+      next = cursor;
+      state[child] = 1;
+      stack.emplace_back(child, 0);  // invalidates `next`: the loop ends here
+      descended = true;
+      break;
     }
+    if (descended) continue;
     state[id] = 2;
     stack.pop_back();
   }

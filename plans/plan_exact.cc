@@ -110,7 +110,10 @@ class Engine {
   PolyArithmetic arithmetic_;
   PolyMoments moments_;
   std::vector<Value> values_;   // finished children of the open frames, in order
-  std::vector<int> leaf_vars_;  // leaf children of open sequences (success only)
+  // Leaf children of open sequences (success only): the first leaf_count_ entries of
+  // leaf_vars_, which only grows (no zero-filling at every run of leaves).
+  std::vector<int> leaf_vars_;
+  std::size_t leaf_count_ = 0;
   std::vector<std::uint32_t> stamp_of_, in_factor_;
   std::uint32_t stamp_ = 0;
   std::vector<Exponent> up_, down_;
@@ -309,7 +312,7 @@ bool Engine::CompleteSequence(ValueIt children, bool need_failure, std::size_t l
     if (!arithmetic_.Sum(pieces, failure)) return false;
   }
   if (!CombineProduct(children, values_.end(), leaf_vars_.data() + leaf_base,
-                      leaf_vars_.data() + leaf_vars_.size(), out)) {
+                      leaf_vars_.data() + leaf_count_, out)) {
     return false;
   }
   out.failure = std::move(failure);
@@ -386,26 +389,45 @@ std::pair<std::size_t, std::size_t> Running(const PlanNode& node) {
 bool Engine::Evaluate(ExactSuccess& result) {
   struct Frame {  // post-order with an explicit stack: no recursion
     PlanNodeId id;
-    std::size_t next;
+    std::size_t next, last;  // the running children still to visit: [next, last)
     bool need_failure;
     std::size_t value_base, leaf_base;
   };
-  std::vector<Frame> frames = {
-      {plan_.root, Running(plan_.nodes[plan_.root]).first, false, 0, 0}};
-  leaf_vars_.reserve(plan_.nodes.size());
+  const auto frame_of = [&](PlanNodeId id, bool need_failure) {
+    const auto [first, last] = Running(plan_.nodes[id]);
+    return Frame{id, first, last, need_failure, values_.size(), leaf_count_};
+  };
+  std::vector<Frame> frames = {frame_of(plan_.root, false)};
+  // The root's children are the most values open at once in a flat plan: reserved, so
+  // that growing the vector does not move every open Value (~270 bytes) again.
+  values_.reserve(plan_.nodes[plan_.root].children.size() + 16);
   while (!frames.empty()) {
     Frame& frame = frames.back();
     const PlanNode& node = plan_.nodes[frame.id];
-    if (frame.next < Running(node).second) {
+    const bool need = node.kind == PlanNode::Kind::kRetry || frame.need_failure;
+    if (node.kind == PlanNode::Kind::kSequence && !need && frame.next < frame.last) {
+      // A run of leaf children straight into leaf_vars_, through a local cursor: one
+      // push_back each kept the vector's end in memory, a store-to-load chain per leaf.
+      if (leaf_vars_.size() < leaf_count_ + (frame.last - frame.next)) {
+        leaf_vars_.resize(
+            std::max(2 * leaf_vars_.size(), leaf_count_ + (frame.last - frame.next)));
+      }
+      int* out = leaf_vars_.data() + leaf_count_;
+      std::size_t next = frame.next;
+      for (; next < frame.last; ++next) {
+        const PlanNode& child_node = plan_.nodes[node.children[next]];
+        if (child_node.kind != PlanNode::Kind::kLeaf) break;
+        *out++ = child_node.variable;
+      }
+      leaf_count_ = static_cast<std::size_t>(out - leaf_vars_.data());
+      frame.next = next;
+    }
+    if (frame.next < frame.last) {
       const PlanNodeId child = node.children[frame.next++];
       const PlanNode& child_node = plan_.nodes[child];
-      const bool need = node.kind == PlanNode::Kind::kRetry || frame.need_failure;
       if (child_node.kind != PlanNode::Kind::kLeaf) {
-        frames.push_back(
-            {child, Running(child_node).first, need, values_.size(), leaf_vars_.size()});
-      } else if (node.kind == PlanNode::Kind::kSequence && !need) {
-        leaf_vars_.push_back(child_node.variable);
-      } else {
+        frames.push_back(frame_of(child, need));
+      } else {  // (a sequence's leaf that needs no failure was taken in the run above)
         values_.push_back(LeafValue(child_node.variable, need));
       }
       continue;
@@ -416,7 +438,7 @@ bool Engine::Evaluate(ExactSuccess& result) {
       return false;
     }
     values_.resize(frame.value_base);
-    leaf_vars_.resize(frame.leaf_base);
+    leaf_count_ = frame.leaf_base;
     frames.pop_back();
     values_.push_back(std::move(value));
   }
@@ -457,6 +479,25 @@ bool Engine::Evaluate(ExactSuccess& result) {
   return true;
 }
 
+// Folds the degree bound of child `index` of `parent` into the parent's running
+// bound: a sequence adds its running children's, an uncertain if takes the larger
+// branch, the other kinds their one running child's; children that do not run add
+// nothing.
+inline void AddChildDegree(const PlanNode& parent, std::size_t index, double child_degree,
+                           double& parent_degree) {
+  if (parent.kind == PlanNode::Kind::kSequence) {  // the common case: every child runs
+    parent_degree += child_degree;
+    return;
+  }
+  const auto [first, last] = Running(parent);
+  if (index < first || index >= last) return;
+  const bool sum = parent.kind == PlanNode::Kind::kSequence;
+  const bool max = parent.kind == PlanNode::Kind::kIf && !parent.decided;
+  parent_degree = sum   ? parent_degree + child_degree
+                  : max ? std::max(parent_degree, child_degree)
+                        : child_degree;
+}
+
 // Counts node occurrences (every child, running or not) and the depth; bounds the
 // degree of S (sum of exponents over the running branches).
 Result<double> CheckSize(const Plan& plan, const ExactOptions& options) {
@@ -470,7 +511,13 @@ Result<double> CheckSize(const Plan& plan, const ExactOptions& options) {
   while (true) {
     Frame& frame = frames.back();
     const PlanNode& node = plan.nodes[frame.id];
-    if (frame.next < node.children.size()) {
+    // The children in a local loop, the cursor and the degree in registers (through
+    // the frame, each leaf's add waited on the last one's store), leaving it only to
+    // descend into a child that has children of its own.
+    std::size_t next = frame.next;
+    double running_degree = frame.degree;
+    bool descended = false;
+    while (next < node.children.size()) {
       if (++occurrences > options.max_nodes) {
         return MakeError(
             ErrorCode::kLimitExceeded,
@@ -479,10 +526,23 @@ Result<double> CheckSize(const Plan& plan, const ExactOptions& options) {
                         "ExactOptions::max_nodes",
                         options.max_nodes, plan.nodes.size()));
       }
-      frames.push_back({node.children[frame.next++], 0, 0.0});
-      depth = std::max(depth, frames.size());
-      continue;
+      const PlanNodeId child = node.children[next++];
+      depth = std::max(depth, frames.size() + 1);
+      // A leaf (degree 1) is taken here rather than pushed and popped as a frame of
+      // its own: in a plan of mostly leaves that was most of this walk's time.
+      if (plan.nodes[child].kind == PlanNode::Kind::kLeaf) {
+        AddChildDegree(node, next - 1, 1.0, running_degree);
+        continue;
+      }
+      frame.next = next;
+      frame.degree = running_degree;
+      frames.push_back({child, 0, 0.0});  // invalidates `frame`: the loop ends here
+      descended = true;
+      break;
     }
+    if (descended) continue;
+    frame.next = next;
+    frame.degree = running_degree;
     double degree = frame.degree;
     if (node.kind == PlanNode::Kind::kLeaf) degree = 1.0;
     if (node.kind == PlanNode::Kind::kIf && !node.decided) degree += 1.0;
@@ -499,14 +559,7 @@ Result<double> CheckSize(const Plan& plan, const ExactOptions& options) {
       return degree;
     }
     Frame& parent = frames.back();
-    const PlanNode& parent_node = plan.nodes[parent.id];
-    const auto [first, last] = Running(parent_node);
-    if (parent.next - 1 < first || parent.next - 1 >= last) continue;
-    const bool sum = parent_node.kind == PlanNode::Kind::kSequence;
-    const bool max = parent_node.kind == PlanNode::Kind::kIf && !parent_node.decided;
-    parent.degree = sum   ? parent.degree + degree
-                    : max ? std::max(parent.degree, degree)
-                          : degree;
+    AddChildDegree(plan.nodes[parent.id], parent.next - 1, degree, parent.degree);
   }
 }
 

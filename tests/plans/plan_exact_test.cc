@@ -554,6 +554,51 @@ TEST(PlanExactLimits, InvalidPlanErrorPassesThrough) {
   EXPECT_FALSE(ComputeExactSuccess(empty).has_value());
 }
 
+TEST(PlanExactLimits, LeafChildrenAreCheckedWhereTheyAreTakenInline) {
+  // Plan::Validate and the size check take a leaf child without a frame of its own; the
+  // errors still name the leaf, and leaves still count as occurrences and as depth.
+  {
+    PlanMaker maker;
+    const int a = maker.Var(2, 3);
+    const PlanNodeId bad = maker.Leaf(7);  // no such variable
+    Result<ExactSuccess> result =
+        ComputeExactSuccess(maker.Root(maker.Seq({maker.Leaf(a), bad, maker.Leaf(a)})));
+    ASSERT_FALSE(result.has_value());
+    EXPECT_THAT(result.error().message,
+                HasSubstr("plan node " + std::to_string(bad) + ": a leaf without"));
+  }
+  {
+    PlanMaker maker;
+    const int a = maker.Var(2, 3);
+    const PlanNodeId leaf = maker.Leaf(a);
+    const PlanNodeId parent = maker.Leaf(a);
+    maker.plan.nodes[parent].children = {leaf};
+    Result<ExactSuccess> result =
+        ComputeExactSuccess(maker.Root(maker.Retry(2, maker.Seq({leaf, parent}))));
+    ASSERT_FALSE(result.has_value());
+    EXPECT_THAT(result.error().message,
+                HasSubstr("plan node " + std::to_string(parent) + ": a leaf with"));
+  }
+  {
+    PlanMaker maker;  // one shared leaf, five uses: six occurrences with the root
+    const PlanNodeId leaf = maker.Leaf(maker.Var(2, 3));
+    const Plan& plan = maker.Root(maker.Seq({leaf, leaf, leaf, leaf, leaf}));
+    EXPECT_NEAR(ExactOrDie(plan, ExactOptions{.max_nodes = 6}).mean, Moment(2, 3, 5),
+                1e-15);
+    Result<ExactSuccess> result = ComputeExactSuccess(plan, ExactOptions{.max_nodes = 5});
+    ASSERT_FALSE(result.has_value());
+    EXPECT_EQ(result.error().code, ErrorCode::kLimitExceeded);
+  }
+  {
+    PlanMaker maker;  // three deep, the leaf included
+    const Plan& plan = maker.Root(maker.Seq({maker.Seq({maker.Leaf(maker.Var(2, 3))})}));
+    EXPECT_TRUE(ComputeExactSuccess(plan, ExactOptions{.max_depth = 3}).has_value());
+    Result<ExactSuccess> result = ComputeExactSuccess(plan, ExactOptions{.max_depth = 2});
+    ASSERT_FALSE(result.has_value());
+    EXPECT_THAT(result.error().message, HasSubstr("3 nodes deep"));
+  }
+}
+
 TEST(PlanExactLimits, InvalidOptionsAreAnError) {
   PlanMaker maker;
   const Plan& plan = maker.Root(maker.Leaf(maker.Var(2, 3)));
