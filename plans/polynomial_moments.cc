@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <boost/math/special_functions/gamma.hpp>
 #include <cmath>
 #include <cstddef>
@@ -29,11 +30,53 @@ double LogBetaMoment(double alpha, double beta, Exponent up, Exponent down) {
   }
   double log_moment = 0.0, product = 1.0;
   auto multiply = [&](double ratio) {
+    if (ratio < 1e-100) {  // a huge strength: into the log at once, not subnormal
+      log_moment += std::log(ratio);
+      return;
+    }
     product *= ratio;
     if (product < 1e-200) log_moment += std::log(product), product = 1.0;
   };
-  for (Exponent l = 0; l < up; ++l) multiply((alpha + l) / (s + l));
-  for (Exponent l = 0; l < down; ++l) multiply((beta + l) / (s + up + l));
+  // The ratios (numerator + l) / (denominator + l), l in [1, count), a chunk at a time:
+  // numerators and denominators multiplied apart, in four chains each, and one division
+  // per chunk. A ratio at a time was a division per factor and one serial chain of
+  // multiplications (a 10,000-leaf sequence spent a fifth of its time here). Every
+  // factor lies in [1, largest] (l >= 1), so a chunk's products stay within
+  // [1, largest^chunk], at most [1, 1e100] unless one factor alone is larger (chunk 1),
+  // and its ratio is at most 1 (numerator <= denominator): `product`, kept within
+  // [1e-200, 1] and multiplied only by ratios above 1e-100, cannot underflow. Two
+  // roundings per factor, as before.
+  const double largest = std::max(10.0, s + up + down);
+  const int chunk = std::clamp(static_cast<int>(100.0 / std::log10(largest)), 1, 64);
+  const auto ratios = [&](double numerator, double denominator, Exponent count) {
+    double l = 1.0;
+    for (Exponent left = count - 1; left > 0;) {
+      const Exponent take = std::min<Exponent>(left, static_cast<Exponent>(chunk));
+      double n[4] = {1.0, 1.0, 1.0, 1.0}, d[4] = {1.0, 1.0, 1.0, 1.0};
+      Exponent i = 0;
+      for (; i + 3 < take; i += 4, l += 4.0) {
+        for (int c = 0; c < 4; ++c) {
+          n[c] *= numerator + (l + c);
+          d[c] *= denominator + (l + c);
+        }
+      }
+      for (int c = 0; i < take; ++i, ++c, l += 1.0) {
+        n[c] *= numerator + l;
+        d[c] *= denominator + l;
+      }
+      multiply(((n[0] * n[1]) * (n[2] * n[3])) / ((d[0] * d[1]) * (d[2] * d[3])));
+      left -= take;
+    }
+  };
+  // The first factor of each product alone: its numerator, alpha or beta, may be tiny.
+  if (up > 0) {
+    multiply(alpha / s);
+    ratios(alpha, s, up);
+  }
+  if (down > 0) {
+    multiply(beta / (s + up));
+    ratios(beta, s + up, down);
+  }
   return log_moment + std::log(product);
 }
 

@@ -169,5 +169,37 @@ TEST(PositivePolynomial, PlainMomentsAgreeWithTheScaledDomainOrStepAside) {
   EXPECT_TRUE(std::isfinite(far.LogExpectation(tiny)));
 }
 
+TEST(PositivePolynomial, LonePowerMomentsMatchALongDoubleProduct) {
+  // log E[p^up (1 - p)^down] is a product of ratios taken in chunks (numerators and
+  // denominators apart): every chunk length and remainder, a strength so large that a
+  // chunk is one factor, a tiny shape and ratios near 1e-150, against one ratio at a time in long double
+  // (64-bit mantissa, errors ~1e-19 per step). The double result is good to ~1e-16 per
+  // factor: 1e-15 (1 + up + down) bounds it with room to spare.
+  const std::vector<BetaBernoulli> betas = {
+      *BetaBernoulli::FromAlphaBeta(2.0, 3.0), *BetaBernoulli::FromAlphaBeta(0.3, 7.5),
+      *BetaBernoulli::FromAlphaBeta(4e120, 3e120), *BetaBernoulli::FromAlphaBeta(1e-9, 2.0),
+      *BetaBernoulli::FromAlphaBeta(1.0, 1e150)};  // ratios near 1e-150
+  const PolyMoments moments(betas, -1, 0.0);
+  const auto reference = [&](int var, Exponent up, Exponent down) {
+    const long double a = betas[var].alpha(), b = betas[var].beta();
+    long double log_moment = 0.0L, product = 1.0L;
+    for (Exponent l = 0; l < up + down; ++l) {
+      product *= l < up ? (a + l) / (a + b + l) : (b + (l - up)) / (a + b + l);
+      if (product < 1e-300L) log_moment += std::log(product), product = 1.0L;
+    }
+    return static_cast<double>(log_moment + std::log(product));
+  };
+  for (int var = 0; var < 5; ++var) {
+    for (Exponent up : {0u, 1u, 2u, 3u, 4u, 5u, 63u, 64u, 65u, 66u, 200u, 1000u}) {
+      for (Exponent down : {0u, 1u, 4u, 7u, 129u, 1048u}) {
+        const double expected = reference(var, up, down);
+        EXPECT_NEAR(moments.LonePowerLog(var, up, down), expected,
+                    1e-15 * (1 + up + down) * (1 + std::fabs(expected)))
+            << "var " << var << ", up " << up << ", down " << down;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace selfassess::internal
