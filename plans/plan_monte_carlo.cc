@@ -521,12 +521,29 @@ Result<void> DurationQuantiles(const MonteCarloOptions& options, const RunBuffer
     successful[kept] = buffers.durations[i];
     kept += buffers.outcomes[i];
   }
-  if (kept > 0) {
-    result.success_duration_quantiles_s =
-        Quantiles(std::span<double>(successful.get(), kept), options.quantiles);
+  // The two selections touch disjoint buffers: with a second worker, one runs beside
+  // the other (they were the serial tail of a run, a tenth of it on two threads).
+  const auto success_quantiles = [&] {
+    if (kept > 0) {
+      result.success_duration_quantiles_s =
+          Quantiles(std::span<double>(successful.get(), kept), options.quantiles);
+    }
+  };
+  std::jthread beside;
+  if (buffers.workers.size() > 1 && kept > 0) {
+    try {
+      beside = std::jthread(success_quantiles);
+    } catch (const std::system_error&) {
+      // No thread: both selections run here, one after the other.
+    }
   }
   result.duration_quantiles_s = Quantiles(
       std::span<double>(buffers.durations.get(), options.samples), options.quantiles);
+  if (beside.joinable()) {
+    beside.join();
+  } else {
+    success_quantiles();
+  }
   return Ok();
 }
 
