@@ -172,12 +172,13 @@ TEST(PositivePolynomial, PlainMomentsAgreeWithTheScaledDomainOrStepAside) {
 TEST(PositivePolynomial, LonePowerMomentsMatchALongDoubleProduct) {
   // log E[p^up (1 - p)^down] is a product of ratios taken in chunks (numerators and
   // denominators apart): every chunk length and remainder, a strength so large that a
-  // chunk is one factor, a tiny shape and ratios near 1e-150, against one ratio at a time in long double
-  // (64-bit mantissa, errors ~1e-19 per step). The double result is good to ~1e-16 per
-  // factor: 1e-15 (1 + up + down) bounds it with room to spare.
+  // chunk is one factor, a tiny shape and ratios near 1e-150, against one ratio at a time
+  // in long double (64-bit mantissa, errors ~1e-19 per step). The double result is good
+  // to ~1e-16 per factor: 1e-15 (1 + up + down) bounds it with room to spare.
   const std::vector<BetaBernoulli> betas = {
       *BetaBernoulli::FromAlphaBeta(2.0, 3.0), *BetaBernoulli::FromAlphaBeta(0.3, 7.5),
-      *BetaBernoulli::FromAlphaBeta(4e120, 3e120), *BetaBernoulli::FromAlphaBeta(1e-9, 2.0),
+      *BetaBernoulli::FromAlphaBeta(4e120, 3e120),
+      *BetaBernoulli::FromAlphaBeta(1e-9, 2.0),
       *BetaBernoulli::FromAlphaBeta(1.0, 1e150)};  // ratios near 1e-150
   const PolyMoments moments(betas, -1, 0.0);
   const auto reference = [&](int var, Exponent up, Exponent down) {
