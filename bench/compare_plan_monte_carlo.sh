@@ -2,8 +2,8 @@
 # Monte Carlo plan simulation: the C++ engine (bench_plan_monte_carlo) against its NumPy
 # baseline (bench/plan_simulation_numpy.py) on the same plans, in one run: C++ on one
 # thread, NumPy on one core, then C++ on two threads. Prints samples/second side by side
-# with the two ratios the issue asks for: one core C++ / NumPy (target >= 3) and C++ two
-# threads / one thread (target >= 1.7). Figures are medians of repetitions; wall-clock
+# with the two ratios issue 14 asks for: one core C++ / NumPy (target >= 5) and C++
+# two threads / one thread (target >= 1.8). Figures are medians of repetitions; wall-clock
 # rates are the headline, CPU-time rates (less sensitive to a shared, busy machine) are
 # printed too. Timings are reported, never asserted.
 #
@@ -78,7 +78,7 @@ one = medians(f"{work}/cpp1.json")
 two = medians(f"{work}/cpp2.json")
 print()
 print(f"{'plan':10} {'C++ 1 thread':>14} {'NumPy 1 core':>14} {'C++ 2 threads':>14} "
-      f"{'C++/NumPy':>10} {'2t/1t':>7}   (samples/second, medians; targets >= 3, >= 1.7)")
+      f"{'C++/NumPy':>10} {'2t/1t':>7}   (samples/second, medians; targets >= 5, >= 1.8)")
 rows = []
 for index, name in enumerate(["dance", "retry_if"]):
     with open(f"{work}/numpy_{name}.json") as f:
