@@ -122,7 +122,14 @@ void StoreObserver::Flush() {
 }
 
 void StoreObserver::EnsureBatch() {
-  if (!grouping_ || batch_open_) return;
+  if (!grouping_) return;
+  // A batch holds the database's write lock: one that has run for the interval is
+  // committed before the next event, so that other writers (a second robot's record,
+  // say) never wait much longer than the interval, however long a goal runs.
+  if (batch_open_ && std::chrono::steady_clock::now() - batch_opened_ >= interval_) {
+    CommitBatch();
+  }
+  if (batch_open_) return;
   // When no batch can be opened (the database is locked by another writer, say), the
   // event is written on its own, and will meet the same error or succeed durably.
   if (!store_.BeginBatch()) return;

@@ -38,8 +38,9 @@ class StoreObserver final : public ExecutionObserver {
   // Group commit, for a played chat script or a simulated mission (their results are
   // printed only at the end, so nothing is acknowledged in between): from now on the events go into
   // batches of the store (ExperienceStore::BeginBatch), one opened by the first event
-  // after a commit. Checkpoint() commits the open batch once `interval` has passed
-  // since it was opened; Flush() commits it at once (grouping goes on). A batch
+  // after a commit. The first event after `interval` has passed since the batch was
+  // opened commits it first (so the write lock is never held much longer), and so
+  // does Checkpoint() between events; Flush() commits it at once (grouping goes on). A batch
   // that the store loses counts all its events as not recorded (LossSummary), and
   // the goals and steps it had inserted are forgotten, so that no later update is
   // written to a row that no longer exists. One fsync per batch instead of one per

@@ -4,3 +4,9 @@ selfassess_test(cli_test
 )
 target_compile_definitions(cli_test PRIVATE SELFASSESS_CLI_BINARY="$<TARGET_FILE:selfassess>")
 add_dependencies(cli_test selfassess)
+
+# The store observer's group commit, over a real SQLite file (the cli module's library).
+selfassess_test(store_observer_test
+  SOURCES store_observer_test.cc
+  LIBS selfassess::cli SQLite::SQLite3
+)
