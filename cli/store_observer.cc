@@ -103,6 +103,8 @@ Result<void> EndObservedMission(ExperienceStore& store, const StoreObserver& obs
                                        "to the database will mark it interrupted"));
 }
 
+StoreObserver::~StoreObserver() { Flush(); }
+
 void StoreObserver::GroupCommits(std::chrono::milliseconds interval) {
   std::lock_guard lock(mutex_);
   grouping_ = true;

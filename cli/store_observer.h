@@ -27,6 +27,11 @@ class StoreObserver final : public ExecutionObserver {
   // `store` must outlive the observer; events are filed under `mission_id`.
   StoreObserver(ExperienceStore& store, int64_t mission_id)
       : store_(store), mission_id_(mission_id) {}
+  // Commits a batch still open (Flush), so that the store is never left inside one by
+  // a caller that returned early.
+  ~StoreObserver() override;
+  StoreObserver(const StoreObserver&) = delete;
+  StoreObserver& operator=(const StoreObserver&) = delete;
 
   void OnGoal(const Goal& goal) override;
   void OnNode(const Goal& goal, const ExecutionNode& node) override;

@@ -101,6 +101,23 @@ TEST_F(StoreObserverTest, TheNextEventAfterTheIntervalCommitsTheBatchFirst) {
   EXPECT_EQ(CountRows(path_, "goals"), 3);
 }
 
+// A caller that returns early (an error between two missions) must not leave the store
+// inside a batch, where the next BeginMission would be refused.
+TEST_F(StoreObserverTest, AnObserverGoneWithABatchOpenCommitsIt) {
+  {
+    StoreObserver observer(*store_, mission_id_);
+    observer.GroupCommits(std::chrono::hours(1));
+    observer.OnGoal(MakeGoal(1));
+    EXPECT_TRUE(store_->InBatch());
+  }
+  EXPECT_FALSE(store_->InBatch());
+  EXPECT_EQ(CountRows(path_, "goals"), 1);
+  MissionRecord next;
+  next.kind = "simulate";
+  auto begun = store_->BeginMission(next);
+  EXPECT_TRUE(begun.has_value()) << begun.error().message;
+}
+
 TEST_F(StoreObserverTest, WithoutGroupingEveryEventIsCommittedAtOnce) {
   StoreObserver observer(*store_, mission_id_);
   observer.OnGoal(MakeGoal(1));
