@@ -11,13 +11,13 @@ endforeach()
 # The paper's (DIARC's) estimator beside ours on simulated missions with known truth
 # (issue 14, item 2): prints a Markdown table; not a Google Benchmark program.
 add_executable(paper_estimator_study paper_estimator_study.cc diarc_assessment.cc
-               diarc_assessment.h)
+               diarc_assessment.h nao_library_path.h)
 target_include_directories(paper_estimator_study PRIVATE ${SELFASSESS_SOURCE_INCLUDE})
 target_link_libraries(paper_estimator_study PRIVATE selfassess::nao CLI11::CLI11 fmt::fmt)
 
 # One dialogue turn through the real Conversation over a chat session on the simulated
 # Nao (the goal manager, its self-assessment and the dialogue on top).
-add_executable(bench_dialogue_turn bench_dialogue_turn.cc)
+add_executable(bench_dialogue_turn bench_dialogue_turn.cc nao_library_path.h)
 target_include_directories(bench_dialogue_turn PRIVATE ${SELFASSESS_SOURCE_INCLUDE})
 target_link_libraries(bench_dialogue_turn PRIVATE selfassess::dialogue selfassess::nao
                       benchmark::benchmark)

@@ -23,12 +23,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "bench/nao_library_path.h"
 #include "dialogue/conversation.h"
 #include "goalmgr/clock.h"
 #include "goalmgr/goal_manager.h"
@@ -47,15 +46,6 @@ constexpr int kTurns = 400;
 // Questions answered by Monte Carlo take tens of milliseconds: fewer turns.
 constexpr int kMonteCarloTurns = 30;
 
-std::string LibraryPath() {
-  if (const char* path = std::getenv("SELFASSESS_NAO_LIBRARY")) return path;
-  const std::filesystem::path beside =
-      std::filesystem::path(__FILE__).parent_path().parent_path() /
-      "nao/library/nao.yaml";
-  if (std::filesystem::exists(beside)) return beside.string();
-  return "nao/library/nao.yaml";
-}
-
 // A chat session as the CLI builds one, without the experience store.
 struct ChatSession {
   ActionLibrary library;
@@ -68,7 +58,7 @@ struct ChatSession {
 };
 
 std::unique_ptr<ChatSession> MakeChatSession(std::string* error) {
-  auto library = ActionLibrary::LoadFile(LibraryPath());
+  auto library = ActionLibrary::LoadFile(bench::NaoLibraryPath());
   if (!library) {
     *error = "cannot load the Nao library: " + library.error().message;
     return nullptr;

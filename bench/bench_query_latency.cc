@@ -9,14 +9,13 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "bench/nao_library_path.h"
 #include "estimators/duration_estimator.h"
 #include "estimators/success_estimator.h"
 #include "model/action_library.h"
@@ -27,17 +26,6 @@
 
 namespace selfassess {
 namespace {
-
-// The Nao library: $SELFASSESS_NAO_LIBRARY, else next to this source file (CMake passes
-// absolute source paths), else relative to the working directory (the repository root).
-std::string LibraryPath() {
-  if (const char* path = std::getenv("SELFASSESS_NAO_LIBRARY")) return path;
-  const std::filesystem::path beside =
-      std::filesystem::path(__FILE__).parent_path().parent_path() /
-      "nao/library/nao.yaml";
-  if (std::filesystem::exists(beside)) return beside.string();
-  return "nao/library/nao.yaml";
-}
 
 // One recorded kind of experience: `runs` of `signature` in `context`.
 struct Stratum {
@@ -70,7 +58,7 @@ struct Session {
 };
 
 std::unique_ptr<Session> MakeSession(bool censored) {
-  auto library = ActionLibrary::LoadFile(LibraryPath());
+  auto library = ActionLibrary::LoadFile(bench::NaoLibraryPath());
   if (!library) return nullptr;
   auto session = std::make_unique<Session>(Session{std::move(*library), {}});
   std::mt19937_64 rng(censored ? 2027 : 2026);
@@ -165,7 +153,7 @@ void BM_QueryWarm(benchmark::State& state) {
   const bool highest_density = state.range(1) != 0;
   const Session* session = SessionFor(state.range(2) != 0);
   if (session == nullptr) {
-    state.SkipWithError(("cannot load the Nao library " + LibraryPath()).c_str());
+    state.SkipWithError(("cannot load the Nao library " + bench::NaoLibraryPath()).c_str());
     return;
   }
   const Context context = ContextOf(with_context);
@@ -197,7 +185,7 @@ void BM_QueryCold(benchmark::State& state) {
   const bool highest_density = state.range(1) != 0;
   const Session* session = SessionFor(state.range(2) != 0);
   if (session == nullptr) {
-    state.SkipWithError(("cannot load the Nao library " + LibraryPath()).c_str());
+    state.SkipWithError(("cannot load the Nao library " + bench::NaoLibraryPath()).c_str());
     return;
   }
   const Context context = ContextOf(with_context);
@@ -222,7 +210,7 @@ BENCHMARK(BM_QueryCold)
 void BM_SuccessOnlyWarm(benchmark::State& state) {
   const Session* session = SessionFor(state.range(1) != 0);
   if (session == nullptr) {
-    state.SkipWithError(("cannot load the Nao library " + LibraryPath()).c_str());
+    state.SkipWithError(("cannot load the Nao library " + bench::NaoLibraryPath()).c_str());
     return;
   }
   const Context context = ContextOf(state.range(0) != 0);
@@ -247,7 +235,7 @@ BENCHMARK(BM_SuccessOnlyWarm)
 void BM_DurationOnly(benchmark::State& state) {
   const Session* session = SessionFor(state.range(1) != 0);
   if (session == nullptr) {
-    state.SkipWithError(("cannot load the Nao library " + LibraryPath()).c_str());
+    state.SkipWithError(("cannot load the Nao library " + bench::NaoLibraryPath()).c_str());
     return;
   }
   const Context context = ContextOf(state.range(0) != 0);

@@ -38,7 +38,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <random>
@@ -46,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/nao_library_path.h"
 #include "bench/diarc_assessment.h"
 #include "goalmgr/clock.h"
 #include "goalmgr/goal_manager.h"
@@ -60,17 +60,6 @@
 
 namespace selfassess::bench {
 namespace {
-
-// The Nao library: $SELFASSESS_NAO_LIBRARY, else next to this source file (CMake passes
-// absolute source paths), else relative to the working directory (the repository root).
-std::string LibraryPath() {
-  if (const char* path = std::getenv("SELFASSESS_NAO_LIBRARY")) return path;
-  const std::filesystem::path beside =
-      std::filesystem::path(__FILE__).parent_path().parent_path() /
-      "nao/library/nao.yaml";
-  if (std::filesystem::exists(beside)) return beside.string();
-  return "nao/library/nao.yaml";
-}
 
 // The primitives the generated plans are made of: every one that needs no posture and
 // no object, so any order of them runs, each succeeding with its own true p (0.995 arm
@@ -279,10 +268,10 @@ int RunStudy(const StudyOptions& options) {
       plans.push_back(std::move(plan));
     }
   }
-  std::ifstream file(LibraryPath());
+  std::ifstream file(bench::NaoLibraryPath());
   if (!file) {
     std::fprintf(stderr, "paper_estimator_study: cannot read %s\n",
-                 LibraryPath().c_str());
+                 bench::NaoLibraryPath().c_str());
     return 1;
   }
   std::stringstream text;
