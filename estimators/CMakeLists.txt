@@ -7,6 +7,8 @@ selfassess_module(estimators
     beta_binomial_objective.h
     censored_duration_fit.cc
     censored_duration_fit.h
+    censored_log_posterior.cc
+    censored_log_posterior.h
     composed_prior.h
     duration_estimate.cc
     duration_estimate.h

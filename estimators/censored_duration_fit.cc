@@ -1,4 +1,5 @@
 #include "estimators/censored_duration_fit.h"
+#include "estimators/censored_log_posterior.h"
 #include "estimators/gradient_solver.h"
 
 #include <boost/math/distributions/normal.hpp>
@@ -14,12 +15,15 @@
 namespace selfassess {
 namespace {
 
-constexpr double kLogSqrtTwoPi = 0.91893853320467274178;
+using internal::Evaluate;
+using internal::EvaluateValue;
+using internal::Evaluation;
+using internal::kLogSqrtTwoPi;
+using internal::kSqrtHalf;
+using internal::MakeData;
+using internal::PosteriorData;
+
 const boost::math::normal_distribution<double> kStandardNormal;
-constexpr double kSqrtHalf = 0.70710678118654752440;
-// Above this z the survival function comes from its asymptotic series (erfc would
-// underflow near z = 38); the series' first omitted term, 945 / z^10, is below 2e-12.
-constexpr double kAsymptoticZ = 30.0;
 // The MAP is accepted when the Newton decrement g' P^-1 g falls below this.
 constexpr double kNewtonDecrementTolerance = 1e-10;
 constexpr int kNewtonPolishIterations = 20;
@@ -31,132 +35,12 @@ constexpr double kPruneLogRatio = -36.84;
 // The grid's tau range is searched in steps of half a Laplace sd, at most this many.
 constexpr int kMaxRangeSteps = 400;
 
-struct SurvivalTerms {
-  double log_q;  // log Q(z)
-  double mills;  // lambda(z) = phi(z) / Q(z)
-};
-
-SurvivalTerms NormalSurvival(double z) {
-  if (z > kAsymptoticZ) {
-    // Q(z) = phi(z) / z (1 - 1/z^2 + 3/z^4 - 15/z^6 + 105/z^8 - ...)
-    const double r = 1.0 / (z * z);
-    const double series = 1.0 - r * (1.0 - r * (3.0 - r * (15.0 - r * 105.0)));
-    return {-0.5 * z * z - std::log(z) - kLogSqrtTwoPi + std::log(series), z / series};
-  }
-  const double log_q = std::log(0.5 * std::erfc(z * kSqrtHalf));
-  return {log_q, std::exp(-0.5 * z * z - kLogSqrtTwoPi - log_q)};
-}
-
-// Equal censored values with their count. Time-outs all stop at the same limit, so a
-// cell's censored runs often share a few values: each distinct one costs one survival
-// evaluation instead of one per run (the fit evaluates L some 4,000 times).
-struct CensoredValue {
-  double log_duration;
-  double count;
-};
-
-// The cell's data in the form L needs.
-struct PosteriorData {
-  NormalInverseGamma prior;
-  double n = 0.0;
-  double xbar = 0.0;
-  double squares = 0.0;  // S
-  std::vector<CensoredValue> censored;  // distinct values, ascending
-};
-
-PosteriorData MakeData(const NormalInverseGamma& prior,
-                       const LogDurationStats& uncensored,
-                       std::span<const double> censored) {
-  PosteriorData data;
-  data.prior = prior;
-  data.n = uncensored.count;
-  if (data.n > 0.0) {
-    data.xbar = uncensored.sum / data.n;
-    data.squares = std::max(0.0, uncensored.sum_squares - uncensored.sum * data.xbar);
-  }
-  std::vector<double> sorted(censored.begin(), censored.end());
-  std::sort(sorted.begin(), sorted.end());
-  for (double c : sorted) {
-    if (!data.censored.empty() && data.censored.back().log_duration == c) {
-      data.censored.back().count += 1.0;
-    } else {
-      data.censored.push_back({c, 1.0});
-    }
-  }
-  return data;
-}
-
-struct Evaluation {
-  double value = 0.0;
-  double d_mu = 0.0, d_tau = 0.0;
-  double d_mu_mu = 0.0, d_mu_tau = 0.0, d_tau_tau = 0.0;
-};
-
-// L(mu, tau) and its derivatives (formulas in the header; Hessian entries use
-// lambda'(z) = lambda (lambda - z)).
-Evaluation Evaluate(const PosteriorData& data, double mu, double tau) {
-  const NormalInverseGamma& p = data.prior;
-  const double inverse_sigma = std::exp(-tau);
-  const double v = inverse_sigma * inverse_sigma;
-  const double from_prior = mu - p.mean;
-  const double from_data = data.xbar - mu;
-  const double a = 2.0 * p.scale + p.kappa * from_prior * from_prior + data.squares +
-                   data.n * from_data * from_data;
-  const double g = p.kappa * from_prior - data.n * from_data;
-  Evaluation e;
-  e.value = -(2.0 * p.shape + 1.0 + data.n) * tau - 0.5 * a * v;
-  e.d_mu = -g * v;
-  e.d_tau = -(2.0 * p.shape + 1.0 + data.n) + a * v;
-  e.d_mu_mu = -(p.kappa + data.n) * v;
-  e.d_mu_tau = 2.0 * g * v;
-  e.d_tau_tau = -2.0 * a * v;
-  for (const auto& [c, count] : data.censored) {
-    const double z = (c - mu) * inverse_sigma;
-    const SurvivalTerms s = NormalSurvival(z);
-    const double slope = s.mills * (s.mills - z);  // lambda'(z), in (0, 1)
-    e.value += count * s.log_q;
-    e.d_mu += count * s.mills * inverse_sigma;
-    e.d_tau += count * s.mills * z;
-    e.d_mu_mu -= count * slope * v;
-    e.d_mu_tau -= count * (z * slope + s.mills) * inverse_sigma;
-    e.d_tau_tau -= count * (z * z * slope + s.mills * z);
-  }
-  return e;
-}
-
-// log Q(z) alone: NormalSurvival's log_q without the inverse Mills ratio's exp.
-double LogSurvival(double z) {
-  if (z > kAsymptoticZ) {
-    const double r = 1.0 / (z * z);
-    const double series = 1.0 - r * (1.0 - r * (3.0 - r * (15.0 - r * 105.0)));
-    return -0.5 * z * z - std::log(z) - kLogSqrtTwoPi + std::log(series);
-  }
-  return std::log(0.5 * std::erfc(z * kSqrtHalf));
-}
-
-// Evaluate(data, mu, tau).value without the derivatives, for the grid's weights and
-// the rows' ends, which need only L: the same terms, summed in the same order.
-double EvaluateValue(const PosteriorData& data, double mu, double tau) {
-  const NormalInverseGamma& p = data.prior;
-  const double inverse_sigma = std::exp(-tau);
-  const double v = inverse_sigma * inverse_sigma;
-  const double from_prior = mu - p.mean;
-  const double from_data = data.xbar - mu;
-  const double a = 2.0 * p.scale + p.kappa * from_prior * from_prior + data.squares +
-                   data.n * from_data * from_data;
-  double value = -(2.0 * p.shape + 1.0 + data.n) * tau - 0.5 * a * v;
-  for (const auto& [c, count] : data.censored) {
-    value += count * LogSurvival((c - mu) * inverse_sigma);
-  }
-  return value;
-}
-
 // -L for Ceres, over (mu, tau).
 class NegativeLogPosterior final : public ceres::FirstOrderFunction {
  public:
   explicit NegativeLogPosterior(const PosteriorData& data) : data_(data) {}
   bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
-    const Evaluation e = selfassess::Evaluate(data_, parameters[0], parameters[1]);
+    const Evaluation e = internal::Evaluate(data_, parameters[0], parameters[1]);
     if (!std::isfinite(e.value) || !std::isfinite(e.d_mu) || !std::isfinite(e.d_tau)) {
       return false;
     }
@@ -422,26 +306,6 @@ Result<void> CensoredFitOptions::Validate() const {
                                  log_density_drop));
   }
   return Ok();
-}
-
-double LogNormalSurvival(double z) { return NormalSurvival(z).log_q; }
-
-double CensoredLogPosterior(const NormalInverseGamma& prior,
-                            const LogDurationStats& uncensored,
-                            std::span<const double> censored_log_durations, double mu,
-                            double log_sigma, double* gradient, double* hessian) {
-  const Evaluation e =
-      Evaluate(MakeData(prior, uncensored, censored_log_durations), mu, log_sigma);
-  if (gradient != nullptr) {
-    gradient[0] = e.d_mu;
-    gradient[1] = e.d_tau;
-  }
-  if (hessian != nullptr) {
-    hessian[0] = e.d_mu_mu;
-    hessian[1] = e.d_mu_tau;
-    hessian[2] = e.d_tau_tau;
-  }
-  return e.value;
 }
 
 Result<CensoredDurationPosterior> CensoredDurationPosterior::Fit(
