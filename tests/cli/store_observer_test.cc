@@ -4,47 +4,26 @@
 #include "cli/store_observer.h"
 
 #include <gtest/gtest.h>
-#include <sqlite3.h>
-#include <stdlib.h>
 
 #include <chrono>
-#include <filesystem>
 #include <memory>
-#include <optional>
 #include <string>
 
 #include "data/sqlite_experience_store.h"
 #include "goalmgr/goal.h"
 #include "model/term.h"
+#include "tests/data/store_test_support.h"
 
 namespace selfassess::cli {
 namespace {
 
-// Rows of `table`, counted through a connection of its own (another program's view).
-std::optional<int64_t> CountRows(const std::string& path, const std::string& table) {
-  sqlite3* db = nullptr;
-  std::optional<int64_t> count;
-  if (sqlite3_open(path.c_str(), &db) == SQLITE_OK) {
-    sqlite3_stmt* statement = nullptr;
-    const std::string sql = "SELECT count(*) FROM " + table;
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK &&
-        sqlite3_step(statement) == SQLITE_ROW) {
-      count = sqlite3_column_int64(statement, 0);
-    }
-    sqlite3_finalize(statement);
-  }
-  sqlite3_close(db);
-  return count;
-}
+using testing_support::CountRows;
+using testing_support::TempDir;
 
 class StoreObserverTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "selfassess-observer-XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-    path_ = (dir_ / "experience.db").string();
+    path_ = dir_.File("experience.db");
     auto store = SqliteExperienceStore::Open(path_);
     ASSERT_TRUE(store.has_value()) << store.error().message;
     store_ = std::move(*store);
@@ -54,11 +33,6 @@ class StoreObserverTest : public ::testing::Test {
     ASSERT_TRUE(id.has_value()) << id.error().message;
     mission_id_ = *id;
   }
-  void TearDown() override {
-    store_.reset();
-    std::error_code error;
-    std::filesystem::remove_all(dir_, error);
-  }
   Goal MakeGoal(GoalId id) const {
     Goal goal;
     goal.id = id;
@@ -67,7 +41,7 @@ class StoreObserverTest : public ::testing::Test {
     return goal;
   }
 
-  std::filesystem::path dir_;
+  TempDir dir_;  // declared first: removed after the store is closed
   std::string path_;
   std::unique_ptr<SqliteExperienceStore> store_;
   int64_t mission_id_ = 0;
