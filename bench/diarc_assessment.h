@@ -78,8 +78,8 @@ struct DiarcAssessment {
 // default; each sample a simulated execution of the plan, ActionContext in
 // SIMULATE_PERFORMANCE): for each primitive step in order, success is drawn with the
 // node's raw frequency successes / experience, or is certain when the action has no
-// experience at all ("TODO: handle primitive actions with no experience": it returns
-// true); its time is drawn from Normal(mean, variance) of the successful or the failed
+// experience at all (DIARC leaves that case unhandled in its code and returns success,
+// which is the behaviour measured here); its time is drawn from Normal(mean, variance) of the successful or the failed
 // runs, redrawn until positive (1 s when that mean is 0: nothing timed). The sample
 // succeeds when every step does and stops at the first failure, as a script fails with
 // its first failed step. Simplification: DIARC samples a primitive with declared
